@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(neuromod VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NEUROMOD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NEUROMOD_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(NEUROMOD_WERROR "Treat warnings in neuromod's own code as errors" ON)
+
+include(GNUInstallDirs)
+include(cmake/NeuromodDependencies.cmake)
+include(cmake/NeuromodTargets.cmake)
+
+add_subdirectory(src)
+if(NEUROMOD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NEUROMOD_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(cmake/NeuromodInstall.cmake)

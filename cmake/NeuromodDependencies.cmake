@@ -1,0 +1,13 @@
+# Every dependency comes from a Debian 12 package (see README "Setup").
+find_package(Torch REQUIRED)            # libtorch-dev (LibTorch 1.13, CPU)
+find_package(CLI11 REQUIRED)            # libcli11-dev
+find_package(nlohmann_json 3 REQUIRED)  # nlohmann-json3-dev
+find_package(yaml-cpp REQUIRED)         # libyaml-cpp-dev
+find_package(PNG REQUIRED)              # libpng-dev
+find_package(Threads REQUIRED)
+if(NEUROMOD_BUILD_TESTS)
+  find_package(GTest REQUIRED)          # libgtest-dev, libgmock-dev
+endif()
+if(NEUROMOD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)      # libbenchmark-dev
+endif()

@@ -1,0 +1,10 @@
+# Compile options for neuromod's own code: warnings are errors; third-party headers are SYSTEM.
+function(neuromod_target_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+  if(NEUROMOD_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo" OR CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${target} PRIVATE -fno-omit-frame-pointer)
+  endif()
+endfunction()

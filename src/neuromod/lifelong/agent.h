@@ -1,0 +1,108 @@
+// The lifelong-learning agent interface the curriculum protocol drives (thesis §5.3.1, §5.4).
+//
+// A method (PPO, online EWC, Mask RI/LC/BLC, single-task expert) is an agent that learns tasks
+// one after another, told the task boundaries and labels by an oracle: BeginTask → repeated
+// TrainIteration on that task's vectorised environment → EndTask. Between iterations the
+// protocol evaluates every task of the curriculum greedily with `SelectTask` + `ActGreedy`.
+// Agents are built by name from the method registry. This header is torch-free so the protocol,
+// CLI and tests do not pay for LibTorch headers.
+#ifndef NEUROMOD_LIFELONG_AGENT_H_
+#define NEUROMOD_LIFELONG_AGENT_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "neuromod/core/config.h"
+#include "neuromod/core/registry.h"
+#include "neuromod/env/space.h"
+#include "neuromod/env/vector_env.h"
+
+namespace neuromod::lifelong {
+
+// What an agent is built for.
+struct AgentContext {
+  env::Space observation_space;  // one environment's observation space (all tasks share it)
+  int64_t num_actions = 0;       // discrete action count
+  int num_tasks = 0;             // tasks in the curriculum (masks/heads to allocate)
+  int label_dim = 0;             // one-hot task label size appended to observations (0: none)
+  uint64_t seed = 0;
+  int threads = 1;
+};
+
+// Identifies a task: its position in the curriculum (internal index, order of first appearance)
+// and its one-hot label index.
+struct TaskId {
+  int index = 0;
+  int label = 0;
+};
+
+// Figures from one training iteration (one rollout + one update).
+struct IterationStats {
+  int64_t env_steps = 0;                   // environment steps taken in this iteration
+  std::vector<double> episode_returns;     // returns of training episodes that ended
+  double policy_loss = 0.0;
+  double value_loss = 0.0;
+  double entropy = 0.0;
+  double penalty = 0.0;                    // e.g. EWC penalty
+  double grad_norm = 0.0;                  // global norm before clipping
+  // Seconds spent in environment stepping, rollout inference and updates (for benchmarks).
+  double seconds_env = 0.0;
+  double seconds_inference = 0.0;
+  double seconds_update = 0.0;
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+
+  virtual void BeginTask(const TaskId& task) = 0;
+  // Collects one rollout from `envs` (already reset for the task) and updates. Throws
+  // RuntimeFailure if a loss becomes NaN/Inf (parameters are left as before the update).
+  virtual IterationStats TrainIteration(env::VectorEnv& envs) = 0;
+  virtual void EndTask() = 0;
+
+  // Selects the task whose parameters (mask, head, label) evaluation uses. A task not yet seen is
+  // evaluated as the reference does (documented by each method).
+  virtual void SelectTask(const TaskId& task) = 0;
+  // Greedy (argmax) actions for a batch of `batch` raw observations laid out contiguously.
+  virtual void ActGreedy(std::span<const std::byte> observations, int batch,
+                         std::span<int64_t> actions) = 0;
+  // Action probabilities for one observation under the selected task (analysis, Fig. 5.8).
+  virtual std::vector<float> ActionProbabilities(std::span<const std::byte> observation) = 0;
+
+  // Checkpointing: everything needed to continue training bit-identically (parameters, optimiser
+  // state, RNG state, task bookkeeping) into/from directory `dir`.
+  virtual void Save(const std::string& dir) const = 0;
+  virtual void Load(const std::string& dir) = 0;
+
+  // Method-specific analysis outputs (e.g. β coefficients, mask statistics) as JSON.
+  virtual Json Analysis() const { return Json::object(); }
+};
+
+struct MethodType {
+  std::string name;     // e.g. "mask-blc"
+  std::string summary;
+  // Default method config and its key paths (for --set validation and experiment.yaml).
+  std::function<Json()> default_config;
+  std::function<std::unique_ptr<Agent>(const Json& config, const AgentContext& context)> factory;
+};
+
+using MethodRegistry = Registry<MethodType>;
+
+struct MethodRegistrar {
+  explicit MethodRegistrar(MethodType type) { MethodRegistry::Global().Register(std::move(type)); }
+};
+
+}  // namespace neuromod::lifelong
+
+#define NEUROMOD_REGISTER_METHOD(type_expr)                                                     \
+  namespace {                                                                                   \
+  const ::neuromod::lifelong::MethodRegistrar NEUROMOD_CONCAT(neuromod_method_registrar_,       \
+                                                              __LINE__)(type_expr);             \
+  }
+
+#endif  // NEUROMOD_LIFELONG_AGENT_H_

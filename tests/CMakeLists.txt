@@ -1,0 +1,25 @@
+# One test binary per *_test.cc file (side by side with the code it tests, or here for
+# cross-cutting suites such as the environment conformance suite and the CLI tests).
+file(GLOB_RECURSE _test_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/neuromod/*_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+# Test files that include LibTorch share one precompiled header.
+add_library(neuromod_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/pch_anchor.cc)
+target_link_libraries(neuromod_test_pch PUBLIC neuromod GTest::gtest GTest::gmock)
+target_precompile_headers(neuromod_test_pch PUBLIC <torch/torch.h> <gtest/gtest.h>)
+foreach(src IN LISTS _test_sources)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE neuromod GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    NEUROMOD_CLI_PATH="$<TARGET_FILE:neuromod_cli>"
+    NEUROMOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  file(READ ${src} _content)
+  if(_content MATCHES "#include <torch/")
+    target_precompile_headers(${name} REUSE_FROM neuromod_test_pch)
+  endif()
+  add_dependencies(${name} neuromod_cli)
+  neuromod_target_options(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endforeach()

@@ -1,0 +1,1 @@
+int neuromod_test_pch_anchor = 0;
