@@ -5,6 +5,8 @@ find_package(nlohmann_json 3 REQUIRED)  # nlohmann-json3-dev
 find_package(yaml-cpp REQUIRED)         # libyaml-cpp-dev
 find_package(PNG REQUIRED)              # libpng-dev
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)        # pkg-config
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev (PNG figures)
 if(NEUROMOD_BUILD_TESTS)
   find_package(GTest REQUIRED)          # libgtest-dev, libgmock-dev
 endif()
