@@ -1,5 +1,6 @@
 #include "neuromod/env/environment.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "neuromod/core/error.h"
@@ -25,6 +26,32 @@ void Environment::ValidateAction(const Action& action) const {
                                         " is not finite"));
     }
   }
+}
+
+std::vector<RgbImage> Environment::RenderImages() const {
+  std::vector<RgbImage> images;
+  const Space& space = observation_space();
+  for (const auto& o : DistinctObservations()) {
+    RgbImage img;
+    img.label = o.label;
+    const size_t count = o.pixels.empty() ? o.values.size() : o.pixels.size();
+    if (space.shape.size() == 2 && static_cast<int64_t>(count) == space.numel()) {
+      img.height = static_cast<int>(space.shape[0]);
+      img.width = static_cast<int>(space.shape[1]);
+    } else {
+      img.height = 1;
+      img.width = static_cast<int>(count);
+    }
+    img.rgb.resize(count * 3);
+    const double scale = space.high > space.low ? 255.0 / (space.high - space.low) : 1.0;
+    for (size_t i = 0; i < count; ++i) {
+      const double v = o.pixels.empty() ? (o.values[i] - space.low) * scale : o.pixels[i];
+      const auto byte = static_cast<uint8_t>(std::clamp(v, 0.0, 255.0));
+      img.rgb[3 * i] = img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = byte;
+    }
+    images.push_back(std::move(img));
+  }
+  return images;
 }
 
 nlohmann::json Environment::GetState() const {

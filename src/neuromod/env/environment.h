@@ -47,6 +47,14 @@ struct LabelledObservation {
   std::vector<float> values;     // ... or values (float spaces)
 };
 
+// A picture for humans (`neuromod env <name> --render`): 8-bit RGB, row-major, with a caption.
+struct RgbImage {
+  std::string label;
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgb;  // width * height * 3
+};
+
 class Environment {
  public:
   virtual ~Environment() = default;
@@ -67,6 +75,9 @@ class Environment {
   virtual nlohmann::json Describe() const { return nlohmann::json::object(); }
   // Every distinct observation the environment can show (may be empty if not enumerable).
   virtual std::vector<LabelledObservation> DistinctObservations() const { return {}; }
+  // Pictures of the environment for --render. The default shows each distinct observation: 2-D
+  // uint8 observations as grayscale images, 1-D ones as a one-row strip.
+  virtual std::vector<RgbImage> RenderImages() const;
 
   // Full mutable state (episode position, RNG), so a run can checkpoint mid-episode and resume
   // bit-identically. Environments that cannot be checkpointed keep the defaults, which throw.
