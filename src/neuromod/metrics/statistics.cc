@@ -162,6 +162,28 @@ MeanInterval MeanConfidenceInterval(std::span<const double> values, double level
   return result;
 }
 
+CurveBand PointwiseMeanCI(const std::vector<std::vector<double>>& curves, double level) {
+  if (curves.empty()) throw UsageError("PointwiseMeanCI: no curves");
+  const size_t length = curves.front().size();
+  for (size_t k = 0; k < curves.size(); ++k) {
+    if (curves[k].size() != length) {
+      throw UsageError(internal::Concat("PointwiseMeanCI: curve ", k, " has ", curves[k].size(),
+                                        " points, curve 0 has ", length));
+    }
+  }
+  CurveBand band;
+  std::vector<double> column(curves.size());
+  for (size_t i = 0; i < length; ++i) {
+    for (size_t k = 0; k < curves.size(); ++k) column[k] = curves[k][i];
+    const MeanInterval ci = MeanConfidenceInterval(column, level);
+    const double hw = std::isnan(ci.half_width) ? 0.0 : ci.half_width;
+    band.mean.push_back(ci.mean);
+    band.lo.push_back(ci.mean - hw);
+    band.hi.push_back(ci.mean + hw);
+  }
+  return band;
+}
+
 WelchResult WelchTTest(std::span<const double> sample1, std::span<const double> sample2) {
   if (sample1.size() < 2 || sample2.size() < 2) {
     throw UsageError(internal::Concat("WelchTTest: each sample needs at least 2 values (got ",

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "neuromod/core/rng.h"
 
@@ -50,6 +51,17 @@ MeanInterval MeanConfidenceInterval(std::span<const double> values, double level
 inline MeanInterval MeanCI95(std::span<const double> values) {
   return MeanConfidenceInterval(values, 0.95);
 }
+
+// Pointwise mean and confidence band of several curves of equal length (e.g. one evaluation curve
+// per seed, or one training curve per task × seed, as in the thesis's figures).
+struct CurveBand {
+  std::vector<double> mean;
+  std::vector<double> lo;  // mean − half_width (= mean where the half-width is NaN, n = 1)
+  std::vector<double> hi;  // mean + half_width
+};
+
+// Throws UsageError if there is no curve or the curves differ in length.
+CurveBand PointwiseMeanCI(const std::vector<std::vector<double>>& curves, double level = 0.95);
 
 // Welch's unequal-variance t-test of H0: µ1 = µ2.
 struct WelchResult {

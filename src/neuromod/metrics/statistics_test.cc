@@ -92,6 +92,23 @@ TEST(StatisticsTest, MeanCI95UsesTWithNMinusOneDf) {
   EXPECT_THROW(MeanConfidenceInterval(v, 1.0), UsageError);
 }
 
+TEST(StatisticsTest, PointwiseMeanCI) {
+  // Point 0: {1, 2, 3} -> 2 ± 2.484138; point 1: {4, 4, 4} -> 4 ± 0.
+  const CurveBand band = PointwiseMeanCI({{1, 4}, {2, 4}, {3, 4}});
+  ASSERT_EQ(band.mean.size(), 2u);
+  EXPECT_DOUBLE_EQ(band.mean[0], 2.0);
+  EXPECT_NEAR(band.lo[0], 2.0 - 2.484138, 1e-6);
+  EXPECT_NEAR(band.hi[0], 2.0 + 2.484138, 1e-6);
+  EXPECT_DOUBLE_EQ(band.lo[1], 4.0);
+  EXPECT_DOUBLE_EQ(band.hi[1], 4.0);
+  // A single curve has a zero-width band.
+  const CurveBand single = PointwiseMeanCI({{1.5, 2.5}});
+  EXPECT_DOUBLE_EQ(single.lo[1], 2.5);
+  EXPECT_DOUBLE_EQ(single.hi[1], 2.5);
+  EXPECT_THROW(PointwiseMeanCI({{1, 2}, {1}}), UsageError);
+  EXPECT_THROW(PointwiseMeanCI({}), UsageError);
+}
+
 TEST(StatisticsTest, WelchTestHandComputedExample) {
   // x = 1, 2, 3, 4: mean 2.5, s^2 = 5/3, s^2/n = 5/12.
   // y = 2, 4, 6, 8, 10: mean 6, s^2 = 10, s^2/n = 2.
