@@ -9,6 +9,7 @@ find_package(PkgConfig REQUIRED)        # pkg-config
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev (PNG figures)
 if(NEUROMOD_BUILD_TESTS)
   find_package(GTest REQUIRED)          # libgtest-dev, libgmock-dev
+  find_package(OpenSSL REQUIRED)        # libssl-dev (SHA-256 of reference datasets in tests)
 endif()
 if(NEUROMOD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)      # libbenchmark-dev

@@ -1,6 +1,11 @@
 # Compile options for neuromod's own code: warnings are errors; third-party headers are SYSTEM.
 function(neuromod_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+  # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O2/-O3
+  # (GCC bug 105329); they are not about our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(NEUROMOD_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

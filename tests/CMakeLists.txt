@@ -6,6 +6,9 @@ file(GLOB_RECURSE _test_sources CONFIGURE_DEPENDS
 add_library(neuromod_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/pch_anchor.cc)
 target_link_libraries(neuromod_test_pch PUBLIC neuromod GTest::gtest GTest::gmock)
 target_precompile_headers(neuromod_test_pch PUBLIC <torch/torch.h> <gtest/gtest.h>)
+# Test executables compile with -fPIE; the PCH must be built with the same flag to be usable.
+set_target_properties(neuromod_test_pch PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+target_compile_options(neuromod_test_pch PRIVATE -fPIE)
 foreach(src IN LISTS _test_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -23,3 +26,7 @@ foreach(src IN LISTS _test_sources)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endforeach()
+# Tests that hash reference datasets (SHA-256 from OpenSSL libcrypto).
+if(TARGET ctgraph_images_test)
+  target_link_libraries(ctgraph_images_test PRIVATE OpenSSL::Crypto)
+endif()

@@ -76,7 +76,8 @@ void RejectUnknownKeys(const Json& tree, const std::vector<std::string>& known_p
 
 template <class F>
 constexpr const char* ExpectedType() {
-  if constexpr (std::is_same_v<F, bool>) return "a boolean";
+  if constexpr (std::is_same_v<F, Json>) return "any value";
+  else if constexpr (std::is_same_v<F, bool>) return "a boolean";
   else if constexpr (std::is_integral_v<F>) return "an integer";
   else if constexpr (std::is_floating_point_v<F>) return "a number";
   else if constexpr (std::is_same_v<F, std::string>) return "a string";
@@ -85,7 +86,9 @@ constexpr const char* ExpectedType() {
 
 template <class F>
 bool Convert(const Json& j, F& out) {
-  if constexpr (std::is_same_v<F, bool>) {
+  if constexpr (std::is_same_v<F, Json>) {
+    out = j;  // free-form subtree, validated by whoever consumes it
+  } else if constexpr (std::is_same_v<F, bool>) {
     if (!j.is_boolean()) return false;
     out = j.get<bool>();
   } else if constexpr (std::is_integral_v<F>) {

@@ -73,4 +73,29 @@ void VectorEnv::StepContinuous(std::span<const float> actions) {
   }
 }
 
+nlohmann::json VectorEnv::GetState() const {
+  nlohmann::json copies = nlohmann::json::array();
+  for (const auto& e : envs_) copies.push_back(e->GetState());
+  std::vector<uint8_t> obs(obs_bytes_ * envs_.size());
+  std::memcpy(obs.data(), obs_.data(), obs.size());
+  return {{"copies", copies},
+          {"observations", obs},
+          {"running_returns", running_returns_},
+          {"running_lengths", running_lengths_}};
+}
+
+void VectorEnv::SetState(const nlohmann::json& state) {
+  const auto& copies = state.at("copies");
+  if (copies.size() != envs_.size()) {
+    throw RuntimeFailure(internal::Concat("VectorEnv checkpoint has ", copies.size(),
+                                          " copies; this VectorEnv has ", envs_.size()));
+  }
+  for (size_t i = 0; i < envs_.size(); ++i) envs_[i]->SetState(copies[i]);
+  const auto obs = state.at("observations").get<std::vector<uint8_t>>();
+  NEUROMOD_CHECK(obs.size() == obs_.size(), "VectorEnv checkpoint observation size mismatch");
+  std::memcpy(obs_.data(), obs.data(), obs.size());
+  running_returns_ = state.at("running_returns").get<std::vector<double>>();
+  running_lengths_ = state.at("running_lengths").get<std::vector<int64_t>>();
+}
+
 }  // namespace neuromod::env

@@ -49,6 +49,10 @@ class VectorEnv {
   std::span<const double> episode_returns() const { return episode_returns_; }
   std::span<const int64_t> episode_lengths() const { return episode_lengths_; }
 
+  // Checkpointing: every copy's state plus the running episode statistics.
+  nlohmann::json GetState() const;
+  void SetState(const nlohmann::json& state);
+
   Environment& env(int i) { return *envs_[static_cast<size_t>(i)]; }
   const Environment& env(int i) const { return *envs_[static_cast<size_t>(i)]; }
 

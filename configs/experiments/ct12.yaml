@@ -1,0 +1,27 @@
+# CT12 curriculum (thesis §5.5.1, Table 5.2): the 4 leaves of a depth-2 and the 8 leaves of a
+# depth-3 CT-graph, interleaved as mask-lrl does (zip_longest), labels by position (notes §2.6).
+experiment: ct12
+kind: curriculum
+summary: "CT12: depth-2 and depth-3 CT-graph leaves interleaved (Table 5.2)"
+methods: [mask-blc, mask-lc, mask-ri, ewc-mh, ppo, ste]
+against: mask-lc
+label_dim: 12
+steps_per_task: 102400      # 200 PPO iterations of 4 workers x 128 steps (mask-lrl --max_steps)
+num_workers: 4
+eval_interval: 10           # iterations between lifelong evaluations of every task
+eval_episodes: 10           # greedy episodes per task per evaluation
+eval_max_episode_steps: 1000
+checkpoint_interval: 50
+tasks:
+  - {name: "d2:00", env: ctgraph, config: ctgraph/d2_imgseed1_pomdp_wait.yaml, set: {goal: 0}, label: 0}
+  - {name: "d3:000", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 0}, label: 1}
+  - {name: "d2:01", env: ctgraph, config: ctgraph/d2_imgseed1_pomdp_wait.yaml, set: {goal: 1}, label: 2}
+  - {name: "d3:001", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 1}, label: 3}
+  - {name: "d2:10", env: ctgraph, config: ctgraph/d2_imgseed1_pomdp_wait.yaml, set: {goal: 2}, label: 4}
+  - {name: "d3:010", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 2}, label: 5}
+  - {name: "d2:11", env: ctgraph, config: ctgraph/d2_imgseed1_pomdp_wait.yaml, set: {goal: 3}, label: 6}
+  - {name: "d3:011", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 3}, label: 7}
+  - {name: "d3:100", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 4}, label: 8}
+  - {name: "d3:101", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 5}, label: 9}
+  - {name: "d3:110", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 6}, label: 10}
+  - {name: "d3:111", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 7}, label: 11}

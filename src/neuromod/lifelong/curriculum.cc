@@ -1,0 +1,123 @@
+#include "neuromod/lifelong/curriculum.h"
+
+#include <filesystem>
+#include <set>
+
+#include "neuromod/core/config_io.h"
+#include "neuromod/env/registry.h"
+#include "neuromod/lifelong/agent.h"
+
+namespace neuromod::lifelong {
+
+const Schema<CurriculumOptions>& CurriculumSchema() {
+  using O = CurriculumOptions;
+  static const auto* s =
+      &(new Schema<O>)
+           ->Add("experiment", &O::experiment, "experiment name")
+           .Add("kind", &O::kind, "experiment kind", OneOf({"curriculum"}))
+           .Add("summary", &O::summary, "one-line description")
+           .Add("methods", &O::methods, "methods run by default (--method overrides)")
+           .Add("label_dim", &O::label_dim, "one-hot task label size appended to observations",
+                AtLeast(0))
+           .Add("steps_per_task", &O::steps_per_task, "environment steps per task",
+                AtLeast<int64_t>(1))
+           .Add("num_workers", &O::num_workers, "environment copies stepped per iteration",
+                AtLeast(1))
+           .Add("eval_interval", &O::eval_interval, "training iterations between evaluations",
+                AtLeast(1))
+           .Add("eval_episodes", &O::eval_episodes, "greedy episodes per task per evaluation",
+                AtLeast(1))
+           .Add("eval_max_episode_steps", &O::eval_max_episode_steps,
+                "cap on an evaluation episode's length", AtLeast(1))
+           .Add("checkpoint_interval", &O::checkpoint_interval,
+                "iterations between mid-task checkpoints (0: task boundaries only)", AtLeast(0))
+           .Add("against", &O::against, "reference method for significance tests in the report")
+           .Add("tasks", &O::tasks, "the task list")
+           .Add("agent", &O::agent, "config merged into every method's defaults")
+           .Add("method_overrides", &O::method_overrides, "per-method config overrides")
+           .Validate([](const O& o, const std::string& prefix) {
+             if (!o.tasks.is_array() || o.tasks.empty()) {
+               throw ConfigError("config key '" + prefix + "tasks': expected a non-empty list");
+             }
+             if (!o.agent.is_object()) {
+               throw ConfigError("config key '" + prefix + "agent': expected a mapping");
+             }
+             if (!o.method_overrides.is_object()) {
+               throw ConfigError("config key '" + prefix + "method_overrides': expected a mapping");
+             }
+             for (const auto& m : o.methods) MethodRegistry::Global().Get(m, "method");
+             for (auto it = o.method_overrides.begin(); it != o.method_overrides.end(); ++it) {
+               MethodRegistry::Global().Get(it.key(), "method");
+             }
+           });
+  return *s;
+}
+
+std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_root,
+                                 int label_dim) {
+  std::vector<TaskSpec> out;
+  static const std::set<std::string> kKeys = {"name", "env", "config", "set", "label"};
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    const Json& t = tasks[i];
+    const std::string where = "config key 'tasks[" + std::to_string(i) + "]";
+    if (!t.is_object()) throw ConfigError(where + "': expected a mapping");
+    for (auto it = t.begin(); it != t.end(); ++it) {
+      if (!kKeys.contains(it.key())) {
+        throw ConfigError(where + "." + it.key() +
+                          "': unknown key; valid keys: config, env, label, name, set");
+      }
+    }
+    if (!t.contains("env") || !t["env"].is_string()) {
+      throw ConfigError(where + ".env': expected a registered environment name");
+    }
+    TaskSpec spec;
+    spec.env = t["env"].get<std::string>();
+    const auto& type = env::EnvironmentRegistry::Global().Get(spec.env, "environment");
+    Json config = Json::object();
+    if (t.contains("config")) {
+      if (t["config"].is_string()) {
+        std::filesystem::path p(t["config"].get<std::string>());
+        if (p.is_relative()) p = std::filesystem::path(config_root) / "envs" / p;
+        config = LoadYamlFile(p.string());
+      } else if (t["config"].is_object()) {
+        config = t["config"];
+      } else {
+        throw ConfigError(where + ".config': expected a file name or a mapping");
+      }
+    }
+    if (t.contains("set")) {
+      if (!t["set"].is_object()) throw ConfigError(where + ".set': expected a mapping");
+      MergeInto(config, t["set"]);
+    }
+    try {
+      spec.env_config = type.resolve(config);
+    } catch (const ConfigError& e) {
+      throw ConfigError(where + "': " + e.what());
+    }
+    if (!t.contains("label") || !t["label"].is_number_integer()) {
+      throw ConfigError(where + ".label': expected an integer label index");
+    }
+    spec.label = t["label"].get<int>();
+    if (spec.label < 0 || (label_dim > 0 && spec.label >= label_dim)) {
+      throw ConfigError(where + ".label': value " + std::to_string(spec.label) +
+                        " is not allowed; expected a value in [0, " +
+                        std::to_string(label_dim - 1) + "]");
+    }
+    spec.name = t.contains("name") ? t["name"].get<std::string>() : "task" + std::to_string(i);
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+
+Json MethodConfig(const CurriculumOptions& options, const std::string& method) {
+  const auto& type = MethodRegistry::Global().Get(method, "method");
+  Json config = type.default_config ? type.default_config() : Json::object();
+  if (config.is_null()) config = Json::object();
+  MergeInto(config, options.agent);
+  if (options.method_overrides.contains(method)) {
+    MergeInto(config, options.method_overrides[method]);
+  }
+  return config;
+}
+
+}  // namespace neuromod::lifelong

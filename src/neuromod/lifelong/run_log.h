@@ -1,0 +1,44 @@
+// What a curriculum run records, in memory and as CSV: the lifelong evaluation curve (eval.csv,
+// one row per evaluation point, one column per task) and the training log (train.csv, one row
+// per PPO iteration). Shared by the protocol (writer) and `neuromod report` (reader).
+#ifndef NEUROMOD_LIFELONG_RUN_LOG_H_
+#define NEUROMOD_LIFELONG_RUN_LOG_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "neuromod/core/config.h"
+
+namespace neuromod::lifelong {
+
+struct EvalRow {
+  int64_t iteration = 0;   // global training iteration after which the evaluation ran
+  int64_t env_steps = 0;   // global environment steps at that point
+  int task = 0;            // index of the task being trained
+  std::vector<double> returns;  // mean greedy return per curriculum task (NaN: not evaluated)
+};
+
+struct TrainRow {
+  int task = 0;
+  int64_t iteration = 0;       // global iteration
+  int64_t env_steps = 0;       // global environment steps after this iteration
+  double mean_return = 0.0;    // mean return of training episodes that ended (NaN if none)
+  int episodes = 0;
+  double policy_loss = 0, value_loss = 0, entropy = 0, penalty = 0, grad_norm = 0;
+};
+
+std::string EvalCsv(const std::vector<EvalRow>& rows, const std::vector<std::string>& task_names);
+std::string TrainCsv(const std::vector<TrainRow>& rows);
+// Reads eval.csv back (throws RuntimeFailure on malformed files).
+std::vector<EvalRow> ReadEvalCsv(const std::string& path, std::vector<std::string>* task_names);
+std::vector<TrainRow> ReadTrainCsv(const std::string& path);
+
+Json ToJson(const EvalRow& row);
+EvalRow EvalRowFromJson(const Json& j);
+Json ToJson(const TrainRow& row);
+TrainRow TrainRowFromJson(const Json& j);
+
+}  // namespace neuromod::lifelong
+
+#endif  // NEUROMOD_LIFELONG_RUN_LOG_H_

@@ -1,0 +1,189 @@
+#include "neuromod/report/report_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "neuromod/core/config_io.h"
+#include "neuromod/core/files.h"
+#include "neuromod/metrics/statistics.h"
+#include "neuromod/report/report_plots.h"
+
+namespace neuromod::report {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<double> Finite(const std::vector<double>& v) {
+  std::vector<double> out;
+  for (double x : v) {
+    if (std::isfinite(x)) out.push_back(x);
+  }
+  return out;
+}
+
+std::string FormatCI(const std::vector<double>& values, int decimals) {
+  const auto v = Finite(values);
+  if (v.empty()) return "—";
+  const auto ci = metrics::MeanCI95(v);
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(decimals) << ci.mean;
+  if (std::isfinite(ci.half_width)) out << " ± " << ci.half_width;
+  return out.str();
+}
+
+std::string FormatP(double p) {
+  std::ostringstream out;
+  if (p < 1e-3) {
+    out << std::scientific << std::setprecision(2) << p;
+  } else {
+    out << std::fixed << std::setprecision(4) << p;
+  }
+  return out.str();
+}
+
+std::vector<double> TotalEval(const MethodRuns& m) {
+  std::vector<double> out;
+  for (const auto& s : m.summaries) {
+    out.push_back(s.contains("total_eval") && s["total_eval"].is_number()
+                      ? s["total_eval"].get<double>()
+                      : NAN);
+  }
+  return out;
+}
+
+// Forward transfer samples pooled over seeds × tasks, as the thesis computes its CI (§5.5).
+std::vector<double> PooledForwardTransfer(const MethodRuns& m) {
+  std::vector<double> out;
+  for (const auto& s : m.summaries) {
+    if (!s.contains("forward_transfer") || !s["forward_transfer"].is_object()) continue;
+    for (const auto& v : s["forward_transfer"]["per_task"]) {
+      if (v.is_number()) out.push_back(v.get<double>());
+    }
+  }
+  return out;
+}
+
+// Mask RI learns each task independently, so the thesis reports no forward transfer for it.
+bool ReportsForwardTransfer(const std::string& method) {
+  return method != "mask-ri" && method != "ste";
+}
+
+void LoadDirectory(const std::string& dir, std::map<std::string, MethodRuns>& methods,
+                   std::vector<std::string>& order, std::vector<std::string>& task_names,
+                   std::string& against) {
+  const std::string experiment = dir + "/experiment.yaml";
+  if (fs::exists(experiment)) {
+    const Json e = LoadYamlFile(experiment);
+    if (e.contains("methods")) {
+      for (const auto& m : e["methods"]) {
+        const auto name = m.get<std::string>();
+        if (std::find(order.begin(), order.end(), name) == order.end()) order.push_back(name);
+      }
+    }
+    if (against.empty() && e.contains("against")) against = e["against"].get<std::string>();
+  }
+  for (const auto& method_dir : fs::directory_iterator(dir)) {
+    if (!method_dir.is_directory()) continue;
+    const std::string name = method_dir.path().filename().string();
+    std::vector<fs::path> seeds;
+    for (const auto& seed_dir : fs::directory_iterator(method_dir.path())) {
+      if (fs::exists(seed_dir.path() / "summary.json")) seeds.push_back(seed_dir.path());
+    }
+    std::sort(seeds.begin(), seeds.end());
+    for (const auto& p : seeds) {
+      MethodRuns& runs = methods[name];
+      runs.method = name;
+      const Json summary = Json::parse(ReadFile((p / "summary.json").string()));
+      runs.seeds.push_back(summary.value("seed", uint64_t{0}));
+      runs.summaries.push_back(summary);
+      std::vector<std::string> names;
+      runs.eval.push_back(lifelong::ReadEvalCsv((p / "eval.csv").string(), &names));
+      if (task_names.empty()) task_names = names;
+      runs.train.push_back(fs::exists(p / "train.csv")
+                               ? lifelong::ReadTrainCsv((p / "train.csv").string())
+                               : std::vector<lifelong::TrainRow>{});
+      runs.analysis.push_back(fs::exists(p / "analysis.json")
+                                  ? Json::parse(ReadFile((p / "analysis.json").string()))
+                                  : Json::object());
+    }
+    if (!methods.contains(name)) continue;
+    if (std::find(order.begin(), order.end(), name) == order.end()) order.push_back(name);
+  }
+}
+
+}  // namespace
+
+RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptions& options) {
+  if (dirs.empty()) throw UsageError("report: give at least one run directory");
+  std::map<std::string, MethodRuns> by_name;
+  std::vector<std::string> order;
+  RunReport report;
+  std::string against = options.against;
+  for (const auto& d : dirs) {
+    if (!fs::is_directory(d)) throw UsageError("report: '" + d + "' is not a directory");
+    LoadDirectory(d, by_name, order, report.task_names, against);
+  }
+  for (const auto& name : order) {
+    if (by_name.contains(name)) report.methods.push_back(by_name[name]);
+  }
+  if (report.methods.empty()) {
+    throw UsageError("report: no finished run (DIR/<method>/seed<k>/summary.json) under " +
+                     dirs[0]);
+  }
+  std::ostringstream md;
+  md << "| Method | Seeds | Total Eval | Fwd Trnsf. |\n|---|---|---|---|\n";
+  for (const auto& m : report.methods) {
+    if (m.method == "ste") continue;
+    md << "| " << m.method << " | " << m.summaries.size() << " | " << FormatCI(TotalEval(m), 1)
+       << " | "
+       << (ReportsForwardTransfer(m.method) ? FormatCI(PooledForwardTransfer(m), 2)
+                                            : std::string("—"))
+       << " |\n";
+  }
+  const MethodRuns* reference = nullptr;
+  for (const auto& m : report.methods) {
+    if (m.method == against) reference = &m;
+  }
+  if (reference != nullptr) {
+    md << "\nSignificance against " << against
+       << " (two-sided Welch t-test; bootstrap 95% CI of the difference of means, "
+       << options.bootstrap_resamples << " resamples):\n\n"
+       << "| Method | Total Eval p | Total Eval Δ CI | Fwd Trnsf. p | Fwd Trnsf. Δ CI |\n"
+       << "|---|---|---|---|---|\n";
+    Rng rng(options.bootstrap_seed);
+    auto compare = [&](const std::vector<double>& a, const std::vector<double>& b) {
+      const auto x = Finite(a), y = Finite(b);
+      if (x.size() < 2 || y.size() < 2) return std::string("— | —");
+      const auto w = metrics::WelchTTest(x, y);
+      metrics::BootstrapOptions bo;
+      bo.resamples = options.bootstrap_resamples;
+      const auto ci = metrics::BootstrapMeanDifference(x, y, rng, bo);
+      std::ostringstream out;
+      out << FormatP(w.p_value) << " | [" << std::setprecision(4) << ci.lo << ", " << ci.hi << "]";
+      return out.str();
+    };
+    for (const auto& m : report.methods) {
+      if (&m == reference || m.method == "ste") continue;
+      md << "| " << m.method << " | " << compare(TotalEval(m), TotalEval(*reference)) << " | "
+         << (ReportsForwardTransfer(m.method) && ReportsForwardTransfer(reference->method)
+                 ? compare(PooledForwardTransfer(m), PooledForwardTransfer(*reference))
+                 : std::string("— | —"))
+         << " |\n";
+    }
+  }
+  if (options.plots) {
+    report.plots = WriteReportPlots(report, dirs[0] + "/plots");
+    if (!report.plots.empty()) {
+      md << "\nFigures:";
+      for (const auto& p : report.plots) md << " " << fs::path(p).filename().string();
+      md << "\n";
+    }
+  }
+  report.markdown = md.str();
+  WriteFileAtomic(dirs[0] + "/report.md", report.markdown);
+  return report;
+}
+
+}  // namespace neuromod::report
