@@ -1,0 +1,31 @@
+# Thesis Ch. 5 (masks): mask-lrl env_configs/ctgraph_env_config/d2_imgseed1.json, reference notes
+# ctgraph_and_masks.md §1.7, in neuromod's key layout. Full MDP: every state has its own image; decision states
+# and leaves are unique. Curricula override `goal` per task.
+general_seed: 3
+graph_shape:
+  depth: 2
+  branching_factor: 2
+  wait_prob: 0.0
+reward:
+  high_reward_value: 1.0
+  crash_reward_value: 0.0
+  stochastic_sampling: false
+  reward_std: 0.1
+  reward_distribution: needle_in_haystack
+  min_static_reward_episodes: 0
+  max_static_reward_episodes: 0
+observations:
+  MDP_decision_s: true
+  MDP_wait_s: true
+  wait_states: [2, 8]
+  decision_states: [9, 11]
+  graph_ends: [12, 15]
+image_dataset:
+  seed: 1
+  nr_of_images: 16
+  noise_on_images_on_read: 0
+  small_rotation_on_read: 1
+observation: image
+goal: -1
+end_on_arrival: false
+max_episode_steps: 0
