@@ -15,7 +15,9 @@
 // Observations are dataset images (ctgraph_images.h) chosen per state by the reference's `X()`
 // index map (§1.4): with either MDP flag set, home → 0, crash → 1, and other states map their
 // base-b node code into their index range; states whose MDP flag is off draw a random image of
-// their range each visit (with both flags off every state does).
+// their range each visit (with both flags off every state does). For b > 2 that map aliases
+// some states of the shipped full-MDP configs (d2 b3: the third child's decision point shows the
+// root's image); this is reproduced as is.
 //
 // Deliberate deviations (each documented in CTGraphSchema's help texts too):
 //  - invalid depth (< 1), branching (< 2) and wait_prob (outside [0, 1)) are rejected with a

@@ -592,6 +592,29 @@ TEST(CTGraphTest, BranchingThreeUsesThreeBranchActions) {
   for (int64_t a : r.env.OptimalActions(8)) total += r.Step(a).reward;
   EXPECT_EQ(total, 1.0);
   EXPECT_NEAR(r.env.RandomSuccessProbability(), std::pow(0.25, 5), 1e-15);
+
+  // The reference's index map for b = 3 (metarl_d2_b3): idx = (max(code − 1, 0) mod size) +
+  // start with code = 3^k + Σ path_i·3^(k−1−i). It aliases: the third child's decision point
+  // wraps around onto the root's image 15.
+  struct Visit {
+    int64_t leaf;
+    std::vector<int> images;  // after each action of PathTo(leaf)
+  };
+  const Visit visits[] = {
+      {0, {2, 15, 4, 17, 10, 27}},  // 00: wait k=1 → 4, DP "0" → 17, wait "00" → 10, leaf → 27
+      {1, {2, 15, 4, 17, 11, 19}},
+      {7, {2, 15, 6, 15, 4, 25}},  // 21
+      {8, {2, 15, 6, 15, 5, 26}},  // 22
+  };
+  for (const auto& v : visits) {
+    Runner b3(o);
+    std::vector<int> images;
+    for (int64_t a : PathTo(b3.env, v.leaf)) {
+      b3.Step(a);
+      images.push_back(b3.env.current_image());
+    }
+    EXPECT_EQ(images, v.images) << v.leaf;
+  }
 }
 
 TEST(CTGraphTest, DescribeAndDistinctObservations) {
