@@ -1,0 +1,618 @@
+// CrossingEnv: seed -> layout equality with Farama Minigrid (golden layouts printed by
+// tools/golden/minigrid_layouts.py from numpy's real Generator), dynamics (turns, blocked moves,
+// lava, goal reward formula, truncation, no-op actions), the 3-action restriction, determinism,
+// checkpoints, registry/config handling and the shipped MG10 configs.
+#include "neuromod/envs/minigrid/crossing.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "neuromod/core/config_io.h"
+#include "neuromod/core/error.h"
+#include "neuromod/core/rng.h"
+#include "neuromod/env/registry.h"
+
+namespace neuromod::minigrid {
+namespace {
+
+using Layout = std::vector<std::string>;
+
+struct GoldenLayout {
+  const char* name;
+  uint64_t seed;
+  Layout first;   // reset(seed=seed)
+  Layout second;  // the following reset() (stream continues)
+};
+
+// /usr/bin/python3 tools/golden/minigrid_layouts.py (numpy 1.24.2)
+const std::vector<GoldenLayout>& Goldens() {
+  static const auto* goldens = new std::vector<GoldenLayout>{
+      {"SimpleCrossingS9N1",
+       0,
+       {"#########", "#.......#", "#.#######", "#.......#", "#.......#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.......#", "#.......#", "#.......#", "#####.###", "#.......#", "#.......#",
+        "#......G#", "#########"}},
+      {"SimpleCrossingS9N1",
+       1,
+       {"#########", "#.......#", "#.......#", "#.......#", "#######.#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.....#.#", "#.....#.#", "#.....#.#", "#.....#.#", "#.....#.#", "#.......#",
+        "#.....#G#", "#########"}},
+      {"SimpleCrossingS9N1",
+       42,
+       {"#########", "#.......#", "#.#######", "#.......#", "#.......#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.#.....#", "#.#.....#", "#.#.....#", "#.#.....#", "#.#.....#", "#.......#",
+        "#.#....G#", "#########"}},
+      {"SimpleCrossingS9N1",
+       860,
+       {"#########", "#.#.....#", "#.#.....#", "#.#.....#", "#.#.....#", "#.#.....#", "#.#.....#",
+        "#......G#", "#########"},
+       {"#########", "#...#...#", "#.......#", "#...#...#", "#...#...#", "#...#...#", "#...#...#",
+        "#...#..G#", "#########"}},
+      {"SimpleCrossingS9N1",
+       861,
+       {"#########", "#.......#", "#...#...#", "#...#...#", "#...#...#", "#...#...#", "#...#...#",
+        "#...#..G#", "#########"},
+       {"#########", "#.....#.#", "#.....#.#", "#.....#.#", "#.....#.#", "#.....#.#", "#.....#.#",
+        "#......G#", "#########"}},
+      {"SimpleCrossingS9N1",
+       12345,
+       {"#########", "#.......#", "#.......#", "#.......#", "#######.#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.......#", "#.......#", "#.......#", "#.......#", "#.......#", "##.######",
+        "#......G#", "#########"}},
+      {"SimpleCrossingS9N2",
+       0,
+       {"#########", "#.....#.#", "#.#######", "#.....#.#", "#.....#.#", "#.....#.#", "#.....#.#",
+        "#......G#", "#########"},
+       {"#########", "#.#...#.#", "#.#...#.#", "#.#...#.#", "#.#...#.#", "#.#.....#", "#.....#.#",
+        "#.#...#G#", "#########"}},
+      {"SimpleCrossingS9N2",
+       1,
+       {"#########", "#.#.....#", "#.#.....#", "#.#.....#", "#.#######", "#.......#", "#.#.....#",
+        "#.#....G#", "#########"},
+       {"#########", "#.....#.#", "###.#####", "#.....#.#", "#.....#.#", "#.....#.#", "#.......#",
+        "#.....#G#", "#########"}},
+      {"SimpleCrossingS9N2",
+       42,
+       {"#########", "#.......#", "#######.#", "#.....#.#", "#.....#.#", "#.....#.#", "#.....#.#",
+        "#.....#G#", "#########"},
+       {"#########", "#.#...#.#", "#.#...#.#", "#.#...#.#", "#.#.....#", "#.#...#.#", "#.....#.#",
+        "#.#...#G#", "#########"}},
+      {"SimpleCrossingS9N2",
+       860,
+       {"#########", "#.#.....#", "#.#######", "#.#.....#", "#.#.....#", "#.#.....#", "#.......#",
+        "#.#....G#", "#########"},
+       {"#########", "#...#...#", "#.#######", "#.......#", "#...#...#", "#...#...#", "#...#...#",
+        "#...#..G#", "#########"}},
+      {"SimpleCrossingS9N2",
+       861,
+       {"#########", "#...#...#", "#...#...#", "#...#...#", "#...#...#", "#...#...#", "##.######",
+        "#......G#", "#########"},
+       {"#########", "#.......#", "#.#######", "#.......#", "###.#####", "#.......#", "#.......#",
+        "#......G#", "#########"}},
+      {"SimpleCrossingS9N2",
+       12345,
+       {"#########", "#.......#", "###.#####", "#.......#", "######.##", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.....#.#", "#.......#", "#.....#.#", "#######.#", "#.....#.#", "#.....#.#",
+        "#.....#G#", "#########"}},
+      {"SimpleCrossingS9N3",
+       0,
+       {"#########", "#.......#", "#######.#", "#.....#.#", "#.....#.#", "#.....#.#", "#######.#",
+        "#.....#G#", "#########"},
+       {"#########", "#.......#", "#.....#.#", "#.....#.#", "#######.#", "#.....#.#", "#######.#",
+        "#.....#G#", "#########"}},
+      {"SimpleCrossingS9N3",
+       1,
+       {"#########", "#.....#.#", "#.#...#.#", "#.#.....#", "#######.#", "#.#...#.#", "#.#...#.#",
+        "#.#...#G#", "#########"},
+       {"#########", "#.....#.#", "#.#.#.#.#", "#.#.#.#.#", "#.#.#.#.#", "#.#.#.#.#", "#.#.#.#.#",
+        "#.#.#..G#", "#########"}},
+      {"SimpleCrossingS9N3",
+       42,
+       {"#########", "#.....#.#", "##.######", "#.......#", "#.....#.#", "#.....#.#", "#######.#",
+        "#.....#G#", "#########"},
+       {"#########", "#.#...#.#", "#.#...#.#", "#.......#", "#.#...#.#", "#.#...#.#", "#######.#",
+        "#.#...#G#", "#########"}},
+      {"SimpleCrossingS9N3",
+       860,
+       {"#########", "#.......#", "#######.#", "#.#...#.#", "#.#...#.#", "#.#...#.#", "#.#...#.#",
+        "#.#...#G#", "#########"},
+       {"#########", "#...#...#", "#.#######", "#...#...#", "#...#...#", "#...#...#", "###.#####",
+        "#......G#", "#########"}},
+      {"SimpleCrossingS9N3",
+       861,
+       {"#########", "#...#.#.#", "#...#...#", "#.....#.#", "#...#.#.#", "#...#.#.#", "#######.#",
+        "#...#.#G#", "#########"},
+       {"#########", "#.......#", "######.##", "#.......#", "#####.###", "#.......#", "######.##",
+        "#......G#", "#########"}},
+      {"SimpleCrossingS9N3",
+       12345,
+       {"#########", "#.#.....#", "#.#######", "#.......#", "#######.#", "#.#.....#", "#.#.....#",
+        "#.#....G#", "#########"},
+       {"#########", "#.....#.#", "#.#...#.#", "#.#...#.#", "#####.###", "#.#...#.#", "#.#...#.#",
+        "#.#....G#", "#########"}},
+      {"LavaCrossingS9N1",
+       0,
+       {"#########", "#.......#", "#.LLLLLL#", "#.......#", "#.......#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.......#", "#.......#", "#.......#", "#LLLL.LL#", "#.......#", "#.......#",
+        "#......G#", "#########"}},
+      {"LavaCrossingS9N1",
+       1,
+       {"#########", "#.......#", "#.......#", "#.......#", "#LLLLLL.#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.....L.#", "#.....L.#", "#.....L.#", "#.....L.#", "#.....L.#", "#.......#",
+        "#.....LG#", "#########"}},
+      {"LavaCrossingS9N1",
+       42,
+       {"#########", "#.......#", "#.LLLLLL#", "#.......#", "#.......#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.L.....#", "#.L.....#", "#.L.....#", "#.L.....#", "#.L.....#", "#.......#",
+        "#.L....G#", "#########"}},
+      {"LavaCrossingS9N1",
+       860,
+       {"#########", "#.L.....#", "#.L.....#", "#.L.....#", "#.L.....#", "#.L.....#", "#.L.....#",
+        "#......G#", "#########"},
+       {"#########", "#...L...#", "#.......#", "#...L...#", "#...L...#", "#...L...#", "#...L...#",
+        "#...L..G#", "#########"}},
+      {"LavaCrossingS9N1",
+       861,
+       {"#########", "#.......#", "#...L...#", "#...L...#", "#...L...#", "#...L...#", "#...L...#",
+        "#...L..G#", "#########"},
+       {"#########", "#.....L.#", "#.....L.#", "#.....L.#", "#.....L.#", "#.....L.#", "#.....L.#",
+        "#......G#", "#########"}},
+      {"LavaCrossingS9N1",
+       12345,
+       {"#########", "#.......#", "#.......#", "#.......#", "#LLLLLL.#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.......#", "#.......#", "#.......#", "#.......#", "#.......#", "#L.LLLLL#",
+        "#......G#", "#########"}},
+      {"LavaCrossingS9N2",
+       0,
+       {"#########", "#.....L.#", "#.LLLLLL#", "#.....L.#", "#.....L.#", "#.....L.#", "#.....L.#",
+        "#......G#", "#########"},
+       {"#########", "#.L...L.#", "#.L...L.#", "#.L...L.#", "#.L...L.#", "#.L.....#", "#.....L.#",
+        "#.L...LG#", "#########"}},
+      {"LavaCrossingS9N2",
+       1,
+       {"#########", "#.L.....#", "#.L.....#", "#.L.....#", "#.LLLLLL#", "#.......#", "#.L.....#",
+        "#.L....G#", "#########"},
+       {"#########", "#.....L.#", "#LL.LLLL#", "#.....L.#", "#.....L.#", "#.....L.#", "#.......#",
+        "#.....LG#", "#########"}},
+      {"LavaCrossingS9N2",
+       42,
+       {"#########", "#.......#", "#LLLLLL.#", "#.....L.#", "#.....L.#", "#.....L.#", "#.....L.#",
+        "#.....LG#", "#########"},
+       {"#########", "#.L...L.#", "#.L...L.#", "#.L...L.#", "#.L.....#", "#.L...L.#", "#.....L.#",
+        "#.L...LG#", "#########"}},
+      {"LavaCrossingS9N2",
+       860,
+       {"#########", "#.L.....#", "#.LLLLLL#", "#.L.....#", "#.L.....#", "#.L.....#", "#.......#",
+        "#.L....G#", "#########"},
+       {"#########", "#...L...#", "#.LLLLLL#", "#.......#", "#...L...#", "#...L...#", "#...L...#",
+        "#...L..G#", "#########"}},
+      {"LavaCrossingS9N2",
+       861,
+       {"#########", "#...L...#", "#...L...#", "#...L...#", "#...L...#", "#...L...#", "#L.LLLLL#",
+        "#......G#", "#########"},
+       {"#########", "#.......#", "#.LLLLLL#", "#.......#", "#LL.LLLL#", "#.......#", "#.......#",
+        "#......G#", "#########"}},
+      {"LavaCrossingS9N2",
+       12345,
+       {"#########", "#.......#", "#LL.LLLL#", "#.......#", "#LLLLL.L#", "#.......#", "#.......#",
+        "#......G#", "#########"},
+       {"#########", "#.....L.#", "#.......#", "#.....L.#", "#LLLLLL.#", "#.....L.#", "#.....L.#",
+        "#.....LG#", "#########"}},
+      {"LavaCrossingS9N3",
+       0,
+       {"#########", "#.......#", "#LLLLLL.#", "#.....L.#", "#.....L.#", "#.....L.#", "#LLLLLL.#",
+        "#.....LG#", "#########"},
+       {"#########", "#.......#", "#.....L.#", "#.....L.#", "#LLLLLL.#", "#.....L.#", "#LLLLLL.#",
+        "#.....LG#", "#########"}},
+      {"LavaCrossingS9N3",
+       1,
+       {"#########", "#.....L.#", "#.L...L.#", "#.L.....#", "#LLLLLL.#", "#.L...L.#", "#.L...L.#",
+        "#.L...LG#", "#########"},
+       {"#########", "#.....L.#", "#.L.L.L.#", "#.L.L.L.#", "#.L.L.L.#", "#.L.L.L.#", "#.L.L.L.#",
+        "#.L.L..G#", "#########"}},
+      {"LavaCrossingS9N3",
+       42,
+       {"#########", "#.....L.#", "#L.LLLLL#", "#.......#", "#.....L.#", "#.....L.#", "#LLLLLL.#",
+        "#.....LG#", "#########"},
+       {"#########", "#.L...L.#", "#.L...L.#", "#.......#", "#.L...L.#", "#.L...L.#", "#LLLLLL.#",
+        "#.L...LG#", "#########"}},
+      {"LavaCrossingS9N3",
+       860,
+       {"#########", "#.......#", "#LLLLLL.#", "#.L...L.#", "#.L...L.#", "#.L...L.#", "#.L...L.#",
+        "#.L...LG#", "#########"},
+       {"#########", "#...L...#", "#.LLLLLL#", "#...L...#", "#...L...#", "#...L...#", "#LL.LLLL#",
+        "#......G#", "#########"}},
+      {"LavaCrossingS9N3",
+       861,
+       {"#########", "#...L.L.#", "#...L...#", "#.....L.#", "#...L.L.#", "#...L.L.#", "#LLLLLL.#",
+        "#...L.LG#", "#########"},
+       {"#########", "#.......#", "#LLLLL.L#", "#.......#", "#LLLL.LL#", "#.......#", "#LLLLL.L#",
+        "#......G#", "#########"}},
+      {"LavaCrossingS9N3",
+       12345,
+       {"#########", "#.L.....#", "#.LLLLLL#", "#.......#", "#LLLLLL.#", "#.L.....#", "#.L.....#",
+        "#.L....G#", "#########"},
+       {"#########", "#.....L.#", "#.L...L.#", "#.L...L.#", "#LLLL.LL#", "#.L...L.#", "#.L...L.#",
+        "#.L....G#", "#########"}},
+  };
+  return *goldens;
+}
+
+CrossingOptions Options(const std::string& name, int num_actions = 7, int64_t layout_seed = -1,
+                        int max_steps = 0) {
+  CrossingOptions o;
+  o.name = name;
+  o.num_actions = num_actions;
+  o.fixed_layout_seed = layout_seed;
+  o.max_steps = max_steps;
+  return o;
+}
+
+struct Runner {
+  explicit Runner(const CrossingOptions& o) : env(o), obs(kViewEncodingSize) {}
+  void Reset(uint64_t seed) { env.Reset(seed, env::AsBytes(obs)); }
+  void Reset() { env.Reset(env::AsBytes(obs)); }
+  env::StepResult Step(int64_t a) { return env.Step(env::Action::Discrete(a), env::AsBytes(obs)); }
+  CrossingEnv env;
+  std::vector<uint8_t> obs;
+};
+
+TEST(CrossingLayout, SeedsGiveFaramaLayoutsForEveryVariant) {
+  ASSERT_EQ(Goldens().size(), 36U);
+  for (const auto& g : Goldens()) {
+    Runner r(Options(g.name));
+    r.Reset(g.seed);
+    EXPECT_EQ(r.env.grid().ToStrings(), g.first) << g.name << " seed " << g.seed;
+    r.Reset();
+    EXPECT_EQ(r.env.grid().ToStrings(), g.second) << g.name << " seed " << g.seed << " 2nd reset";
+  }
+}
+
+TEST(CrossingLayout, FixedLayoutSeedRebuildsTheSameLayoutEveryReset) {
+  for (const auto& g : Goldens()) {
+    if (g.seed != 860 && g.seed != 861) continue;
+    Runner r(Options(g.name, 3, static_cast<int64_t>(g.seed)));
+    EXPECT_EQ(r.env.grid().ToStrings(), g.first) << "before any reset";
+    r.Reset(12345);
+    EXPECT_EQ(r.env.grid().ToStrings(), g.first) << g.name;
+    r.Step(2);
+    r.Reset();
+    EXPECT_EQ(r.env.grid().ToStrings(), g.first) << g.name;
+  }
+}
+
+TEST(CrossingLayout, FreshInstanceBehavesAsSeededWithZero) {
+  Runner a(Options("LavaCrossingS9N3"));
+  Runner b(Options("LavaCrossingS9N3"));
+  b.Reset(0);
+  EXPECT_EQ(a.env.grid().ToStrings(), b.env.grid().ToStrings());  // preview = Reset(0)'s layout
+  a.Reset();
+  EXPECT_EQ(a.env.grid().ToStrings(), b.env.grid().ToStrings());
+  EXPECT_EQ(a.obs, b.obs);
+}
+
+TEST(CrossingLayout, StructuralInvariantsOverManySeeds) {
+  for (const auto& v : kCrossingVariants) {
+    Runner r(Options(std::string(v.name)));
+    for (uint64_t seed = 0; seed < 200; ++seed) {
+      r.Reset(seed);
+      const Grid& g = r.env.grid();
+      const char obstacle = v.obstacle == ObjectType::kLava ? 'L' : '#';
+      const auto rows = g.ToStrings();
+      EXPECT_EQ(rows[1][1], '.');
+      EXPECT_EQ(rows[7][7], 'G');
+      // Count river lines: interior rows/columns at even positions full of obstacles but one.
+      int rivers = 0;
+      for (int p = 2; p <= 6; p += 2) {
+        int row_obst = 0;
+        int col_obst = 0;
+        for (int q = 1; q <= 7; ++q) {
+          row_obst += rows[static_cast<size_t>(p)][static_cast<size_t>(q)] == obstacle;
+          col_obst += rows[static_cast<size_t>(q)][static_cast<size_t>(p)] == obstacle;
+        }
+        rivers += row_obst >= 6;
+        rivers += col_obst >= 6;
+      }
+      EXPECT_EQ(rivers, v.num_crossings) << v.name << " seed " << seed;
+    }
+  }
+}
+
+TEST(CrossingDynamics, StartObservationOfSimpleCrossingN1Seed860) {
+  // Layout: wall column x = 2 with its gap at (2, 7). Facing +x from (1, 1), view (vx, vy) is
+  // world (7 - vy, vx - 2): row vy = 5 is the wall column (opaque everywhere), so only the agent
+  // row and the wall row are seen, and columns 0-1 stay hidden behind the top wall.
+  Runner r(Options("SimpleCrossingS9N1", 3, 860));
+  r.Reset(0);
+  ASSERT_EQ(r.obs.size(), 147U);
+  for (int vx = 0; vx < 7; ++vx) {
+    for (int vy = 0; vy < 7; ++vy) {
+      std::array<uint8_t, 3> want = {1, 0, 0};
+      if (vx < 2 || vy < 5)
+        want = {0, 0, 0};
+      else if (vx == 2 || vy == 5)
+        want = {2, 5, 0};
+      const size_t k = static_cast<size_t>((vx * 7 + vy) * 3);
+      EXPECT_EQ((std::array<uint8_t, 3>{r.obs[k], r.obs[k + 1], r.obs[k + 2]}), want)
+          << vx << "," << vy;
+    }
+  }
+  EXPECT_EQ(r.env.state_name(), "empty");
+}
+
+TEST(CrossingDynamics, TurnsBlockedMovesAndGoalReward) {
+  Runner r(Options("SimpleCrossingS9N1", 3, 860));
+  r.Reset(1);
+  EXPECT_EQ(r.env.agent_x(), 1);
+  EXPECT_EQ(r.env.agent_y(), 1);
+  EXPECT_EQ(r.env.agent_dir(), 0);
+  // Forward into the wall at (2, 1): blocked, but the step counts.
+  auto s = r.Step(2);
+  EXPECT_EQ(r.env.agent_x(), 1);
+  EXPECT_EQ(r.env.step_count(), 1);
+  EXPECT_FALSE(s.done());
+  EXPECT_EQ(s.reward, 0.0);
+  // left: dir 0 -> 3 (up); right twice: 3 -> 0 -> 1.
+  r.Step(0);
+  EXPECT_EQ(r.env.agent_dir(), 3);
+  r.Step(1);
+  EXPECT_EQ(r.env.agent_dir(), 0);
+  r.Step(1);
+  EXPECT_EQ(r.env.agent_dir(), 1);
+  // Forward up against the top wall is blocked too: face up and try.
+  r.Step(0);
+  r.Step(0);
+  EXPECT_EQ(r.env.agent_dir(), 3);
+  r.Step(2);
+  EXPECT_EQ(r.env.agent_y(), 1);
+  r.Step(1);
+  r.Step(1);  // facing down again; 9 steps so far
+  EXPECT_EQ(r.env.agent_dir(), 1);
+  EXPECT_EQ(r.env.step_count(), 9);
+  for (int k = 0; k < 6; ++k) r.Step(2);  // down to (1, 7)
+  EXPECT_EQ(r.env.agent_y(), 7);
+  r.Step(2);  // bottom wall
+  EXPECT_EQ(r.env.agent_y(), 7);
+  r.Step(0);  // face +x
+  EXPECT_EQ(r.env.agent_dir(), 0);
+  for (int k = 0; k < 5; ++k) {
+    s = r.Step(2);
+    EXPECT_FALSE(s.done());
+  }
+  EXPECT_EQ(r.env.agent_x(), 6);
+  s = r.Step(2);  // onto the goal
+  const int steps = 9 + 6 + 1 + 1 + 6;
+  EXPECT_EQ(r.env.step_count(), steps);
+  EXPECT_TRUE(s.terminated);
+  EXPECT_FALSE(s.truncated);
+  EXPECT_DOUBLE_EQ(s.reward, 1.0 - 0.9 * (steps / 324.0));
+  EXPECT_EQ(r.env.state_name(), "goal");
+  EXPECT_EQ(r.env.agent_x(), 7);
+}
+
+TEST(CrossingDynamics, LavaTerminatesWithZeroReward) {
+  Runner r(Options("LavaCrossingS9N1", 3, 860));  // lava column x = 2
+  r.Reset(0);
+  const auto s = r.Step(2);
+  EXPECT_TRUE(s.terminated);
+  EXPECT_FALSE(s.truncated);
+  EXPECT_EQ(s.reward, 0.0);
+  EXPECT_EQ(r.env.agent_x(), 2);  // the agent does move onto the lava
+  EXPECT_EQ(r.env.state_name(), "lava");
+}
+
+TEST(CrossingDynamics, TruncatesAtMaxSteps) {
+  Runner r(Options("SimpleCrossingS9N2"));
+  EXPECT_EQ(r.env.max_steps(), 324);
+  EXPECT_EQ(r.env.max_episode_steps(), 324);
+  r.Reset(5);
+  for (int t = 1; t < 324; ++t) {
+    const auto s = r.Step(t % 2);
+    ASSERT_FALSE(s.done()) << "step " << t;
+  }
+  const auto s = r.Step(0);
+  EXPECT_TRUE(s.truncated);
+  EXPECT_FALSE(s.terminated);
+  EXPECT_EQ(s.reward, 0.0);
+}
+
+TEST(CrossingDynamics, GoalOnTheLastStepIsTerminatedAndTruncated) {
+  // Shortest route in SimpleCrossingS9N1 seed 860: right, 6 forward, left, 6 forward = 14.
+  Runner r(Options("SimpleCrossingS9N1", 3, 860, 14));
+  r.Reset(0);
+  const int64_t plan[] = {1, 2, 2, 2, 2, 2, 2, 0, 2, 2, 2, 2, 2, 2};
+  env::StepResult s;
+  for (int64_t a : plan) s = r.Step(a);
+  EXPECT_TRUE(s.terminated);
+  EXPECT_TRUE(s.truncated);
+  EXPECT_DOUBLE_EQ(s.reward, 1.0 - 0.9 * (14.0 / 14.0));
+}
+
+TEST(CrossingDynamics, ActionsThreeToSixAreNoOpsThatUseAStep) {
+  Runner r(Options("LavaCrossingS9N2", 7));
+  r.Reset(860);
+  r.Step(1);
+  const std::vector<uint8_t> before = r.obs;
+  for (int64_t a = 3; a <= 6; ++a) {
+    const auto s = r.Step(a);
+    EXPECT_FALSE(s.done());
+    EXPECT_EQ(s.reward, 0.0);
+    EXPECT_EQ(r.obs, before) << "action " << a;
+    EXPECT_EQ(r.env.agent_x(), 1);
+    EXPECT_EQ(r.env.agent_y(), 1);
+    EXPECT_EQ(r.env.agent_dir(), 1);
+  }
+  EXPECT_EQ(r.env.step_count(), 5);
+}
+
+TEST(CrossingActions, ThreeActionRestriction) {
+  Runner r3(Options("SimpleCrossingS9N1", 3));
+  EXPECT_EQ(r3.env.action_space().n, 3);
+  r3.Reset(0);
+  EXPECT_THROW(r3.Step(3), UsageError);
+  EXPECT_THROW(r3.Step(-1), UsageError);
+  EXPECT_EQ(r3.env.step_count(), 0);  // rejected actions do not count
+  EXPECT_NO_THROW(r3.Step(2));
+  Runner r7(Options("SimpleCrossingS9N1", 7));
+  EXPECT_EQ(r7.env.action_space().n, 7);
+  r7.Reset(0);
+  EXPECT_NO_THROW(r7.Step(6));
+  EXPECT_THROW(r7.Step(7), UsageError);
+}
+
+TEST(CrossingEnvTest, SpacesAndDescribe) {
+  Runner r(Options("LavaCrossingS9N2", 3, 861));
+  const env::Space& os = r.env.observation_space();
+  EXPECT_EQ(os.shape, (std::vector<int64_t>{7, 7, 3}));
+  EXPECT_EQ(os.dtype, env::DType::kUInt8);
+  EXPECT_EQ(os.bytes(), 147U);
+  const auto d = r.env.Describe();
+  EXPECT_EQ(d["variant"], "LavaCrossingS9N2");
+  EXPECT_EQ(d["size"], 9);
+  EXPECT_EQ(d["num_crossings"], 2);
+  EXPECT_EQ(d["obstacle"], "lava");
+  EXPECT_EQ(d["agent_start"], nlohmann::json({1, 1}));
+  EXPECT_EQ(d["max_steps"], 324);
+  EXPECT_EQ(d["layout"].size(), 9U);
+  EXPECT_EQ(d["layout"][6], "#L.LLLLL#");
+  const auto dist = r.env.DistinctObservations();
+  ASSERT_EQ(dist.size(), 2U);
+  EXPECT_EQ(dist[0].pixels.size(), 9U * 9U * 3U);
+  EXPECT_EQ(dist[0].pixels[(1 * 9 + 1) * 3], 10);  // the agent, FullyObsWrapper style
+  EXPECT_EQ(dist[0].pixels[(7 * 9 + 7) * 3], 8);   // goal
+  EXPECT_EQ(dist[1].pixels.size(), 147U);
+  const auto full = r.env.EncodeFullGrid(false);
+  EXPECT_EQ(full[(1 * 9 + 1) * 3], 1);
+  EXPECT_EQ(full[(4 * 9 + 1) * 3], 9);  // (4, 1) is lava
+  const auto images = r.env.RenderImages();
+  ASSERT_EQ(images.size(), 2U);
+  EXPECT_EQ(images[0].rgb.size(), static_cast<size_t>(images[0].width * images[0].height * 3));
+}
+
+TEST(CrossingEnvTest, DeterministicForASeed) {
+  for (const auto& v : kCrossingVariants) {
+    Runner a(Options(std::string(v.name)));
+    Runner b(Options(std::string(v.name)));
+    Rng actions(7);
+    a.Reset(99);
+    b.Reset(99);
+    for (int t = 0; t < 3000; ++t) {
+      const auto act = static_cast<int64_t>(actions.Below(7));
+      const auto sa = a.Step(act);
+      const auto sb = b.Step(act);
+      ASSERT_EQ(a.obs, b.obs);
+      ASSERT_EQ(sa.reward, sb.reward);
+      ASSERT_EQ(sa.terminated, sb.terminated);
+      ASSERT_EQ(sa.truncated, sb.truncated);
+      if (sa.done()) {
+        a.Reset();
+        b.Reset();
+        ASSERT_EQ(a.env.grid().ToStrings(), b.env.grid().ToStrings());
+      }
+    }
+  }
+}
+
+TEST(CrossingEnvTest, CheckpointRoundTripMidEpisode) {
+  Runner a(Options("LavaCrossingS9N3"));
+  a.Reset(3);
+  a.Step(1);
+  a.Step(2);
+  a.Step(2);
+  const nlohmann::json state = a.env.GetState();
+  Runner b(Options("LavaCrossingS9N3"));
+  b.Reset(777);
+  b.env.SetState(nlohmann::json::parse(state.dump()));
+  EXPECT_EQ(b.env.grid().ToStrings(), a.env.grid().ToStrings());
+  EXPECT_EQ(b.env.step_count(), 3);
+  const int64_t rest[] = {0, 2, 2, 1, 2};
+  for (int64_t act : rest) {
+    const auto sa = a.Step(act);
+    const auto sb = b.Step(act);
+    EXPECT_EQ(a.obs, b.obs);
+    EXPECT_EQ(sa.reward, sb.reward);
+    EXPECT_EQ(sa.done(), sb.done());
+  }
+  for (int k = 0; k < 3; ++k) {  // the RNG state came along: later layouts agree
+    a.Reset();
+    b.Reset();
+    EXPECT_EQ(a.env.grid().ToStrings(), b.env.grid().ToStrings());
+  }
+  nlohmann::json bad = state;
+  bad["dir"] = 7;
+  EXPECT_THROW(b.env.SetState(bad), RuntimeFailure);
+  bad = state;
+  bad.erase("rng");
+  EXPECT_THROW(b.env.SetState(bad), RuntimeFailure);
+}
+
+TEST(CrossingRegistry, RegisteredWithSchemaAndErrors) {
+  ASSERT_TRUE(env::EnvironmentRegistry::Global().Contains("minigrid"));
+  const auto& type = env::EnvironmentRegistry::Global().Get("minigrid", "environment");
+  EXPECT_EQ(type.action_kind, "discrete");
+  const Json defaults = type.default_config();
+  EXPECT_EQ(defaults["name"], "SimpleCrossingS9N1");
+  EXPECT_EQ(defaults["num_actions"], 7);
+  EXPECT_EQ(defaults["fixed_layout_seed"], -1);
+  EXPECT_EQ(defaults["max_steps"], 0);
+  bool has_layout_seed_flag = false;
+  for (const auto& o : type.cli_options) {
+    has_layout_seed_flag |= o.flag == "--layout-seed" && o.config_key == "fixed_layout_seed";
+  }
+  EXPECT_TRUE(has_layout_seed_flag);
+
+  auto env = env::MakeEnvironment("minigrid", Json{{"name", "LavaCrossingS9N1"}});
+  EXPECT_EQ(env->action_space().n, 7);
+  EXPECT_THROW(env::MakeEnvironment("minigrid", Json{{"name", "LavaCrossingS11N5"}}), ConfigError);
+  EXPECT_THROW(env::MakeEnvironment("minigrid", Json{{"num_actions", 5}}), ConfigError);
+  EXPECT_THROW(env::MakeEnvironment("minigrid", Json{{"fixed_layout_seed", -2}}), ConfigError);
+  EXPECT_THROW(env::MakeEnvironment("minigrid", Json{{"max_steps", -1}}), ConfigError);
+  EXPECT_THROW(env::MakeEnvironment("minigrid", Json{{"size", 9}}), ConfigError);
+  EXPECT_THROW(env::MakeEnvironment("minigrid", Json{{"num_actions", "three"}}), ConfigError);
+  EXPECT_THROW(CrossingEnv(Options("Nope")), ConfigError);
+  EXPECT_THROW(CrossingEnv(Options("SimpleCrossingS9N1", 4)), ConfigError);
+  try {
+    env::MakeEnvironment("minigrid", Json{{"name", "Bad"}});
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("LavaCrossingS9N2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CrossingRegistry, ShippedMg10ConfigsBuildTheGoldenLayouts) {
+  const auto& type = env::EnvironmentRegistry::Global().Get("minigrid", "environment");
+  ASSERT_EQ(type.shipped_configs.size(), 10U);
+  for (const auto& file : type.shipped_configs) {
+    const Json config =
+        LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/envs/minigrid/" + file);
+    auto env = type.factory(config);
+    EXPECT_EQ(env->action_space().n, 3) << file;
+    std::vector<uint8_t> obs(147);
+    env->Reset(0, env::AsBytes(obs));
+    const Json d = env->Describe();
+    bool matched = false;
+    for (const auto& g : Goldens()) {
+      if (g.name == d["variant"].get<std::string>() &&
+          static_cast<int64_t>(g.seed) == d["fixed_layout_seed"].get<int64_t>()) {
+        EXPECT_EQ(d["layout"].get<Layout>(), g.first) << file;
+        matched = true;
+      }
+    }
+    EXPECT_TRUE(matched) << file;
+  }
+}
+
+}  // namespace
+}  // namespace neuromod::minigrid
