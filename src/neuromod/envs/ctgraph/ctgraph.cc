@@ -252,6 +252,7 @@ CTGraph::CTGraph(const CTGraphOptions& options)
       mdp_any_(options_.mdp_decision_states || options_.mdp_wait_states),
       deterministic_reads_(options_.noise_on_images_on_read == 0 &&
                            (onehot_ || options_.small_rotation_on_read <= 1)),
+      linear_reward_(options_.reward_distribution == "linear"),
       obs_bytes_(onehot_ ? static_cast<size_t>(options_.nr_of_images) + 1 : kImagePixels),
       high_value_(254.0 - options_.noise_on_images_on_read),
       rng_(static_cast<uint64_t>(options_.general_seed)) {
@@ -470,7 +471,7 @@ void CTGraph::AddRewardCue(double reward, std::span<std::byte> obs) const {
 
 double CTGraph::LeafReward() {
   double reward;
-  if (options_.reward_distribution == "linear") {
+  if (linear_reward_) {
     // Σ_k w_k (1 − |goal_k − path_k|) / Σ_k w_k · high, with w = (d, d−1, ..., 1).
     int64_t score = 0;
     int64_t total = 0;

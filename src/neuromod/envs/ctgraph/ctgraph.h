@@ -149,6 +149,7 @@ class CTGraph : public env::Environment {
   bool onehot_;
   bool mdp_any_;
   bool deterministic_reads_;
+  bool linear_reward_;
   size_t obs_bytes_;
   double high_value_;
   // Index range [start, start + size) per state type (home, wait, decision, end, crash).

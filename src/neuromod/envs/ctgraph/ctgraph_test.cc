@@ -4,18 +4,38 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <new>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
+#include "neuromod/core/rng.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/envs/ctgraph/ctgraph_images.h"
+
+// Counts heap allocations, to check that stepping allocates nothing.
+namespace {
+std::atomic<int64_t> g_allocations{0};
+}  // namespace
+// The replacements pair malloc with free; GCC's -Wmismatched-new-delete cannot see that.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace neuromod::envs::ctgraph {
 namespace {
@@ -463,6 +483,27 @@ TEST(CTGraphTest, DeterministicUnderTheSameSeed) {
   }
   ASSERT_GE(positive.size(), 2u);
   for (double r : positive) EXPECT_NEAR(r, 1.0, 0.6);
+}
+
+TEST(CTGraphTest, StepAndResetDoNotAllocate) {
+  for (const CTGraphOptions& o : {CTGraphOptions{}, Stochastic(), Penna(3)}) {
+    const int64_t at_start = g_allocations.load();
+    CTGraph env(o);
+    EXPECT_GT(g_allocations.load(), at_start);  // the counter is live: construction allocates
+    std::vector<uint8_t> obs(env.observation_space().bytes());
+    env.Reset(1, env::AsBytes(obs));
+    Rng actions(4);
+    const int64_t before = g_allocations.load();
+    for (int i = 0; i < 2000; ++i) {
+      // Mostly forward moves so that leaves are reached too.
+      const int64_t a = actions.Uniform() < 0.6 ? (env.state_name() == "decision" ? 1 : 0)
+                                                : static_cast<int64_t>(actions.Below(3));
+      if (env.Step(env::Action::Discrete(a), env::AsBytes(obs)).done()) {
+        env.Reset(env::AsBytes(obs));
+      }
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0);
+  }
 }
 
 TEST(CTGraphTest, NoiseOnReadStaysWithinTheNoiseBand) {
