@@ -61,6 +61,7 @@ double BetaContinuedFraction(double a, double b, double x) {
 // I_x(a, b) given both x and y = 1 − x (passed separately so that callers can avoid the
 // cancellation in 1 − x).
 double IncompleteBetaXY(double a, double b, double x, double y) {
+  if (std::isnan(x) || std::isnan(y)) return kNaN;
   if (x <= 0.0) return 0.0;
   if (y <= 0.0) return 1.0;
   const double log_prefactor =
@@ -213,7 +214,8 @@ WelchResult WelchTTest(std::span<const double> sample1, std::span<const double> 
   }
   result.t = (m1 - m2) / std::sqrt(se2);
   result.df = se2 * se2 / (v1 * v1 / (n1 - 1.0) + v2 * v2 / (n2 - 1.0));
-  result.p_value = std::min(1.0, TwoSidedTail(result.t, result.df));
+  const double p = TwoSidedTail(result.t, result.df);
+  result.p_value = std::isnan(p) ? p : std::min(1.0, p);
   return result;
 }
 

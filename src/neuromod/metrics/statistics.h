@@ -72,7 +72,7 @@ struct WelchResult {
 
 // Two-sided Welch t-test. Both samples need at least 2 values (UsageError otherwise). If both
 // samples have zero variance the statistic is undefined: the result is p = 1 when the means are
-// equal and p = 0 otherwise (t = ±inf, df = NaN).
+// equal and p = 0 otherwise (t = ±inf, df = NaN). NaN values in the data give a NaN p-value.
 WelchResult WelchTTest(std::span<const double> sample1, std::span<const double> sample2);
 
 // Percentile bootstrap confidence interval of mean(sample1) − mean(sample2).

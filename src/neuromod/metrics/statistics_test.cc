@@ -147,6 +147,9 @@ TEST(StatisticsTest, WelchDegenerateCases) {
   EXPECT_DOUBLE_EQ(WelchTTest(a, a).p_value, 1.0);
   EXPECT_DOUBLE_EQ(WelchTTest(a, b).p_value, 0.0);
   EXPECT_THROW(WelchTTest(a, std::vector<double>{1.0}), UsageError);
+  // A NaN in the data gives a NaN p-value, not a spurious 1.
+  const std::vector<double> with_nan = {1.0, std::nan(""), 2.0};
+  EXPECT_TRUE(std::isnan(WelchTTest(with_nan, b).p_value));
 }
 
 TEST(StatisticsTest, SortedQuantileInterpolates) {
