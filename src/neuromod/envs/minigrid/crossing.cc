@@ -160,7 +160,9 @@ CrossingEnv::CrossingEnv(const CrossingOptions& options)
       observation_space_(env::Space::Box({kViewSize, kViewSize, 3}, env::DType::kUInt8, 0, 255)),
       action_space_(env::Space::Discrete(options.num_actions)),
       rng_(0),
-      grid_(variant_.size, variant_.size) {
+      grid_(variant_.size, variant_.size),
+      view_cache_(static_cast<size_t>(variant_.size * variant_.size * 4 * kViewEncodingSize)),
+      view_cached_(static_cast<size_t>(variant_.size * variant_.size * 4), 0) {
   if (options.num_actions != 3 && options.num_actions != 7) {
     throw ConfigError(internal::Concat("config key 'num_actions': value ", options.num_actions,
                                        " is not allowed; expected 3 or 7"));
@@ -184,12 +186,24 @@ void CrossingEnv::Reset(uint64_t seed, std::span<std::byte> obs) {
 
 void CrossingEnv::Reset(std::span<std::byte> obs) { StartEpisode(obs); }
 
+void CrossingEnv::InvalidateViewCache() {
+  std::fill(view_cached_.begin(), view_cached_.end(), uint8_t{0});
+  cache_holds_fixed_layout_ = false;
+}
+
 void CrossingEnv::StartEpisode(std::span<std::byte> obs) {
   if (options_.fixed_layout_seed >= 0) {
+    // Rebuilding the fixed seed's layout gives the same grid every time, so the views computed
+    // for it stay valid across resets.
     NumpyGenerator layout_rng(static_cast<uint64_t>(options_.fixed_layout_seed));
     GenerateCrossingLayout(variant_.num_crossings, variant_.obstacle, layout_rng, grid_);
+    if (!cache_holds_fixed_layout_) {
+      InvalidateViewCache();
+      cache_holds_fixed_layout_ = true;
+    }
   } else {
     GenerateCrossingLayout(variant_.num_crossings, variant_.obstacle, rng_, grid_);
+    InvalidateViewCache();
   }
   agent_x_ = kAgentStartX;
   agent_y_ = kAgentStartY;
@@ -234,11 +248,16 @@ env::StepResult CrossingEnv::Step(const env::Action& action, std::span<std::byte
   return result;
 }
 
-void CrossingEnv::WriteObservation(std::span<std::byte> obs) const {
+void CrossingEnv::WriteObservation(std::span<std::byte> obs) {
   NEUROMOD_CHECK(obs.size() == static_cast<size_t>(kViewEncodingSize), "minigrid: observation ",
                  "buffer has ", obs.size(), " bytes; expected ", kViewEncodingSize);
-  grid_.EncodeAgentView(agent_x_, agent_y_, agent_dir_,
-                        {reinterpret_cast<uint8_t*>(obs.data()), obs.size()});
+  const size_t slot = static_cast<size_t>((agent_y_ * grid_.width() + agent_x_) * 4 + agent_dir_);
+  uint8_t* cached = view_cache_.data() + slot * kViewEncodingSize;
+  if (!view_cached_[slot]) {
+    grid_.EncodeAgentView(agent_x_, agent_y_, agent_dir_, {cached, kViewEncodingSize});
+    view_cached_[slot] = 1;
+  }
+  std::memcpy(obs.data(), cached, kViewEncodingSize);
 }
 
 void CrossingEnv::EncodeObservation(std::span<uint8_t> out) const {
@@ -410,6 +429,7 @@ void CrossingEnv::SetState(const nlohmann::json& state) {
     s.has_uint32 = r.at("has_uint32").get<bool>();
     s.uinteger = r.at("uinteger").get<uint32_t>();
     grid_ = std::move(grid);
+    InvalidateViewCache();
     agent_x_ = x;
     agent_y_ = y;
     agent_dir_ = dir;

@@ -18,6 +18,8 @@
 //   - Observation: the agent's view image, uint8 shape {7, 7, 3} indexed [x][y][channel], i.e.
 //     flat index (x * 7 + y) * 3 + c (see grid.h). The direction and mission are not part of it
 //     (Minigrid's ImgObsWrapper).
+// Views are computed once per layout and (x, y, dir) and then copied, so a step costs a few
+// dozen nanoseconds.
 // Seeding: with fixed_layout_seed = -1 (Gymnasium), Reset(seed) reseeds and draws the layout, and
 // Reset() draws a new layout from the continuing stream; a fresh instance behaves as if seeded
 // with 0. With fixed_layout_seed >= 0, every reset rebuilds that seed's layout (a fixed task).
@@ -121,7 +123,8 @@ class CrossingEnv final : public env::Environment {
 
  private:
   void StartEpisode(std::span<std::byte> obs);
-  void WriteObservation(std::span<std::byte> obs) const;
+  void WriteObservation(std::span<std::byte> obs);
+  void InvalidateViewCache();
 
   CrossingOptions options_;
   const CrossingVariant& variant_;
@@ -134,6 +137,12 @@ class CrossingEnv final : public env::Environment {
   int agent_y_ = 1;
   int agent_dir_ = 0;
   int step_count_ = 0;
+  // The view depends only on (x, y, dir) while the layout is unchanged, so views are computed
+  // once per episode layout and then copied: view_cache_[((y * W + x) * 4 + dir) * 147 ...],
+  // valid where view_cached_ is 1. Allocated at construction.
+  std::vector<uint8_t> view_cache_;
+  std::vector<uint8_t> view_cached_;
+  bool cache_holds_fixed_layout_ = false;
 };
 
 }  // namespace neuromod::minigrid

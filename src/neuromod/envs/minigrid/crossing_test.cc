@@ -514,6 +514,10 @@ TEST(CrossingEnvTest, DeterministicForASeed) {
       const auto sa = a.Step(act);
       const auto sb = b.Step(act);
       ASSERT_EQ(a.obs, b.obs);
+      // The cached view equals the view computed from scratch.
+      std::vector<uint8_t> direct(kViewEncodingSize);
+      a.env.grid().EncodeAgentView(a.env.agent_x(), a.env.agent_y(), a.env.agent_dir(), direct);
+      ASSERT_EQ(a.obs, direct) << v.name << " t " << t;
       ASSERT_EQ(sa.reward, sb.reward);
       ASSERT_EQ(sa.terminated, sb.terminated);
       ASSERT_EQ(sa.truncated, sb.truncated);
@@ -522,6 +526,22 @@ TEST(CrossingEnvTest, DeterministicForASeed) {
         b.Reset();
         ASSERT_EQ(a.env.grid().ToStrings(), b.env.grid().ToStrings());
       }
+    }
+  }
+}
+
+TEST(CrossingEnvTest, CachedViewsFollowLayoutChanges) {
+  // Fixed layout: views cached across resets stay right; stream: each new layout recomputes.
+  for (int64_t layout_seed : {int64_t{-1}, int64_t{861}}) {
+    Runner r(Options("SimpleCrossingS9N3", 3, layout_seed));
+    Rng actions(11);
+    r.Reset(4);
+    for (int t = 0; t < 5000; ++t) {
+      const auto s = r.Step(static_cast<int64_t>(actions.Below(3)));
+      if (s.done() || t % 97 == 0) r.Reset();
+      std::vector<uint8_t> direct(kViewEncodingSize);
+      r.env.grid().EncodeAgentView(r.env.agent_x(), r.env.agent_y(), r.env.agent_dir(), direct);
+      ASSERT_EQ(r.obs, direct) << "layout seed " << layout_seed << " t " << t;
     }
   }
 }

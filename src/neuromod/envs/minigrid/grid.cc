@@ -44,33 +44,58 @@ ViewExtents GetViewExtents(int agent_x, int agent_y, int dir) {
   return {};
 }
 
-void ProcessVis(std::span<const uint32_t> see_behind, int width, int agent_x, int agent_y,
-                std::span<uint32_t> visible) {
-  const int height = static_cast<int>(see_behind.size());
-  NEUROMOD_CHECK(width >= 1 && width <= 32 && visible.size() == see_behind.size());
-  std::fill(visible.begin(), visible.end(), 0U);
-  visible[static_cast<size_t>(agent_y)] = 1U << agent_x;
+namespace {
+
+// process_vis for a compile-time width (the loops unroll); rows as in ProcessVis.
+template <int kWidth>
+void ProcessVisRows(const uint32_t* see_behind, int height, int agent_x, int agent_y,
+                    uint32_t* visible) {
+  for (int j = 0; j < height; ++j) visible[j] = 0;
+  visible[agent_y] = 1U << agent_x;
   for (int j = height - 1; j >= 0; --j) {
-    uint32_t mask = visible[static_cast<size_t>(j)];
-    const uint32_t open = see_behind[static_cast<size_t>(j)];
+    uint32_t mask = visible[j];
+    const uint32_t open = see_behind[j];
     uint32_t above = 0;  // cells of row j - 1 made visible from row j
     // Left to right: a visible transparent cell reveals its right, upper-right and upper cells.
-    for (int i = 0; i < width - 1; ++i) {
+    for (int i = 0; i < kWidth - 1; ++i) {
       if ((mask & open) >> i & 1U) {
         mask |= 1U << (i + 1);
         above |= 3U << i;
       }
     }
     // Right to left, with the mask left by the first pass.
-    for (int i = width - 1; i >= 1; --i) {
+    for (int i = kWidth - 1; i >= 1; --i) {
       if ((mask & open) >> i & 1U) {
         mask |= 1U << (i - 1);
         above |= 3U << (i - 1);
       }
     }
-    visible[static_cast<size_t>(j)] = mask;
-    if (j > 0) visible[static_cast<size_t>(j - 1)] |= above;
+    visible[j] = mask;
+    if (j > 0) visible[j - 1] |= above;
   }
+}
+
+template <int kWidth>
+void ProcessVisDispatch(int width, const uint32_t* see_behind, int height, int agent_x, int agent_y,
+                        uint32_t* visible) {
+  if constexpr (kWidth > 32) {
+    NEUROMOD_CHECK(false, "process_vis width ", width, " > 32");
+  } else if (width == kWidth) {
+    ProcessVisRows<kWidth>(see_behind, height, agent_x, agent_y, visible);
+  } else {
+    ProcessVisDispatch<kWidth + 1>(width, see_behind, height, agent_x, agent_y, visible);
+  }
+}
+
+}  // namespace
+
+void ProcessVis(std::span<const uint32_t> see_behind, int width, int agent_x, int agent_y,
+                std::span<uint32_t> visible) {
+  const int height = static_cast<int>(see_behind.size());
+  NEUROMOD_CHECK(width >= 1 && width <= 32 && visible.size() == see_behind.size() && agent_x >= 0 &&
+                     agent_x < width && agent_y >= 0 && agent_y < height,
+                 "process_vis: bad arguments");
+  ProcessVisDispatch<1>(width, see_behind.data(), height, agent_x, agent_y, visible.data());
 }
 
 Grid::Grid(int width, int height) : width_(width), height_(height), stride_(width + 2 * kPad) {
@@ -146,7 +171,8 @@ void Grid::GatherView(int agent_x, int agent_y, int dir, const Cell** cells,
       see_behind[static_cast<size_t>(vy)] |= static_cast<uint32_t>(c->SeeBehind()) << vx;
     }
   }
-  ProcessVis(see_behind, kViewSize, kViewSize / 2, kViewSize - 1, visible);
+  ProcessVisRows<kViewSize>(see_behind.data(), kViewSize, kViewSize / 2, kViewSize - 1,
+                            visible.data());
 }
 
 std::array<uint32_t, kViewSize> Grid::AgentViewMask(int agent_x, int agent_y, int dir) const {
