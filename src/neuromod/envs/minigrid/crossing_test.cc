@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -527,6 +528,132 @@ TEST(CrossingEnvTest, DeterministicForASeed) {
         ASSERT_EQ(a.env.grid().ToStrings(), b.env.grid().ToStrings());
       }
     }
+  }
+}
+
+struct GoldenRollout {
+  const char* name;
+  uint64_t env_seed;
+  uint64_t action_seed;
+  int num_actions;
+  int steps;
+  uint64_t obs_hash;  // FNV-1a 64 over every observation byte, reset observations included
+  int episodes;
+  double total_reward;
+  std::vector<std::array<int64_t, 4>> ends;  // (t, round(reward * 1e6), terminated, truncated)
+};
+
+// /usr/bin/python3 tools/golden/minigrid_rollouts.py: an independent literal Python port of
+// Minigrid's CrossingEnv (slice / rotate_left / process_vis / encode) on numpy's Generator.
+const std::vector<GoldenRollout>& Rollouts() {
+  static const auto* rollouts = new std::vector<GoldenRollout>{
+      {"SimpleCrossingS9N1",
+       860ULL,
+       1ULL,
+       3,
+       1500,
+       0x4995e9c519fcc130ULL,
+       5,
+       0.7361111111111112,
+       {{323, 0, 0, 1}, {647, 0, 0, 1}, {971, 0, 0, 1}, {1295, 0, 0, 1}, {1390, 736111, 1, 0}}},
+      {"SimpleCrossingS9N2",
+       861ULL,
+       2ULL,
+       7,
+       1500,
+       0xc8ff97e187d8bb6eULL,
+       4,
+       0.0,
+       {{323, 0, 0, 1}, {647, 0, 0, 1}, {971, 0, 0, 1}, {1295, 0, 0, 1}}},
+      {"SimpleCrossingS9N3",
+       5ULL,
+       3ULL,
+       3,
+       1500,
+       0x82df0ebfa5a28671ULL,
+       4,
+       0.0,
+       {{323, 0, 0, 1}, {647, 0, 0, 1}, {971, 0, 0, 1}, {1295, 0, 0, 1}}},
+      {"LavaCrossingS9N1",
+       861ULL,
+       4ULL,
+       3,
+       1500,
+       0xe8069e0973519caaULL,
+       22,
+       0.0,
+       {{4, 0, 1, 0},    {71, 0, 1, 0},  {75, 0, 1, 0},  {117, 0, 1, 0},  {227, 0, 1, 0},
+        {234, 0, 1, 0},  {261, 0, 1, 0}, {282, 0, 1, 0}, {300, 0, 1, 0},  {303, 0, 1, 0},
+        {315, 0, 1, 0},  {491, 0, 1, 0}, {507, 0, 1, 0}, {539, 0, 1, 0},  {583, 0, 1, 0},
+        {680, 0, 1, 0},  {800, 0, 1, 0}, {926, 0, 1, 0}, {1085, 0, 1, 0}, {1189, 0, 1, 0},
+        {1266, 0, 1, 0}, {1387, 0, 1, 0}}},
+      {"LavaCrossingS9N2",
+       860ULL,
+       5ULL,
+       3,
+       1500,
+       0x4b8bca52894bcaafULL,
+       50,
+       0.0,
+       {{0, 0, 1, 0},    {8, 0, 1, 0},    {19, 0, 1, 0},   {45, 0, 1, 0},   {84, 0, 1, 0},
+        {96, 0, 1, 0},   {121, 0, 1, 0},  {157, 0, 1, 0},  {193, 0, 1, 0},  {216, 0, 1, 0},
+        {217, 0, 1, 0},  {218, 0, 1, 0},  {241, 0, 1, 0},  {344, 0, 1, 0},  {453, 0, 1, 0},
+        {488, 0, 1, 0},  {511, 0, 1, 0},  {521, 0, 1, 0},  {545, 0, 1, 0},  {595, 0, 1, 0},
+        {654, 0, 1, 0},  {660, 0, 1, 0},  {661, 0, 1, 0},  {705, 0, 1, 0},  {706, 0, 1, 0},
+        {714, 0, 1, 0},  {831, 0, 1, 0},  {848, 0, 1, 0},  {849, 0, 1, 0},  {854, 0, 1, 0},
+        {866, 0, 1, 0},  {888, 0, 1, 0},  {929, 0, 1, 0},  {951, 0, 1, 0},  {953, 0, 1, 0},
+        {977, 0, 1, 0},  {996, 0, 1, 0},  {1018, 0, 1, 0}, {1064, 0, 1, 0}, {1147, 0, 1, 0},
+        {1178, 0, 1, 0}, {1202, 0, 1, 0}, {1324, 0, 1, 0}, {1340, 0, 1, 0}, {1406, 0, 1, 0},
+        {1438, 0, 1, 0}, {1457, 0, 1, 0}, {1460, 0, 1, 0}, {1477, 0, 1, 0}, {1490, 0, 1, 0}}},
+      {"LavaCrossingS9N3",
+       7ULL,
+       6ULL,
+       7,
+       1500,
+       0xe575d62910dc653eULL,
+       31,
+       0.0,
+       {{63, 0, 1, 0},   {110, 0, 1, 0},  {157, 0, 1, 0},  {267, 0, 1, 0},  {268, 0, 1, 0},
+        {306, 0, 1, 0},  {372, 0, 1, 0},  {375, 0, 1, 0},  {395, 0, 1, 0},  {449, 0, 1, 0},
+        {492, 0, 1, 0},  {508, 0, 1, 0},  {558, 0, 1, 0},  {646, 0, 1, 0},  {734, 0, 1, 0},
+        {750, 0, 1, 0},  {757, 0, 1, 0},  {805, 0, 1, 0},  {825, 0, 1, 0},  {1062, 0, 1, 0},
+        {1067, 0, 1, 0}, {1072, 0, 1, 0}, {1092, 0, 1, 0}, {1123, 0, 1, 0}, {1140, 0, 1, 0},
+        {1239, 0, 1, 0}, {1336, 0, 1, 0}, {1348, 0, 1, 0}, {1371, 0, 1, 0}, {1375, 0, 1, 0},
+        {1420, 0, 1, 0}}},
+  };
+  return *rollouts;
+}
+
+uint64_t Fnv(uint64_t h, const std::vector<uint8_t>& bytes) {
+  for (uint8_t b : bytes) {
+    h ^= b;
+    h *= 0x100000001B3ULL;
+  }
+  return h;
+}
+
+TEST(CrossingRollout, MatchesLiteralPythonPortStepByStep) {
+  for (const auto& g : Rollouts()) {
+    Runner r(Options(g.name, g.num_actions));
+    NumpyGenerator actions(g.action_seed);  // == np.random.default_rng(action_seed)
+    r.Reset(g.env_seed);
+    uint64_t h = Fnv(0xCBF29CE484222325ULL, r.obs);
+    std::vector<std::array<int64_t, 4>> ends;
+    double total = 0.0;
+    for (int t = 0; t < g.steps; ++t) {
+      const auto s = r.Step(actions.Integers(0, g.num_actions));
+      h = Fnv(h, r.obs);
+      total += s.reward;
+      if (s.done()) {
+        ends.push_back({t, std::llround(s.reward * 1e6), s.terminated, s.truncated});
+        r.Reset();
+        h = Fnv(h, r.obs);
+      }
+    }
+    EXPECT_EQ(ends, g.ends) << g.name;
+    EXPECT_EQ(static_cast<int>(ends.size()), g.episodes) << g.name;
+    EXPECT_DOUBLE_EQ(total, g.total_reward) << g.name;
+    EXPECT_EQ(h, g.obs_hash) << g.name;
   }
 }
 
