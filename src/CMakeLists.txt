@@ -5,6 +5,12 @@ set(NEUROMOD_TORCH_DIRS nn rl systems)
 file(GLOB_RECURSE _all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/*.cc)
 list(FILTER _all_sources EXCLUDE REGEX "_(test|benchmark)\\.cc$")
 list(FILTER _all_sources EXCLUDE REGEX "/neuromod/cli/")
+# Developer option: leave folders out of a private build (e.g. "/rl/|/nn/") while they are
+# being rewritten; never set in CI.
+set(NEUROMOD_EXCLUDE_SOURCES_REGEX "" CACHE STRING "Regex of library sources to leave out")
+if(NEUROMOD_EXCLUDE_SOURCES_REGEX)
+  list(FILTER _all_sources EXCLUDE REGEX "${NEUROMOD_EXCLUDE_SOURCES_REGEX}")
+endif()
 set(_torch_sources "")
 set(_plain_sources "")
 foreach(src IN LISTS _all_sources)

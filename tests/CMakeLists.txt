@@ -6,9 +6,13 @@ file(GLOB_RECURSE _test_sources CONFIGURE_DEPENDS
 add_library(neuromod_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/pch_anchor.cc)
 target_link_libraries(neuromod_test_pch PUBLIC neuromod GTest::gtest GTest::gmock)
 target_precompile_headers(neuromod_test_pch PUBLIC <torch/torch.h> <gtest/gtest.h>)
-# Test executables compile with -fPIE; the PCH must be built with the same flag to be usable.
+# The PCH is only usable with the flags the test executables compile with (-fPIE, warnings).
 set_target_properties(neuromod_test_pch PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_compile_options(neuromod_test_pch PRIVATE -fPIE)
+neuromod_target_options(neuromod_test_pch)
+if(NEUROMOD_EXCLUDE_SOURCES_REGEX)
+  list(FILTER _test_sources EXCLUDE REGEX "${NEUROMOD_EXCLUDE_SOURCES_REGEX}")
+endif()
 foreach(src IN LISTS _test_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

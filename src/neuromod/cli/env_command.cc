@@ -93,7 +93,8 @@ int EnvCommand(const Args& args) {
   std::vector<CLI::Option*> alias_opts;
   for (size_t i = 0; i < type.cli_options.size(); ++i) {
     const auto& o = type.cli_options[i];
-    alias_opts.push_back(app.add_option("--" + o.flag, alias_values[i],
+    const std::string flag = o.flag.starts_with("--") ? o.flag : "--" + o.flag;
+    alias_opts.push_back(app.add_option(flag, alias_values[i],
                                         o.help + " (config key " + o.config_key + ")"));
   }
   std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -106,7 +107,7 @@ int EnvCommand(const Args& args) {
   for (size_t i = 0; i < alias_opts.size(); ++i) {
     if (alias_opts[i]->count() == 0) continue;
     internal::Assign(config, internal::SplitPath(type.cli_options[i].config_key),
-                     ParseYaml(alias_values[i], "--" + type.cli_options[i].flag));
+                     ParseYaml(alias_values[i], type.cli_options[i].flag));
   }
   ApplyOverrides(config, sets);
   std::unique_ptr<env::Environment> instance = type.factory(config);
@@ -132,7 +133,8 @@ int EnvCommand(const Args& args) {
     }
     const auto max_steps = instance->max_episode_steps();
     out["max_episode_steps"] = max_steps ? Json(*max_steps) : Json(nullptr);
-    for (auto& [k, v] : instance->Describe().items()) out[k] = v;
+    const Json described = instance->Describe();  // keep alive: items() is a view
+    for (const auto& [k, v] : described.items()) out[k] = v;
     out["config"] = type.resolve(config);
     std::cout << out.dump() << "\n";
   }

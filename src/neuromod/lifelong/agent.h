@@ -62,6 +62,8 @@ class Agent {
   virtual void BeginTask(const TaskId& task) = 0;
   // Collects one rollout from `envs` (already reset for the task) and updates. Throws
   // RuntimeFailure if a loss becomes NaN/Inf (parameters are left as before the update).
+  // Always trains the task given to BeginTask, whatever SelectTask calls (evaluations) came in
+  // between.
   virtual IterationStats TrainIteration(env::VectorEnv& envs) = 0;
   virtual void EndTask() = 0;
 
@@ -89,6 +91,9 @@ struct MethodType {
   // Default method config and its key paths (for --set validation and experiment.yaml).
   std::function<Json()> default_config;
   std::function<std::unique_ptr<Agent>(const Json& config, const AgentContext& context)> factory;
+  // A single-task expert: the protocol trains a fresh agent on each task alone (forward
+  // transfer's reference). The `ste` method is one.
+  bool single_task_expert = false;
 };
 
 using MethodRegistry = Registry<MethodType>;

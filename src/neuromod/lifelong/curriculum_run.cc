@@ -380,7 +380,11 @@ class CurriculumRun {
 
 }  // namespace
 
-bool IsSingleTaskExpert(const std::string& method) { return method == "ste"; }
+bool IsSingleTaskExpert(const std::string& method) {
+  const auto& registry = MethodRegistry::Global();
+  return method == "ste" ||
+         (registry.Contains(method) && registry.Get(method, "method").single_task_expert);
+}
 
 RunOutcome ExecuteRun(const RunSpec& spec) {
   CurriculumRun run(spec);

@@ -1,0 +1,27 @@
+# MG10 curriculum (thesis §5.5.2, §5.9.4, Table 5.3): five Minigrid crossing worlds, two fixed
+# layouts each (seeds 860 and 861), three actions (left, right, forward), in the order of thesis
+# Fig. 5.12. PPO hyper-parameters of Table 5.14 (256,000 steps = 500 iterations per task,
+# evaluation every 20 iterations); labels = position.
+experiment: mg10
+kind: curriculum
+summary: "MG10: Minigrid Simple/Lava crossing worlds, two layouts each (Table 5.3)"
+methods: [mask-blc, mask-lc, mask-ri, ewc-mh, ppo, ste]
+against: mask-lc
+label_dim: 10
+steps_per_task: 256000
+num_workers: 4
+eval_interval: 20
+eval_episodes: 10
+eval_max_episode_steps: 1000
+checkpoint_interval: 100
+tasks:
+  - {name: "SimpleCrossingS9N1-860", env: minigrid, config: {name: SimpleCrossingS9N1, num_actions: 3, fixed_layout_seed: 860}, label: 0}
+  - {name: "SimpleCrossingS9N1-861", env: minigrid, config: {name: SimpleCrossingS9N1, num_actions: 3, fixed_layout_seed: 861}, label: 1}
+  - {name: "SimpleCrossingS9N2-860", env: minigrid, config: {name: SimpleCrossingS9N2, num_actions: 3, fixed_layout_seed: 860}, label: 2}
+  - {name: "SimpleCrossingS9N2-861", env: minigrid, config: {name: SimpleCrossingS9N2, num_actions: 3, fixed_layout_seed: 861}, label: 3}
+  - {name: "SimpleCrossingS9N3-860", env: minigrid, config: {name: SimpleCrossingS9N3, num_actions: 3, fixed_layout_seed: 860}, label: 4}
+  - {name: "SimpleCrossingS9N3-861", env: minigrid, config: {name: SimpleCrossingS9N3, num_actions: 3, fixed_layout_seed: 861}, label: 5}
+  - {name: "LavaCrossingS9N1-860", env: minigrid, config: {name: LavaCrossingS9N1, num_actions: 3, fixed_layout_seed: 860}, label: 6}
+  - {name: "LavaCrossingS9N1-861", env: minigrid, config: {name: LavaCrossingS9N1, num_actions: 3, fixed_layout_seed: 861}, label: 7}
+  - {name: "LavaCrossingS9N2-860", env: minigrid, config: {name: LavaCrossingS9N2, num_actions: 3, fixed_layout_seed: 860}, label: 8}
+  - {name: "LavaCrossingS9N2-861", env: minigrid, config: {name: LavaCrossingS9N2, num_actions: 3, fixed_layout_seed: 861}, label: 9}

@@ -1,0 +1,174 @@
+// End-to-end tests of the `neuromod` command line against the contract (shared CONTRACT.md):
+// exit statuses, JSON outputs, and the clear error for every kind of bad input.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+struct Result {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs the CLI with `args` (a shell-quoted string), capturing stdout and stderr.
+Result Cli(const std::string& args) {
+  static int counter = 0;
+  const fs::path err_path =
+      fs::temp_directory_path() / ("neuromod_cli_test_" + std::to_string(::getpid()) + "_" +
+                                   std::to_string(counter++) + ".err");
+  const std::string cmd = std::string(NEUROMOD_CLI_PATH) + " " + args + " 2>" + err_path.string();
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream in(err_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  fs::remove(err_path);
+  return r;
+}
+
+std::vector<Json> JsonLines(const std::string& text) {
+  std::vector<Json> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) out.push_back(Json::parse(line));
+  }
+  return out;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("neuromod_cli_" + name + "_" +
+                                                  std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(Cli, VersionAndHelp) {
+  EXPECT_EQ(Cli("--version").status, 0);
+  const Result help = Cli("--help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("report"), std::string::npos);
+  EXPECT_EQ(Cli("env ctgraph --help").status, 0);
+  EXPECT_EQ(Cli("run --help").status, 0);
+  EXPECT_EQ(Cli("no-such-command").status, 2);
+}
+
+TEST(Cli, ListShowsEnvironmentsMethodsAndExperiments) {
+  const Result r = Cli("list");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("environment ctgraph — "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("experiment ct8 — "), std::string::npos) << r.out;
+}
+
+TEST(Cli, CtgraphInfoFollowsTheContract) {
+  const Result r = Cli("env ctgraph --info");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json info = Json::parse(r.out);
+  EXPECT_EQ(info["name"], "ctgraph");
+  EXPECT_EQ(info["observation_shape"], Json::array({12, 12}));
+  EXPECT_EQ(info["num_actions"], 3);
+  EXPECT_TRUE(info["max_episode_steps"].is_null());
+  EXPECT_EQ(info["depth"], 3);
+  EXPECT_EQ(info["branching"], 2);
+  EXPECT_EQ(info["num_leaves"], 8);
+  EXPECT_EQ(info["optimal_actions"].size(), 9u);  // 1 free + 2d+1 controlled + 1 to end
+  EXPECT_NEAR(info["p_random_success"].get<double>(), 1.0 / 2187.0, 1e-12);  // 1/3^7
+}
+
+TEST(Cli, OptimalActionsEarnTheRewardThenEndTheEpisodeAndAutoReset) {
+  const Json info = Json::parse(Cli("env ctgraph --goal 5 --info").out);
+  std::string actions;
+  for (const auto& a : info["optimal_actions"]) actions += std::to_string(a.get<int>()) + ",";
+  actions += "0";  // one more action starts a new episode
+  const Result r = Cli("env ctgraph --goal 5 --actions " + actions + " --jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto lines = JsonLines(r.out);
+  ASSERT_EQ(lines.size(), 10u);
+  double total = 0;
+  for (size_t i = 0; i < 9; ++i) {
+    EXPECT_EQ(lines[i]["t"], static_cast<int>(i));
+    total += lines[i]["reward"].get<double>();
+    EXPECT_EQ(lines[i]["terminated"], i == 8);
+    EXPECT_FALSE(lines[i]["truncated"].get<bool>());
+  }
+  EXPECT_DOUBLE_EQ(total, 1.0);
+  EXPECT_EQ(lines[7]["state"], "end");
+  EXPECT_DOUBLE_EQ(lines[7]["reward"].get<double>(), 1.0);
+  EXPECT_EQ(lines[9]["t"], 0);  // auto-reset
+  EXPECT_EQ(lines[9]["state"], "wait");
+}
+
+TEST(Cli, WithObsCarriesTheFlattenedObservation) {
+  const auto lines = JsonLines(Cli("env ctgraph --actions 0 --jsonl --with-obs").out);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0]["obs"].size(), 144u);
+}
+
+TEST(Cli, DumpAndRender) {
+  const fs::path dir = TempDir("dump");
+  fs::create_directories(dir);
+  const Result r = Cli("env ctgraph --dump-observations " + (dir / "d.json").string() +
+                       " --render " + (dir / "r.png").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir / "d.json");
+  const Json dump = Json::parse(in);
+  ASSERT_EQ(dump.size(), 18u);
+  ASSERT_EQ(dump[0].size(), 12u);
+  ASSERT_EQ(dump[0][0].size(), 12u);
+  EXPECT_GT(fs::file_size(dir / "r.png"), 1000u);
+  std::ifstream png(dir / "r.png", std::ios::binary);
+  char magic[4];
+  png.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  fs::remove_all(dir);
+}
+
+void ExpectUsageError(const std::string& args, const std::string& needle) {
+  const Result r = Cli(args);
+  EXPECT_EQ(r.status, 2) << args << "\nstdout: " << r.out << "\nstderr: " << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\nstderr: " << r.err;
+}
+
+TEST(Cli, BadInputIsAClearUsageError) {
+  ExpectUsageError("env ctgraph --depth 0 --info", "graph_shape.depth");
+  ExpectUsageError("env ctgraph --branching 1 --info", "graph_shape.branching_factor");
+  ExpectUsageError("env ctgraph --goal 8 --info", "goal");
+  ExpectUsageError("env ctgraph --set graph_shape.dpth=2 --info", "graph_shape.dpth");
+  ExpectUsageError("env ctgraph --set graph_shape.dpth=2 --info", "depth");  // lists valid keys
+  ExpectUsageError("env ctgraph --actions 0,x,1 --jsonl", "'x'");
+  ExpectUsageError("env ctgraph --actions 0,7 --jsonl", "7");
+  ExpectUsageError("env no-such-env --info", "no-such-env");
+  ExpectUsageError("env ctgraph --config /no/such/file.yaml --info", "/no/such/file.yaml");
+  ExpectUsageError("env ctgraph", "nothing to do");
+  ExpectUsageError("run no-such-experiment", "no-such-experiment");
+  ExpectUsageError("run ct8 --set bogus_key=1 --out /tmp/never", "bogus_key");
+  ExpectUsageError("run ct8 --method no-such-method --out /tmp/never", "no-such-method");
+  ExpectUsageError("run ct8 --steps-per-task 0", "steps-per-task");
+}
+
+TEST(Cli, RunRefusesANonEmptyOutputDirectory) {
+  const fs::path dir = TempDir("refuse");
+  fs::create_directories(dir);
+  std::ofstream(dir / "keep.txt") << "precious";
+  ExpectUsageError("run ct8 --method ppo --steps-per-task 512 --out " + dir.string(), "--resume");
+  EXPECT_TRUE(fs::exists(dir / "keep.txt"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
