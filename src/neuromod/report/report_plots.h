@@ -14,6 +14,9 @@ struct RunReport;
 // Writes the figures for `report` into `plot_dir`; returns the files written.
 std::vector<std::string> WriteReportPlots(const RunReport& report, const std::string& plot_dir);
 
+// The mask methods' analysis figures (β heatmaps, mask distances) from their analysis.json.
+std::vector<std::string> AnalysisPlots(const RunReport& report, const std::string& plot_dir);
+
 }  // namespace neuromod::report
 
 #endif  // NEUROMOD_REPORT_REPORT_PLOTS_H_
