@@ -10,7 +10,9 @@
 //     shuffled and the first N kept; one gap per river along a shuffled staircase path, the gap
 //     positions drawn with choice(range(a, b)). Random draws come from numpy's
 //     Generator(PCG64(SeedSequence(seed))) re-implemented bit for bit (core/random/), so a seed
-//     gives the same layout as `gymnasium.make("MiniGrid-...-v0").reset(seed=seed)`.
+//     gives the layout of `gymnasium.make("MiniGrid-...-v0").reset(seed=seed)` (checked against a
+//     Python port of `_gen_grid` running on numpy's real Generator, tools/golden/; the Minigrid
+//     package itself was not available to run).
 //   - Dynamics (minigrid_env.py `step`): actions left 0, right 1, forward 2, pickup 3, drop 4,
 //     toggle 5, done 6 (3–6 do nothing here but use a step); walls block; stepping on lava
 //     terminates with reward 0; reaching the goal terminates with 1 − 0.9·step_count/max_steps
