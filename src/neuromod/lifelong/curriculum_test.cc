@@ -215,7 +215,8 @@ TEST(Curriculum, SingleTaskExpertEvaluatesOnlyItsTaskInItsWindow) {
 
 TEST(ForwardTransfer, ContinualWorldFormulaByHand) {
   // Task 0 window: rows with task 0; the method averages 0.5, the expert 0.25:
-  // FT_0 = (0.5 - 0.25) / (1 - 0.25) = 1/3. Task 1: method 1.0, expert 1.0 -> undefined.
+  // FT_0 = (0.5 - 0.25) / (1 - 0.25) = 1/3. Task 1: method 1.0, expert 1.0 -> the raw
+  // difference 0 (metrics' convention for a perfect expert).
   const double nan = std::nan("");
   std::vector<EvalRow> method = {{1, 10, 0, {0.0, 0.0}}, {2, 20, 0, {1.0, 0.0}},
                                  {3, 30, 1, {1.0, 1.0}}, {4, 40, 1, {1.0, 1.0}}};
@@ -224,8 +225,8 @@ TEST(ForwardTransfer, ContinualWorldFormulaByHand) {
   const ForwardTransfer ft = ComputeForwardTransfer(method, expert, 2);
   ASSERT_EQ(ft.per_task.size(), 2u);
   EXPECT_NEAR(ft.per_task[0], 1.0 / 3.0, 1e-12);
-  EXPECT_TRUE(std::isnan(ft.per_task[1]));
-  EXPECT_NEAR(ft.mean, 1.0 / 3.0, 1e-12);
+  EXPECT_EQ(ft.per_task[1], 0.0);
+  EXPECT_NEAR(ft.mean, 1.0 / 6.0, 1e-12);
 }
 
 TEST(Curriculum, BadTaskEntriesAreConfigErrors) {

@@ -3,46 +3,43 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "neuromod/core/config.h"
 #include "neuromod/core/files.h"
 #include "neuromod/lifelong/run_log.h"
+#include "neuromod/metrics/lifelong_metrics.h"
 
 namespace neuromod::lifelong {
 namespace fs = std::filesystem;
 
-namespace {
-// Mean of task i's evaluations during its own training window (NaN if there are none).
-double WindowMean(const std::vector<EvalRow>& rows, size_t task) {
-  double sum = 0;
-  int count = 0;
-  for (const auto& r : rows) {
-    if (static_cast<size_t>(r.task) != task || task >= r.returns.size()) continue;
-    if (std::isnan(r.returns[task])) continue;
-    sum += r.returns[task];
-    ++count;
-  }
-  return count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
-}
-}  // namespace
-
 ForwardTransfer ComputeForwardTransfer(const std::vector<EvalRow>& rows,
                                        const std::vector<EvalRow>& expert, size_t num_tasks) {
-  ForwardTransfer ft;
-  double sum = 0;
-  int count = 0;
-  for (size_t i = 0; i < num_tasks; ++i) {
-    const double auc = WindowMean(rows, i);
-    const double auc_b = WindowMean(expert, i);
-    double value = std::numeric_limits<double>::quiet_NaN();
-    if (!std::isnan(auc) && !std::isnan(auc_b) && auc_b != 1.0) {
-      value = (auc - auc_b) / (1.0 - auc_b);
-      sum += value;
-      ++count;
-    }
-    ft.per_task.push_back(value);
+  // The metric itself lives in metrics/; here the protocol's rows become its inputs. Task i's
+  // expert curve is the expert's column i over the rows of task i's window.
+  metrics::EvalMatrix matrix;
+  int points = 0;
+  for (const auto& r : rows) {
+    matrix.push_back(r.returns);
+    points += r.task == 0;
   }
-  ft.mean = count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::optional<std::vector<double>>> curves(num_tasks);
+  for (const auto& r : expert) {
+    const auto t = static_cast<size_t>(r.task);
+    if (t >= num_tasks || t >= r.returns.size() || std::isnan(r.returns[t])) continue;
+    if (!curves[t]) curves[t].emplace();
+    curves[t]->push_back(r.returns[t]);
+  }
+  ForwardTransfer ft;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ft.mean = nan;
+  if (points == 0 || matrix.size() < static_cast<size_t>(points) * num_tasks) {
+    ft.per_task.assign(num_tasks, nan);
+    return ft;
+  }
+  const auto result = metrics::ComputeForwardTransfer(matrix, points, curves);
+  for (const auto& v : result.per_task) ft.per_task.push_back(v ? *v : nan);
+  if (result.mean) ft.mean = *result.mean;
   return ft;
 }
 

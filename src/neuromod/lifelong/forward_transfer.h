@@ -14,13 +14,12 @@ namespace neuromod::lifelong {
 
 struct ForwardTransfer {
   double mean = 0.0;              // mean over tasks with a defined FT_i (NaN if none)
-  std::vector<double> per_task;   // NaN where undefined (no expert curve, or AUC_i^b = 1)
+  std::vector<double> per_task;   // NaN where there is no expert curve
 };
 
-// Task i's window = the evaluation rows taken while task i was being trained (row.task == i).
-// AUC_i = mean of task i's return over its window in `rows`; AUC_i^b the same over `expert`
-// (the single-task expert's curve, on the same global x-axis). FT_i = (AUC_i − AUC_i^b) /
-// (1 − AUC_i^b), Continual World's normalised forward transfer, for returns in [0, 1].
+// metrics::ComputeForwardTransfer (Continual World's normalised FT, see lifelong_metrics.h) on a
+// run's evaluation rows, with task i's expert curve = the single-task expert's evaluations of
+// task i during its window (the expert runs on the same global x-axis).
 ForwardTransfer ComputeForwardTransfer(const std::vector<EvalRow>& rows,
                                        const std::vector<EvalRow>& expert, size_t num_tasks);
 

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <sstream>
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/files.h"
 #include "neuromod/metrics/statistics.h"
+#include "neuromod/report/markdown_table.h"
 #include "neuromod/report/report_plots.h"
 
 namespace neuromod::report {
@@ -23,24 +23,10 @@ std::vector<double> Finite(const std::vector<double>& v) {
   return out;
 }
 
-std::string FormatCI(const std::vector<double>& values, int decimals) {
+std::optional<metrics::MeanInterval> Interval(const std::vector<double>& values) {
   const auto v = Finite(values);
-  if (v.empty()) return "—";
-  const auto ci = metrics::MeanCI95(v);
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << ci.mean;
-  if (std::isfinite(ci.half_width)) out << " ± " << ci.half_width;
-  return out.str();
-}
-
-std::string FormatP(double p) {
-  std::ostringstream out;
-  if (p < 1e-3) {
-    out << std::scientific << std::setprecision(2) << p;
-  } else {
-    out << std::fixed << std::setprecision(4) << p;
-  }
-  return out.str();
+  if (v.empty()) return std::nullopt;
+  return metrics::MeanCI95(v);
 }
 
 std::vector<double> TotalEval(const MethodRuns& m) {
@@ -133,45 +119,44 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
                      dirs[0]);
   }
   std::ostringstream md;
-  md << "| Method | Seeds | Total Eval | Fwd Trnsf. |\n|---|---|---|---|\n";
+  std::vector<ResultRow> rows;
   for (const auto& m : report.methods) {
     if (m.method == "ste") continue;
-    md << "| " << m.method << " | " << m.summaries.size() << " | " << FormatCI(TotalEval(m), 1)
-       << " | "
-       << (ReportsForwardTransfer(m.method) ? FormatCI(PooledForwardTransfer(m), 2)
-                                            : std::string("—"))
-       << " |\n";
+    ResultRow row;
+    row.method = m.method;
+    row.cells.push_back(Interval(TotalEval(m)));
+    row.cells.push_back(ReportsForwardTransfer(m.method) ? Interval(PooledForwardTransfer(m))
+                                                         : std::nullopt);
+    rows.push_back(std::move(row));
   }
+  md << ResultsTable(ThesisResultColumns(), rows);
   const MethodRuns* reference = nullptr;
   for (const auto& m : report.methods) {
     if (m.method == against) reference = &m;
   }
   if (reference != nullptr) {
-    md << "\nSignificance against " << against
-       << " (two-sided Welch t-test; bootstrap 95% CI of the difference of means, "
-       << options.bootstrap_resamples << " resamples):\n\n"
-       << "| Method | Total Eval p | Total Eval Δ CI | Fwd Trnsf. p | Fwd Trnsf. Δ CI |\n"
-       << "|---|---|---|---|---|\n";
+    md << "\nSignificance against " << against << " (µ1 = " << against
+       << ", µ2 = the row's method): two-sided Welch t-test p-value and bootstrap 95% CI of "
+       << "µ1 − µ2 (" << options.bootstrap_resamples << " resamples); bold = significant at 5%.\n\n";
     Rng rng(options.bootstrap_seed);
-    auto compare = [&](const std::vector<double>& a, const std::vector<double>& b) {
-      const auto x = Finite(a), y = Finite(b);
-      if (x.size() < 2 || y.size() < 2) return std::string("— | —");
-      const auto w = metrics::WelchTTest(x, y);
-      metrics::BootstrapOptions bo;
-      bo.resamples = options.bootstrap_resamples;
-      const auto ci = metrics::BootstrapMeanDifference(x, y, rng, bo);
-      std::ostringstream out;
-      out << FormatP(w.p_value) << " | [" << std::setprecision(4) << ci.lo << ", " << ci.hi << "]";
-      return out.str();
-    };
+    metrics::BootstrapOptions bootstrap;
+    bootstrap.resamples = options.bootstrap_resamples;
+    std::vector<SignificanceRow> significance;
     for (const auto& m : report.methods) {
       if (&m == reference || m.method == "ste") continue;
-      md << "| " << m.method << " | " << compare(TotalEval(m), TotalEval(*reference)) << " | "
-         << (ReportsForwardTransfer(m.method) && ReportsForwardTransfer(reference->method)
-                 ? compare(PooledForwardTransfer(m), PooledForwardTransfer(*reference))
-                 : std::string("— | —"))
-         << " |\n";
+      SignificanceRow row;
+      row.method = m.method;
+      row.cells.push_back(CompareSamples(Finite(TotalEval(*reference)), Finite(TotalEval(m)), rng,
+                                         bootstrap));
+      if (ReportsForwardTransfer(m.method) && ReportsForwardTransfer(reference->method)) {
+        row.cells.push_back(CompareSamples(Finite(PooledForwardTransfer(*reference)),
+                                           Finite(PooledForwardTransfer(m)), rng, bootstrap));
+      } else {
+        row.cells.push_back(SignificanceCell{});
+      }
+      significance.push_back(std::move(row));
     }
+    md << SignificanceTable(ThesisResultColumns(), significance);
   }
   if (options.plots) {
     report.plots = WriteReportPlots(report, dirs[0] + "/plots");

@@ -39,7 +39,7 @@ TEST(Report, ThesisStyleTableWithTIntervalsAndSignificance) {
   ReportOptions options;
   options.bootstrap_resamples = 2000;
   const RunReport report = BuildRunReport({dir.string()}, options);
-  EXPECT_NE(report.markdown.find("| mask-lc | 3 | 12.0 ± 5.0 |"), std::string::npos)
+  EXPECT_NE(report.markdown.find("| mask-lc | 12.0 ± 5.0 | 0.58 ± 0.21 |"), std::string::npos)
       << report.markdown;
   // mask-lc FT pooled over seeds × tasks: 0.5,0.5,0.5,0.5,0.5,1.0 -> mean 0.583, s = 0.2041,
   // half-width t_{.975,5}·s/√6 = 2.5706·0.0833 = 0.214.
