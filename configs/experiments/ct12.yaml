@@ -5,6 +5,7 @@ kind: curriculum
 summary: "CT12: depth-2 and depth-3 CT-graph leaves interleaved (Table 5.2)"
 methods: [mask-blc, mask-lc, mask-ri, ewc-mh, ppo, ste]
 against: mask-lc
+analysis_task: 11
 label_dim: 12
 steps_per_task: 102400      # 200 PPO iterations of 4 workers x 128 steps (mask-lrl --max_steps)
 num_workers: 4

@@ -6,6 +6,7 @@ kind: curriculum
 summary: "CT8 multi-depth: 2 leaves each of depth 2..5 CT-graphs (Table 5.6)"
 methods: [mask-lc, mask-blc, mask-ri, ewc-mh, ppo, ste]
 against: mask-lc
+analysis_task: 3
 label_dim: 60
 steps_per_task: 102400      # 200 PPO iterations of 4 workers x 128 steps (mask-lrl --max_steps)
 num_workers: 4

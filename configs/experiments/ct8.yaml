@@ -6,6 +6,7 @@ kind: curriculum
 summary: "CT8: 8 goal leaves of a depth-3 CT-graph (Table 5.1)"
 methods: [mask-blc, mask-lc, mask-ri, ewc-mh, ppo, ste]
 against: mask-lc
+analysis_task: 3
 label_dim: 8
 steps_per_task: 102400      # 200 PPO iterations of 4 workers x 128 steps (mask-lrl --max_steps)
 num_workers: 4

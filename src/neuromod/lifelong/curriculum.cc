@@ -32,6 +32,9 @@ const Schema<CurriculumOptions>& CurriculumSchema() {
            .Add("checkpoint_interval", &O::checkpoint_interval,
                 "iterations between mid-task checkpoints (0: task boundaries only)", AtLeast(0))
            .Add("against", &O::against, "reference method for significance tests in the report")
+           .Add("analysis_task", &O::analysis_task,
+                "task whose start-of-training action probabilities are recorded (-1: none)",
+                AtLeast(-1))
            .Add("tasks", &O::tasks, "the task list")
            .Add("agent", &O::agent, "config merged into every method's defaults")
            .Add("method_overrides", &O::method_overrides, "per-method config overrides")

@@ -38,6 +38,9 @@ struct CurriculumOptions {
   int eval_max_episode_steps = 1000;  // safety cap for environments without a time limit
   int checkpoint_interval = 0;        // iterations; 0 = checkpoint at task boundaries only
   std::string against = "";           // reference method of the significance tests
+  // Fig. 5.8: record the action probabilities along the optimal trajectory of this task (index)
+  // when its training starts; -1 = off. Needs an environment whose --info has optimal_actions.
+  int analysis_task = -1;
   Json tasks = Json::array();         // as written; see ParseTasks
   Json agent = Json::object();        // config merged into every method's defaults
   Json method_overrides = Json::object();  // per-method config: {mask-blc: {...}}

@@ -68,6 +68,7 @@ class CurriculumRun {
       if (!mid_task) {
         if (ste_ || agent_ == nullptr) agent_ = NewAgent();
         agent_->BeginTask(TrainingTaskId());
+        if (task_ == o_.analysis_task && !ste_) RecordActionProbabilities(task);
         envs = MakeVector(task, o_.num_workers);
         envs->Reset(DeriveSeed(spec_.seed, static_cast<uint64_t>(task_)));
         iteration_in_task_ = 0;
@@ -110,6 +111,29 @@ class CurriculumRun {
   TaskId TrainingTaskId() const { return TaskIdFor(task_); }
   TaskId TaskIdFor(int j) const {
     return TaskId{ste_ ? 0 : j, tasks_[static_cast<size_t>(j)].label};
+  }
+
+  // Fig. 5.8: the policy a new task starts from, along that task's optimal trajectory.
+  void RecordActionProbabilities(const TaskSpec& task) {
+    auto e = env::MakeEnvironment(task.env, task.env_config);
+    const Json described = e->Describe();
+    if (!described.contains("optimal_actions")) return;
+    agent_->SelectTask(TrainingTaskId());
+    std::vector<std::byte> obs(e->observation_space().bytes());
+    e->Reset(DeriveSeed(spec_.seed, 0xA11A), obs);
+    Json steps = Json::array();
+    std::string state = "home";
+    int t = 0;
+    for (const auto& a : described["optimal_actions"]) {
+      const auto probs = agent_->ActionProbabilities(obs);
+      steps.push_back({{"t", t++}, {"state", state}, {"optimal_action", a}, {"probabilities", probs}});
+      const auto r = e->Step(env::Action::Discrete(a.get<int64_t>()), obs);
+      state = std::string(e->state_name());
+      if (r.done()) break;
+    }
+    const Json out = {{"task", task_}, {"task_name", task.name}, {"method", spec_.method},
+                      {"steps", steps}};
+    WriteFileAtomic(spec_.dir + "/action_probabilities.json", out.dump(1) + "\n");
   }
 
   std::unique_ptr<Agent> NewAgent() {

@@ -90,9 +90,11 @@ void LoadDirectory(const std::string& dir, std::map<std::string, MethodRuns>& me
       runs.train.push_back(fs::exists(p / "train.csv")
                                ? lifelong::ReadTrainCsv((p / "train.csv").string())
                                : std::vector<lifelong::TrainRow>{});
-      runs.analysis.push_back(fs::exists(p / "analysis.json")
-                                  ? Json::parse(ReadFile((p / "analysis.json").string()))
-                                  : Json::object());
+      auto optional_json = [&p](const char* file) {
+        return fs::exists(p / file) ? Json::parse(ReadFile((p / file).string())) : Json::object();
+      };
+      runs.analysis.push_back(optional_json("analysis.json"));
+      runs.action_probabilities.push_back(optional_json("action_probabilities.json"));
     }
     if (!methods.contains(name)) continue;
     if (std::find(order.begin(), order.end(), name) == order.end()) order.push_back(name);

@@ -28,6 +28,7 @@ struct MethodRuns {
   std::vector<std::vector<lifelong::EvalRow>> eval;
   std::vector<std::vector<lifelong::TrainRow>> train;
   std::vector<Json> analysis;  // analysis.json per seed (empty object if absent)
+  std::vector<Json> action_probabilities;  // action_probabilities.json per seed (or empty)
 };
 
 struct RunReport {
