@@ -1,0 +1,132 @@
+#include "neuromod/nn/masked_layer.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <string>
+
+#include "neuromod/core/error.h"
+
+namespace neuromod::nn {
+
+MaskedLayer::MaskedLayer(std::vector<int64_t> weight_shape, int64_t fan_in,
+                         const MaskedLayerOptions& options, at::Generator generator)
+    : options_(options), fan_in_(fan_in) {
+  NEUROMOD_CHECK(options.num_tasks() >= 1, "a masked layer needs at least one task");
+  NEUROMOD_CHECK(fan_in > 0, "fan_in must be positive");
+  torch::NoGradGuard no_grad;
+  const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
+  const double constant = std::sqrt(2.0) / std::sqrt(static_cast<double>(fan_in));
+  torch::Tensor w0 = torch::empty(weight_shape).uniform_(-bound, bound, generator);
+  weight_ = register_parameter("weight", w0.sign().mul_(constant), /*requires_grad=*/false);
+  for (int t = 0; t < options.num_tasks(); ++t) {
+    torch::Tensor s = torch::empty(weight_shape).uniform_(-bound, bound, generator);
+    scores_.push_back(register_parameter("scores_" + std::to_string(t), s));
+  }
+  if (options.combination() != MaskCombination::kRandom) {
+    beta_ = register_parameter("beta", torch::zeros({options.num_tasks(), options.num_tasks()}));
+  }
+}
+
+void MaskedLayer::SetTask(int task, bool new_task) {
+  NEUROMOD_CHECK(task >= 0 && task < options_.num_tasks(), "task ", task, " out of range [0, ",
+                 options_.num_tasks(), ")");
+  task_ = task;
+  if (new_task && options_.combination() != MaskCombination::kRandom && task > 0) {
+    torch::NoGradGuard no_grad;
+    const std::vector<double> init = InitialCoefficients(options_.combination(), task);
+    for (int j = 0; j <= task; ++j) beta_[task][j].fill_(init[static_cast<size_t>(j)]);
+  }
+}
+
+bool MaskedLayer::UsesCombination() const {
+  return options_.combination() != MaskCombination::kRandom && task_ > 0 &&
+         task_ >= num_tasks_learned_;
+}
+
+void MaskedLayer::RefreshPrevious() {
+  bool stale = previous_task_ != task_ || !previous_.defined();
+  if (!stale) {
+    for (int j = 0; j < task_; ++j) {
+      if (scores_[static_cast<size_t>(j)]._version() != previous_versions_[static_cast<size_t>(j)]) {
+        stale = true;
+        break;
+      }
+    }
+  }
+  if (!stale) return;
+  torch::NoGradGuard no_grad;
+  std::vector<torch::Tensor> rows;
+  previous_versions_.assign(static_cast<size_t>(task_), 0);
+  for (int j = 0; j < task_; ++j) {
+    rows.push_back(scores_[static_cast<size_t>(j)].detach().reshape({-1}));
+    previous_versions_[static_cast<size_t>(j)] = scores_[static_cast<size_t>(j)]._version();
+  }
+  previous_ = torch::stack(rows);  // [t, numel], a copy
+  previous_task_ = task_;
+  cached_task_ = -1;
+}
+
+torch::Tensor MaskedLayer::EffectiveScores() {
+  const torch::Tensor& own = scores_[static_cast<size_t>(task_)];
+  if (!UsesCombination()) return own;
+  RefreshPrevious();
+  const torch::Tensor coeff = torch::softmax(beta_[task_].narrow(0, 0, task_ + 1), 0);
+  // Σ_{j<t} c_j S_j (detached) as one [1, t] × [t, numel] product, plus c_t S_t.
+  const torch::Tensor old = torch::mm(coeff.narrow(0, 0, task_).unsqueeze(0), previous_);
+  return old.view(own.sizes()) + coeff[task_] * own;
+}
+
+torch::Tensor MaskedLayer::EffectiveWeight() {
+  if (torch::GradMode::is_enabled()) {
+    return MaskedWeight(EffectiveScores(), weight_, options_.mask_type(),
+                        options_.strict_threshold());
+  }
+  const bool combination = UsesCombination();
+  if (combination) RefreshPrevious();
+  const int64_t score_version = scores_[static_cast<size_t>(task_)]._version();
+  const int64_t beta_version = combination ? beta_._version() : -1;
+  if (cached_task_ == task_ && cached_score_version_ == score_version &&
+      cached_beta_version_ == beta_version && cached_combination_ == combination &&
+      cached_weight_.defined()) {
+    return cached_weight_;
+  }
+  cached_weight_ =
+      MaskedWeight(EffectiveScores(), weight_, options_.mask_type(), options_.strict_threshold());
+  cached_task_ = task_;
+  cached_score_version_ = score_version;
+  cached_beta_version_ = beta_version;
+  cached_combination_ = combination;
+  return cached_weight_;
+}
+
+void MaskedLayer::EndTask() {
+  if (UsesCombination()) {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor consolidated = EffectiveScores().clone();
+    scores_[static_cast<size_t>(task_)].copy_(consolidated);
+  }
+  num_tasks_learned_ = std::max(num_tasks_learned_, task_ + 1);
+  cached_task_ = -1;
+}
+
+torch::Tensor MaskedLayer::Mask(int task) const {
+  NEUROMOD_CHECK(task >= 0 && task < options_.num_tasks(), "task out of range");
+  return ThresholdMask(scores_[static_cast<size_t>(task)], options_.mask_type(),
+                       options_.strict_threshold());
+}
+
+std::vector<double> MaskedLayer::Coefficients(int task) const {
+  if (options_.combination() == MaskCombination::kRandom || task == 0) return {1.0};
+  torch::NoGradGuard no_grad;
+  const torch::Tensor c = torch::softmax(beta_[task].narrow(0, 0, task + 1).to(torch::kDouble), 0);
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + task + 1);
+}
+
+std::vector<torch::Tensor> MaskedLayer::CurrentTrainableParameters() const {
+  std::vector<torch::Tensor> out{scores_[static_cast<size_t>(task_)]};
+  if (options_.combination() != MaskCombination::kRandom && beta_.defined()) out.push_back(beta_);
+  return out;
+}
+
+}  // namespace neuromod::nn

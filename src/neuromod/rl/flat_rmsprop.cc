@@ -1,0 +1,81 @@
+#include "neuromod/rl/flat_rmsprop.h"
+
+#include <torch/torch.h>
+
+#include "neuromod/core/error.h"
+
+namespace neuromod::rl {
+
+FlatRmsprop::FlatRmsprop(std::vector<torch::Tensor> params, RmspropOptions options)
+    : params_(std::move(params)), options_(options) {
+  NEUROMOD_CHECK(!params_.empty(), "FlatRmsprop needs parameters");
+  int64_t total = 0;
+  for (const auto& p : params_) {
+    NEUROMOD_CHECK(p.scalar_type() == torch::kFloat, "FlatRmsprop: float32 parameters only");
+    offsets_.push_back(total);
+    total += p.numel();
+  }
+  torch::NoGradGuard no_grad;
+  flat_ = torch::empty({total});
+  flat_grad_ = torch::zeros({total});
+  square_avg_ = torch::zeros({total});
+  scratch_ = torch::empty({total});
+  for (size_t i = 0; i < params_.size(); ++i) {
+    auto& p = params_[i];
+    const auto sizes = p.sizes().vec();
+    flat_.narrow(0, offsets_[i], p.numel()).copy_(p.reshape({-1}));
+    p.set_(flat_.storage(), offsets_[i], sizes, torch::empty(sizes).strides());
+    p.mutable_grad() = flat_grad_.narrow(0, offsets_[i], p.numel()).view(sizes);
+  }
+}
+
+void FlatRmsprop::ZeroGrad() { flat_grad_.zero_(); }
+
+bool FlatRmsprop::GradientsBound() const {
+  for (size_t i = 0; i < params_.size(); ++i) {
+    const auto& g = params_[i].grad();
+    if (!g.defined()) return false;
+    if (g.data_ptr<float>() != flat_grad_.data_ptr<float>() + offsets_[i]) return false;
+  }
+  return true;
+}
+
+double FlatRmsprop::ClipGradNorm(double max_norm) {
+  torch::NoGradGuard no_grad;
+  const double norm = flat_grad_.norm().item<double>();
+  const double coef = max_norm / (norm + 1e-6);
+  if (coef < 1.0) flat_grad_.mul_(coef);
+  return norm;
+}
+
+void FlatRmsprop::Step() {
+  torch::NoGradGuard no_grad;
+  square_avg_.mul_(options_.alpha()).addcmul_(flat_grad_, flat_grad_, 1.0 - options_.alpha());
+  torch::sqrt_out(scratch_, square_avg_).add_(options_.eps());
+  flat_.addcdiv_(flat_grad_, scratch_, -options_.lr());
+}
+
+void FlatRmsprop::InheritState(const FlatRmsprop& other) {
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < params_.size(); ++i) {
+    for (size_t j = 0; j < other.params_.size(); ++j) {
+      if (params_[i].unsafeGetTensorImpl() != other.params_[j].unsafeGetTensorImpl()) continue;
+      square_avg_.narrow(0, offsets_[i], params_[i].numel())
+          .copy_(other.square_avg_.narrow(0, other.offsets_[j], params_[i].numel()));
+    }
+  }
+}
+
+void FlatRmsprop::Save(torch::serialize::OutputArchive& archive) const {
+  archive.write("square_avg", square_avg_, /*is_buffer=*/true);
+}
+
+void FlatRmsprop::Load(torch::serialize::InputArchive& archive) {
+  torch::Tensor v;
+  archive.read("square_avg", v, /*is_buffer=*/true);
+  NEUROMOD_CHECK(v.numel() == square_avg_.numel(), "optimiser state size mismatch");
+  torch::NoGradGuard no_grad;
+  square_avg_.copy_(v);
+}
+
+}  // namespace neuromod::rl

@@ -1,0 +1,365 @@
+#include "neuromod/rl/ppo/ppo.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "neuromod/core/error.h"
+
+namespace neuromod::rl {
+
+namespace {
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+}  // namespace
+
+const Schema<PpoOptions>& PpoSchema() {
+  static const auto* schema =
+      &(new Schema<PpoOptions>)
+           ->Add("gamma", &PpoOptions::gamma, "discount factor", InRange(0.0, 1.0))
+           .Add("use_gae", &PpoOptions::use_gae, "generalised advantage estimation")
+           .Add("gae_tau", &PpoOptions::gae_tau, "GAE lambda", InRange(0.0, 1.0))
+           .Add("entropy_weight", &PpoOptions::entropy_weight, "entropy bonus weight",
+                AtLeast(0.0))
+           .Add("value_loss_weight", &PpoOptions::value_loss_weight,
+                "weight of the 0.5*MSE value loss", AtLeast(0.0))
+           .Add("ppo_ratio_clip", &PpoOptions::ppo_ratio_clip, "clip range of the ratio",
+                InRange(0.0, 1.0))
+           .Add("learning_rate", &PpoOptions::learning_rate, "RMSprop learning rate",
+                AtLeast(0.0))
+           .Add("rmsprop_alpha", &PpoOptions::rmsprop_alpha, "RMSprop smoothing constant",
+                InRange(0.0, 1.0))
+           .Add("rmsprop_eps", &PpoOptions::rmsprop_eps, "RMSprop epsilon", AtLeast(0.0))
+           .Add("rollout_length", &PpoOptions::rollout_length, "steps per worker per iteration",
+                AtLeast(1))
+           .Add("num_mini_batches", &PpoOptions::num_mini_batches,
+                "minibatches per epoch (batch = samples / this)", AtLeast(1))
+           .Add("optimization_epochs", &PpoOptions::optimization_epochs, "PPO epochs",
+                AtLeast(1))
+           .Add("reference_batcher", &PpoOptions::reference_batcher,
+                "reproduce the never-reset Batcher (one effective epoch)")
+           .Add("gradient_clip", &PpoOptions::gradient_clip, "global gradient-norm clip",
+                AtLeast(0.0))
+           .Add("hidden_sizes", &PpoOptions::hidden_sizes, "trunk hidden layer sizes");
+  return *schema;
+}
+
+ObservationEncoder::ObservationEncoder(const env::Space& space, int label_dim)
+    : dtype_(space.dtype), obs_dim_(space.numel()), label_dim_(label_dim) {
+  NEUROMOD_CHECK(!space.is_discrete(), "observation space must be a Box");
+  NEUROMOD_CHECK(label_dim >= 0, "negative label_dim");
+}
+
+void ObservationEncoder::Encode(std::span<const std::byte> obs, int batch, int label,
+                                float* out) const {
+  const size_t elem = env::DTypeSize(dtype_);
+  NEUROMOD_CHECK(obs.size() >= static_cast<size_t>(batch * obs_dim_) * elem,
+                 "observation buffer too small");
+  NEUROMOD_CHECK(label_dim_ == 0 || (label >= 0 && label < label_dim_), "label ", label,
+                 " out of range for label_dim ", label_dim_);
+  const int64_t width = encoded_dim();
+  for (int b = 0; b < batch; ++b) {
+    float* row = out + b * width;
+    if (dtype_ == env::DType::kUInt8) {
+      const auto* src = reinterpret_cast<const uint8_t*>(obs.data()) + b * obs_dim_;
+      for (int64_t i = 0; i < obs_dim_; ++i) row[i] = static_cast<float>(src[i]) / 255.0f;
+    } else {
+      std::memcpy(row, obs.data() + static_cast<size_t>(b * obs_dim_) * 4,
+                  static_cast<size_t>(obs_dim_) * 4);
+    }
+    for (int64_t i = 0; i < label_dim_; ++i) row[obs_dim_ + i] = i == label ? 1.0f : 0.0f;
+  }
+}
+
+torch::Tensor ObservationEncoder::Encode(std::span<const std::byte> obs, int batch,
+                                         int label) const {
+  torch::Tensor out = torch::empty({batch, encoded_dim()});
+  Encode(obs, batch, label, out.data_ptr<float>());
+  return out;
+}
+
+ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
+                                                 const torch::Tensor& masks,
+                                                 const torch::Tensor& values, double gamma,
+                                                 double gae_tau, bool use_gae) {
+  const int64_t steps = rewards.size(0);
+  const int64_t workers = rewards.size(1);
+  NEUROMOD_CHECK(values.size(0) == steps + 1, "values must hold V(s_T) as the last row");
+  const torch::Tensor r = rewards.contiguous(), m = masks.contiguous(), v = values.contiguous();
+  torch::Tensor returns = torch::empty({steps, workers});
+  torch::Tensor advantages = torch::empty({steps, workers});
+  const float* rp = r.data_ptr<float>();
+  const float* mp = m.data_ptr<float>();
+  const float* vp = v.data_ptr<float>();
+  float* ret = returns.data_ptr<float>();
+  float* adv = advantages.data_ptr<float>();
+  const float g = static_cast<float>(gamma);
+  const float gt = static_cast<float>(gamma * gae_tau);
+  for (int64_t w = 0; w < workers; ++w) {
+    float running_return = vp[steps * workers + w];
+    float running_adv = 0.0f;
+    for (int64_t t = steps - 1; t >= 0; --t) {
+      const int64_t i = t * workers + w;
+      running_return = rp[i] + g * mp[i] * running_return;
+      ret[i] = running_return;
+      if (use_gae) {
+        const float delta = rp[i] + g * mp[i] * vp[i + workers] - vp[i];
+        running_adv = running_adv * gt * mp[i] + delta;
+      } else {
+        running_adv = running_return - vp[i];
+      }
+      adv[i] = running_adv;
+    }
+  }
+  return {returns, advantages};
+}
+
+torch::Tensor NormalizeAdvantages(const torch::Tensor& advantages) {
+  return (advantages - advantages.mean()) / (advantages.std() + 1e-6);
+}
+
+PpoSamples PpoSamples::IndexSelect(const torch::Tensor& index) const {
+  return {states.index_select(0, index), actions.index_select(0, index),
+          old_log_probs.index_select(0, index), returns.index_select(0, index),
+          advantages.index_select(0, index)};
+}
+
+PpoSamples PpoSamples::Slice(int64_t start, int64_t length) const {
+  return {states.narrow(0, start, length), actions.narrow(0, start, length),
+          old_log_probs.narrow(0, start, length), returns.narrow(0, start, length),
+          advantages.narrow(0, start, length)};
+}
+
+PpoLoss ComputePpoLoss(ActorCriticImpl& net, const PpoSamples& batch, const PpoOptions& options) {
+  const ActorCriticOutput out = net.Forward(batch.states);
+  const torch::Tensor log_probs_all = torch::log_softmax(out.logits, -1);
+  const torch::Tensor log_probs = log_probs_all.gather(1, batch.actions.unsqueeze(1)).squeeze(1);
+  const torch::Tensor entropy = -(log_probs_all.exp() * log_probs_all).sum(-1).mean();
+  const torch::Tensor ratio = (log_probs - batch.old_log_probs).exp();
+  const torch::Tensor surrogate = ratio * batch.advantages;
+  const torch::Tensor clipped =
+      ratio.clamp(1.0 - options.ppo_ratio_clip, 1.0 + options.ppo_ratio_clip) * batch.advantages;
+  const torch::Tensor policy = -torch::min(surrogate, clipped).mean();
+  const torch::Tensor value = 0.5 * (batch.returns - out.value).pow(2).mean();
+  const torch::Tensor total =
+      policy - options.entropy_weight * entropy + options.value_loss_weight * value;
+  return {total, policy, value, entropy};
+}
+
+int64_t MinibatchPlan::num_updates() const {
+  if (batch_size == 0) return 0;
+  return static_cast<int64_t>(permutations.size()) * ((num_samples + batch_size - 1) / batch_size);
+}
+
+MinibatchPlan PlanMinibatches(int64_t num_samples, const PpoOptions& options,
+                              at::Generator& generator) {
+  MinibatchPlan plan;
+  plan.num_samples = num_samples;
+  plan.batch_size = std::max<int64_t>(1, num_samples / options.num_mini_batches);
+  // Reference Batcher: epoch 1 shuffles and exhausts the batcher; later epochs find it at its
+  // end (it is never reset), so they draw no minibatch.
+  const int epochs = options.reference_batcher ? 1 : options.optimization_epochs;
+  for (int e = 0; e < epochs; ++e) {
+    plan.permutations.push_back(
+        torch::randperm(num_samples, generator, torch::TensorOptions().dtype(torch::kLong)));
+  }
+  return plan;
+}
+
+RolloutStorage::RolloutStorage(int64_t steps, int64_t workers, int64_t obs_dim)
+    : states(torch::zeros({steps, workers, obs_dim})),
+      actions(torch::zeros({steps, workers}, torch::kLong)),
+      log_probs(torch::zeros({steps, workers})),
+      values(torch::zeros({steps + 1, workers})),
+      rewards(torch::zeros({steps, workers})),
+      masks(torch::zeros({steps, workers})) {}
+
+Ppo::Ppo(const PpoOptions& options, std::shared_ptr<ActorCriticImpl> network,
+         std::vector<torch::Tensor> trainable, at::Generator generator, ObservationEncoder encoder)
+    : options_(options),
+      network_(std::move(network)),
+      generator_(std::move(generator)),
+      encoder_(encoder) {
+  SetTrainable(std::move(trainable));
+}
+
+void Ppo::SetTrainable(std::vector<torch::Tensor> trainable) {
+  auto next = std::make_unique<FlatRmsprop>(std::move(trainable),
+                                            RmspropOptions()
+                                                .lr(options_.learning_rate)
+                                                .alpha(options_.rmsprop_alpha)
+                                                .eps(options_.rmsprop_eps));
+  if (optimizer_) next->InheritState(*optimizer_);
+  optimizer_ = std::move(next);
+}
+
+void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationStats& stats) {
+  const int64_t steps = options_.rollout_length;
+  const int workers = envs.num_envs();
+  if (!storage_ || storage_->states.size(1) != workers) {
+    storage_ = std::make_unique<RolloutStorage>(steps, workers, encoder_.encoded_dim());
+    action_buffer_.assign(static_cast<size_t>(workers), 0);
+  }
+  RolloutStorage& s = *storage_;
+  torch::NoGradGuard no_grad;
+  const int64_t width = encoder_.encoded_dim();
+  float* states = s.states.data_ptr<float>();
+  int64_t* actions = s.actions.data_ptr<int64_t>();
+  float* log_probs = s.log_probs.data_ptr<float>();
+  float* values = s.values.data_ptr<float>();
+  float* rewards = s.rewards.data_ptr<float>();
+  float* masks = s.masks.data_ptr<float>();
+  double seconds_env = 0.0, seconds_inference = 0.0;
+  for (int64_t t = 0; t <= steps; ++t) {
+    auto start = std::chrono::steady_clock::now();
+    if (t == steps) {
+      // V(s_T) for bootstrapping, encoded into a scratch row block.
+      const torch::Tensor last = encoder_.Encode(envs.observations(), workers, label);
+      const torch::Tensor v = network_->Forward(last).value.contiguous();
+      std::memcpy(values + steps * workers, v.data_ptr<float>(), sizeof(float) * workers);
+      seconds_inference += Seconds(start);
+      break;
+    }
+    float* row = states + t * workers * width;
+    encoder_.Encode(envs.observations(), workers, label, row);
+    const ActorCriticOutput out = network_->Forward(s.states[t]);
+    const torch::Tensor logp = torch::log_softmax(out.logits, -1).contiguous();
+    const torch::Tensor u = torch::rand({workers}, generator_);
+    const torch::Tensor v = out.value.contiguous();
+    const int64_t num_actions = logp.size(1);
+    const float* lp = logp.data_ptr<float>();
+    const float* up = u.data_ptr<float>();
+    const float* vp = v.data_ptr<float>();
+    for (int w = 0; w < workers; ++w) {
+      // Inverse-CDF sample from the categorical distribution.
+      const float* l = lp + w * num_actions;
+      double total = 0.0;
+      for (int64_t a = 0; a < num_actions; ++a) total += std::exp(static_cast<double>(l[a]));
+      const double target = static_cast<double>(up[w]) * total;
+      double cumulative = 0.0;
+      int64_t chosen = num_actions - 1;
+      for (int64_t a = 0; a < num_actions; ++a) {
+        cumulative += std::exp(static_cast<double>(l[a]));
+        if (target < cumulative) {
+          chosen = a;
+          break;
+        }
+      }
+      action_buffer_[static_cast<size_t>(w)] = chosen;
+      actions[t * workers + w] = chosen;
+      log_probs[t * workers + w] = l[chosen];
+      values[t * workers + w] = vp[w];
+    }
+    seconds_inference += Seconds(start);
+    start = std::chrono::steady_clock::now();
+    envs.Step(action_buffer_);
+    const auto r = envs.rewards();
+    const auto term = envs.terminated();
+    const auto trunc = envs.truncated();
+    for (int w = 0; w < workers; ++w) {
+      rewards[t * workers + w] = static_cast<float>(r[static_cast<size_t>(w)]);
+      const bool done = term[static_cast<size_t>(w)] || trunc[static_cast<size_t>(w)];
+      masks[t * workers + w] = done ? 0.0f : 1.0f;
+      if (done) stats.episode_returns.push_back(envs.episode_returns()[static_cast<size_t>(w)]);
+    }
+    seconds_env += Seconds(start);
+  }
+  stats.env_steps += steps * workers;
+  stats.seconds_env += seconds_env;
+  stats.seconds_inference += seconds_inference;
+}
+
+PpoSamples Ppo::ProcessRollout() const {
+  NEUROMOD_CHECK(storage_ != nullptr, "no rollout collected");
+  const RolloutStorage& s = *storage_;
+  const ReturnsAndAdvantages ra = ComputeReturnsAndAdvantages(
+      s.rewards, s.masks, s.values, options_.gamma, options_.gae_tau, options_.use_gae);
+  const int64_t m = s.actions.numel();
+  return {s.states.reshape({m, -1}).clone(), s.actions.reshape({m}).clone(),
+          s.log_probs.reshape({m}).clone(), ra.returns.reshape({m}), ra.advantages.reshape({m})};
+}
+
+void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
+                 lifelong::IterationStats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  PpoSamples data = samples;
+  data.advantages = NormalizeAdvantages(samples.advantages);
+  torch::Tensor params_before, square_avg_before;
+  {
+    torch::NoGradGuard no_grad;
+    params_before = optimizer_->flat_params().clone();
+    square_avg_before = optimizer_->square_avg().clone();
+  }
+  const MinibatchPlan plan = PlanMinibatches(data.size(), options_, generator_);
+  double sum_policy = 0.0, sum_value = 0.0, sum_entropy = 0.0, sum_penalty = 0.0, sum_norm = 0.0;
+  int64_t updates = 0;
+  for (const torch::Tensor& permutation : plan.permutations) {
+    const PpoSamples shuffled = data.IndexSelect(permutation);
+    for (int64_t begin = 0; begin < plan.num_samples; begin += plan.batch_size) {
+      const int64_t length = std::min(plan.batch_size, plan.num_samples - begin);
+      const PpoSamples batch = shuffled.Slice(begin, length);
+      optimizer_->ZeroGrad();
+      const PpoLoss loss = ComputePpoLoss(*network_, batch, options_);
+      const torch::Tensor figures =
+          torch::stack({loss.total, loss.policy, loss.value, loss.entropy}).detach();
+      const float* f = figures.data_ptr<float>();
+      double pen = 0.0;
+      if (std::isfinite(f[0])) {
+        loss.total.backward();
+        if (penalty) {
+          torch::NoGradGuard no_grad;
+          torch::Tensor grad = optimizer_->flat_grad();
+          pen = penalty(optimizer_->flat_params(), grad);
+        }
+      }
+      if (!std::isfinite(f[0]) || !std::isfinite(pen)) {
+        torch::NoGradGuard no_grad;
+        optimizer_->flat_params().copy_(params_before);
+        optimizer_->square_avg().copy_(square_avg_before);
+        optimizer_->ZeroGrad();
+        throw RuntimeFailure(internal::Concat("PPO loss is not finite (", f[0] + pen,
+                                              ") at update ", updates, "; parameters restored"));
+      }
+      sum_norm += optimizer_->ClipGradNorm(options_.gradient_clip);
+      optimizer_->Step();
+      sum_policy += f[1];
+      sum_value += f[2];
+      sum_entropy += f[3];
+      sum_penalty += pen;
+      ++updates;
+    }
+  }
+  NEUROMOD_CHECK(optimizer_->GradientsBound(), "gradients left the flat buffer");
+  const double n = std::max<int64_t>(1, updates);
+  stats.policy_loss = sum_policy / n;
+  stats.value_loss = sum_value / n;
+  stats.entropy = sum_entropy / n;
+  stats.penalty = sum_penalty / n;
+  stats.grad_norm = sum_norm / n;
+  stats.seconds_update += Seconds(start);
+}
+
+void Ppo::ActGreedy(std::span<const std::byte> observations, int batch, int label,
+                    std::span<int64_t> actions) {
+  NEUROMOD_CHECK(static_cast<int>(actions.size()) >= batch, "action buffer too small");
+  torch::NoGradGuard no_grad;
+  if (!eval_buffer_.defined() || eval_buffer_.size(0) != batch) {
+    eval_buffer_ = torch::empty({batch, encoder_.encoded_dim()});
+  }
+  encoder_.Encode(observations, batch, label, eval_buffer_.data_ptr<float>());
+  const torch::Tensor best = network_->Forward(eval_buffer_).logits.argmax(-1).contiguous();
+  const int64_t* b = best.data_ptr<int64_t>();
+  for (int i = 0; i < batch; ++i) actions[static_cast<size_t>(i)] = b[i];
+}
+
+std::vector<float> Ppo::ActionProbabilities(std::span<const std::byte> observation, int label) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = encoder_.Encode(observation, 1, label);
+  const torch::Tensor p = torch::softmax(network_->Forward(x).logits, -1).contiguous();
+  return std::vector<float>(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+}
+
+}  // namespace neuromod::rl
