@@ -53,6 +53,11 @@ void FlatRmsprop::Step() {
   square_avg_.mul_(options_.alpha()).addcmul_(flat_grad_, flat_grad_, 1.0 - options_.alpha());
   torch::sqrt_out(scratch_, square_avg_).add_(options_.eps());
   flat_.addcdiv_(flat_grad_, scratch_, -options_.lr());
+  MarkParamsModified();
+}
+
+void FlatRmsprop::MarkParamsModified() {
+  for (const auto& p : params_) torch::autograd::impl::bump_version(p);
 }
 
 void FlatRmsprop::InheritState(const FlatRmsprop& other) {

@@ -38,6 +38,10 @@ class FlatRmsprop {
   // clip_grad_norm_: coefficient max_norm / (norm + 1e-6)). Returns the norm before clipping.
   double ClipGradNorm(double max_norm);
   void Step();
+  // Bumps every parameter's version counter. Writes through the flat buffer do not (the
+  // parameters are not views of it), and caches keyed on `_version()` (the masked layers'
+  // effective weights) must see them: Step() calls this; so must anyone else writing `flat_params`.
+  void MarkParamsModified();
   // True if every gradient still lives in the flat buffer (autograd accumulated in place).
   bool GradientsBound() const;
 

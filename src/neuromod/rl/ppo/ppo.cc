@@ -319,6 +319,7 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
         torch::NoGradGuard no_grad;
         optimizer_->flat_params().copy_(params_before);
         optimizer_->square_avg().copy_(square_avg_before);
+        optimizer_->MarkParamsModified();
         optimizer_->ZeroGrad();
         throw RuntimeFailure(internal::Concat("PPO loss is not finite (", f[0] + pen,
                                               ") at update ", updates, "; parameters restored"));

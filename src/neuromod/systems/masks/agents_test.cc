@@ -87,11 +87,28 @@ TEST(MaskAgent, BackboneFrozenAndOldMasksUntouched) {
   EXPECT_EQ(a["layers"][0]["coefficients"].size(), 2u);
   EXPECT_EQ(a["layers"][0]["hamming"][0][0], 0);
   EXPECT_GT(a["layers"][0]["hamming"][0][1].get<int64_t>(), 0);
-  EXPECT_EQ(a["mask_bytes_per_task"].get<int64_t>(),
-            (6 * 200 + 200 * 200 * 2 + 200 * 3 + 200 + 7 * 5) / 8);
+  // Bit-packed per layer: 6·200/8 + 2·200·200/8 + 200·3/8 + 200/8.
+  EXPECT_EQ(a["mask_bytes_per_task"].get<int64_t>(), 150 + 5000 + 5000 + 75 + 25);
   const double ones = a["layers"][0]["fraction_ones"][0];
   EXPECT_GT(ones, 0.4);
   EXPECT_LT(ones, 0.6);
+}
+
+TEST(MaskAgent, InferenceCacheSeesOptimiserSteps) {
+  nn::MaskedLinear layer(nn::MaskedLinearOptions(3, 2), at::make_generator<at::CPUGeneratorImpl>(2));
+  rl::FlatRmsprop opt(layer->CurrentTrainableParameters(), rl::RmspropOptions().lr(1.0));
+  const auto x = torch::ones({1, 3});
+  torch::Tensor before;
+  {
+    torch::NoGradGuard ng;
+    before = layer->forward(x).clone();
+  }
+  layer->forward(x).sum().backward();
+  opt.Step();  // lr 1 moves every score by ~1: signs flip
+  torch::NoGradGuard ng;
+  const auto after = layer->forward(x);
+  EXPECT_TRUE(torch::allclose(after, torch::mm(x, (layer->weight() * layer->Mask(0)).t())));
+  EXPECT_FALSE(torch::equal(before, after));
 }
 
 TEST(MaskAgent, UnseenTaskUsesTaskZeroMask) {
@@ -190,12 +207,12 @@ TEST(Ewc, FisherPenaltyAndOnlineUpdate) {
   EXPECT_TRUE(torch::allclose(online, torch::tensor({2.0f, 1.0f})));
   const auto first = OnlineFisher(torch::Tensor(), torch::tensor({3.0f, 1.0f}), 0.5);
   EXPECT_TRUE(torch::allclose(first, torch::tensor({1.5f, 0.5f})));
-  // Penalty λ Σ F (θ − θ*)² = 100·(2·0.25 + 1·4) = 450; gradient 2λF(θ − θ*) = (−100, 400).
+  // Penalty λ Σ F (θ − θ*)² = 100·(2·0.25 + 1·4) = 450; gradient 2λF(θ − θ*) = (−200, 400).
   torch::Tensor grad = torch::tensor({1.0f, 1.0f});
   const double pen = EwcPenalty(torch::tensor({0.5f, 3.0f}), torch::tensor({1.0f, 1.0f}),
                                 torch::tensor({2.0f, 1.0f}), 100.0, grad);
   EXPECT_NEAR(pen, 450.0, 1e-4);
-  EXPECT_TRUE(torch::allclose(grad, torch::tensor({-99.0f, 401.0f})));
+  EXPECT_TRUE(torch::allclose(grad, torch::tensor({-199.0f, 401.0f})));
 }
 
 TEST(Ewc, AgentAccumulatesFisherAtTaskEnd) {
