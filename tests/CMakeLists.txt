@@ -34,3 +34,9 @@ endforeach()
 if(TARGET ctgraph_images_test)
   target_link_libraries(ctgraph_images_test PRIVATE OpenSSL::Crypto)
 endif()
+
+# The installed package works for a user project.
+add_test(NAME install_consumer_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_consumer_test PROPERTIES TIMEOUT 600)

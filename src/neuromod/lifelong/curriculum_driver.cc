@@ -50,6 +50,7 @@ Json ResolveCurriculum(const Json& config) {
 int RunCurriculum(const Json& resolved_in, const RunRequest& request) {
   Json resolved = resolved_in;
   resolved.erase("resolved_methods");
+  resolved.erase("_config_root");
   CurriculumOptions options = CurriculumSchema().Parse(resolved);
   if (!request.methods.empty()) options.methods = request.methods;
   for (const auto& m : options.methods) MethodRegistry::Global().Get(m, "method");
