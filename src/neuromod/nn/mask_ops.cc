@@ -33,11 +33,26 @@ std::string MaskCombinationName(MaskCombination c) {
   return "?";
 }
 
+namespace {
+// 1[S >= 0] (or 1[S > 0]) as float with vectorised float ops only: comparisons into bool tensors
+// are ~8x slower in LibTorch 1.13 on CPU and dominated the masked update. floor(clamp(S, −1, 0)) is
+// −1 for S < 0 and 0 (or −0) for S >= 0, so adding 1 gives 1[S >= 0] exactly, ties → 1 as in the
+// reference; ceil(clamp(S, 0, 1)) is 1[S > 0]. (A NaN score gives NaN rather than 0.)
+torch::Tensor BinaryMask(const torch::Tensor& scores, bool strict) {
+  if (strict) return torch::clamp(scores, 0.0, 1.0).ceil_();
+  return torch::clamp(scores, -1.0, 0.0).floor_().add_(1.0);
+}
+// g(S): binary mask, or S·1[S >= 0] = max(S, 0) for the continuous mask (the strict variant gives
+// the same values: S = 0 contributes 0 either way).
+torch::Tensor MaskValues(const torch::Tensor& scores, MaskType type, bool strict) {
+  if (type == MaskType::kBinary) return BinaryMask(scores, strict);
+  return torch::clamp_min(scores, 0.0);
+}
+}  // namespace
+
 torch::Tensor ThresholdMask(const torch::Tensor& scores, MaskType type, bool strict) {
   torch::NoGradGuard no_grad;
-  const torch::Tensor keep = strict ? scores.gt(0) : scores.ge(0);
-  if (type == MaskType::kBinary) return keep.to(scores.scalar_type());
-  return scores * keep;
+  return MaskValues(scores, type, strict);
 }
 
 namespace {
@@ -48,9 +63,8 @@ class MaskedWeightFunction : public torch::autograd::Function<MaskedWeightFuncti
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& scores,
                                const torch::Tensor& weight, bool continuous, bool strict) {
     ctx->save_for_backward({weight});
-    const torch::Tensor keep = strict ? scores.gt(0) : scores.ge(0);
-    if (continuous) return torch::where(keep, weight * scores, torch::zeros({}, weight.options()));
-    return torch::where(keep, weight, torch::zeros({}, weight.options()));
+    return MaskValues(scores, continuous ? MaskType::kContinuous : MaskType::kBinary, strict)
+        .mul_(weight);
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
@@ -67,9 +81,7 @@ torch::Tensor MaskedWeight(const torch::Tensor& scores, const torch::Tensor& wei
   NEUROMOD_CHECK(scores.sizes() == weight.sizes(), "scores and weight shapes differ");
   if (!torch::GradMode::is_enabled() || !scores.requires_grad()) {
     torch::NoGradGuard no_grad;
-    const torch::Tensor keep = strict ? scores.gt(0) : scores.ge(0);
-    if (type == MaskType::kContinuous) return weight * scores * keep;
-    return weight * keep;
+    return MaskValues(scores, type, strict).mul_(weight);
   }
   return MaskedWeightFunction::apply(scores, weight, type == MaskType::kContinuous, strict);
 }

@@ -9,6 +9,46 @@
 
 namespace neuromod::nn {
 
+namespace {
+
+// S_eff = c_t·S_t + Σ_{j<t} c_j·P_j for coefficients c = softmax(β[t, 0..t]) and the detached
+// previous scores P ([t, numel]). One autograd node with hand-written backward (grad_S_t = c_t·g,
+// grad_c_j = <g, P_j>, grad_c_t = <g, S_t>): the generic graph (a [1, t] × [t, numel] product and
+// a broadcast product) cost ~10x more, mostly in the degenerate-shape GEMM of its backward.
+class CombineScoresFunction : public torch::autograd::Function<CombineScoresFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& coeff,
+                               const torch::Tensor& own, const torch::Tensor& previous) {
+    ctx->save_for_backward({coeff, own, previous});
+    const torch::Tensor c = coeff.contiguous();
+    const float* cp = c.data_ptr<float>();
+    const int64_t t = previous.size(0);
+    torch::Tensor out = own.mul(static_cast<double>(cp[t]));
+    torch::Tensor flat = out.view({-1});
+    for (int64_t j = 0; j < t; ++j) flat.add_(previous[j], static_cast<double>(cp[j]));
+    return out;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const torch::Tensor& coeff = saved[0];
+    const torch::Tensor& own = saved[1];
+    const torch::Tensor& previous = saved[2];
+    const torch::Tensor g = grads[0].contiguous();
+    const torch::Tensor gflat = g.view({-1});
+    const int64_t t = previous.size(0);
+    torch::Tensor grad_coeff = torch::empty({t + 1});
+    float* gc = grad_coeff.data_ptr<float>();
+    for (int64_t j = 0; j < t; ++j) gc[j] = torch::dot(gflat, previous[j]).item<float>();
+    gc[t] = torch::dot(gflat, own.reshape({-1})).item<float>();
+    const float ct = coeff.contiguous().data_ptr<float>()[t];
+    return {grad_coeff, g.mul(static_cast<double>(ct)), torch::Tensor()};
+  }
+};
+
+}  // namespace
+
 MaskedLayer::MaskedLayer(std::vector<int64_t> weight_shape, int64_t fan_in,
                          const MaskedLayerOptions& options, at::Generator generator)
     : options_(options), fan_in_(fan_in) {
@@ -72,9 +112,7 @@ torch::Tensor MaskedLayer::EffectiveScores() {
   if (!UsesCombination()) return own;
   RefreshPrevious();
   const torch::Tensor coeff = torch::softmax(beta_[task_].narrow(0, 0, task_ + 1), 0);
-  // Σ_{j<t} c_j S_j (detached) as one [1, t] × [t, numel] product, plus c_t S_t.
-  const torch::Tensor old = torch::mm(coeff.narrow(0, 0, task_).unsqueeze(0), previous_);
-  return old.view(own.sizes()) + coeff[task_] * own;
+  return CombineScoresFunction::apply(coeff, own, previous_);
 }
 
 torch::Tensor MaskedLayer::EffectiveWeight() {

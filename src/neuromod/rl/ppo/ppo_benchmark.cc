@@ -5,11 +5,14 @@
 //
 // torch::set_num_threads(1) is set deliberately: these tensors are far too small for intra-op
 // parallelism to pay off, and a run of the experiment uses one thread per seed (2 cores → two
-// seeds side by side), so single-thread figures are the relevant ones.
+// seeds side by side), so single-thread figures are the relevant ones. OpenBLAS's own thread pool
+// is set to 1 as well (torch::set_num_threads does not reach it; its spinning workers doubled the
+// update time).
 #include <ATen/CPUGeneratorImpl.h>
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include "neuromod/rl/blas_threads.h"
 #include "neuromod/rl/networks.h"
 #include "neuromod/rl/ppo/bandit_test_env.h"
 #include "neuromod/rl/ppo/ppo.h"
@@ -21,14 +24,16 @@ namespace {
 
 const bool kSingleThread = [] {
   torch::set_num_threads(1);
+  SetBlasThreads(1);  // OpenBLAS's pool is not covered by torch::set_num_threads
   return true;
 }();
 
 constexpr int64_t kInput = 152;
 constexpr int64_t kActions = 3;
 
-std::shared_ptr<ActorCriticImpl> MakeNet(bool masked, at::Generator gen) {
-  if (!masked) {
+// kind 0: plain; 1: masked, BLC on its second task (combination active); 2: masked, first task.
+std::shared_ptr<ActorCriticImpl> MakeNet(int64_t kind, at::Generator gen) {
+  if (kind == 0) {
     return std::make_shared<CategoricalActorCriticNetImpl>(ActorCriticNetOptions(kInput, kActions),
                                                            gen);
   }
@@ -38,6 +43,7 @@ std::shared_ptr<ActorCriticImpl> MakeNet(bool masked, at::Generator gen) {
               nn::MaskCombination::kBalancedLinear)),
       gen);
   net->SetTask(0, true);
+  if (kind == 2) return net;
   net->EndTask();
   net->SetTask(1, true);
   return net;
@@ -52,7 +58,7 @@ PpoSamples FakeSamples(at::Generator& gen) {
 void BM_PpoUpdate(benchmark::State& state) {
   (void)kSingleThread;
   auto gen = at::make_generator<at::CPUGeneratorImpl>(1);
-  auto net = MakeNet(state.range(0) != 0, gen);
+  auto net = MakeNet(state.range(0), gen);
   Ppo ppo(PpoOptions{}, net, net->TrainableParameters(), gen,
           ObservationEncoder(env::Space::Box({144}, env::DType::kUInt8, 0, 255), 8));
   const PpoSamples samples = FakeSamples(gen);
@@ -61,13 +67,14 @@ void BM_PpoUpdate(benchmark::State& state) {
     ppo.Update(samples, {}, stats);
     benchmark::DoNotOptimize(stats.policy_loss);
   }
-  state.SetLabel(state.range(0) ? "masked (BLC, task 1)" : "plain");
+  const char* labels[] = {"plain", "masked (BLC, task 1)", "masked (task 0, no combination)"};
+  state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(BM_PpoUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoUpdate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_RolloutInference(benchmark::State& state) {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(1);
-  auto net = MakeNet(state.range(0) != 0, gen);
+  auto net = MakeNet(state.range(0), gen);
   const torch::Tensor x = torch::rand({128, 4, kInput}, gen);
   torch::NoGradGuard no_grad;
   for (auto _ : state) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "neuromod/core/error.h"
+#include "neuromod/rl/blas_threads.h"
 
 namespace neuromod::systems::masks {
 
@@ -19,7 +20,10 @@ PpoAgent::PpoAgent(const rl::PpoOptions& options, const lifelong::AgentContext& 
       generator_(at::make_generator<at::CPUGeneratorImpl>(context.seed)),
       seen_(static_cast<size_t>(std::max(context.num_tasks, 1)), 0) {
   NEUROMOD_CHECK(context.num_actions > 0, "the agent needs a discrete action space");
-  if (context.threads > 0) torch::set_num_threads(context.threads);
+  if (context.threads > 0) {
+    torch::set_num_threads(context.threads);
+    rl::SetBlasThreads(context.threads);
+  }
 }
 
 void PpoAgent::Init(std::shared_ptr<rl::ActorCriticImpl> network) {
