@@ -171,4 +171,49 @@ TEST(Cli, RunRefusesANonEmptyOutputDirectory) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
+  const fs::path dir = TempDir("ct8");
+  const Result r = Cli("run ct8 --method mask-blc,ppo,ste --seed 0 --steps-per-task 1024 --quiet "
+                       "--out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("| mask-blc | "), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "experiment.yaml"));
+  for (const std::string m : {"mask-blc", "ppo", "ste"}) {
+    const fs::path run = dir / m / "seed0";
+    std::ifstream in(run / "summary.json");
+    const Json s = Json::parse(in);
+    for (const char* key : {"experiment", "method", "seed", "wall_seconds", "env_steps",
+                            "total_eval", "forward_transfer", "final_eval"}) {
+      EXPECT_TRUE(s.contains(key)) << m << " lacks " << key;
+    }
+    EXPECT_EQ(s["env_steps"], 8 * 1024);
+    EXPECT_EQ(s["final_eval"].size(), 8u);
+    EXPECT_TRUE(fs::exists(run / "eval.csv"));
+    EXPECT_TRUE(fs::exists(run / "train.csv"));
+    EXPECT_TRUE(fs::exists(run / "checkpoint" / "state.json"));
+    if (m != "ste") {
+      EXPECT_EQ(s["forward_transfer"]["per_task"].size(), 8u) << m;
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "lifelong_evaluation.png"));
+  // The trained masks reload for evaluation.
+  const Result eval = Cli("run ct8 --method mask-blc --seed 0 --steps-per-task 1024 --eval-only "
+                          "--out " + dir.string());
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  std::ifstream in(dir / "mask-blc" / "seed0" / "eval_only.json");
+  const Json e = Json::parse(in);
+  EXPECT_EQ(e["eval"].size(), 8u);
+  // A finished directory is refused without --resume/--force; --resume leaves it as it is.
+  EXPECT_EQ(Cli("run ct8 --method ppo --seed 0 --steps-per-task 1024 --out " + dir.string()).status,
+            2);
+  EXPECT_EQ(Cli("run ct8 --method mask-blc,ppo,ste --seed 0 --steps-per-task 1024 --quiet "
+                "--resume --out " + dir.string()).status,
+            0);
+  const Result report = Cli("report " + dir.string() + " --no-plots");
+  ASSERT_EQ(report.status, 0) << report.err;
+  EXPECT_NE(report.out.find("| ppo | "), std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace

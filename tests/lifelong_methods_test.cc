@@ -1,0 +1,99 @@
+// The real Chapter 5 methods through the curriculum protocol on a short CT8: determinism,
+// checkpoint/resume equals an uninterrupted run, and every method completes with sane outputs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "neuromod/core/config_io.h"
+#include "neuromod/core/files.h"
+#include "neuromod/lifelong/curriculum.h"
+#include "neuromod/lifelong/curriculum_run.h"
+#include "neuromod/systems/runtime/compute.h"
+
+namespace neuromod::lifelong {
+namespace {
+namespace fs = std::filesystem;
+
+struct ShortCt8 {
+  CurriculumOptions options;
+  std::vector<TaskSpec> tasks;
+  ShortCt8() {
+    runtime::SetTorchThreads(1);
+    Json c = LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/experiments/ct8.yaml");
+    c["steps_per_task"] = 2048;  // 4 iterations of 4 workers x 128 steps
+    c["eval_interval"] = 2;
+    c["checkpoint_interval"] = 3;
+    c["tasks"] = Json(std::vector<Json>(c["tasks"].begin(), c["tasks"].begin() + 3));
+    options = CurriculumSchema().Parse(c);
+    tasks = ParseTasks(options.tasks, std::string(NEUROMOD_SOURCE_DIR) + "/configs", 8);
+  }
+  RunSpec Spec(const std::string& method, const fs::path& dir) const {
+    RunSpec s;
+    s.options = &options;
+    s.tasks = &tasks;
+    s.method = method;
+    s.method_config = MethodConfig(options, method);
+    s.seed = 1;
+    s.dir = dir.string();
+    return s;
+  }
+};
+
+fs::path Temp(const std::string& name) {
+  auto p = fs::temp_directory_path() / ("neuromod_methods_" + name + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+class MethodsTest : public testing::TestWithParam<std::string> {};
+
+TEST_P(MethodsTest, ResumeAfterAKillEqualsAnUninterruptedRun) {
+  const ShortCt8 ct8;
+  const auto straight = Temp("straight" + GetParam());
+  const auto resumed = Temp("resumed" + GetParam());
+  const RunOutcome full = ExecuteRun(ct8.Spec(GetParam(), straight));
+  ASSERT_TRUE(full.completed) << full.error;
+  // 12 iterations in all; checkpoints at 3 (mid task 0), 4 (boundary), 6, 8, 9 (mid task 2).
+  RunSpec first = ct8.Spec(GetParam(), resumed);
+  first.stop_after_iterations = 10;
+  EXPECT_FALSE(ExecuteRun(first).completed);
+  RunSpec second = ct8.Spec(GetParam(), resumed);
+  second.resume = true;
+  const RunOutcome rest = ExecuteRun(second);
+  ASSERT_TRUE(rest.completed) << rest.error;
+  EXPECT_EQ(ReadFile((straight / "eval.csv").string()), ReadFile((resumed / "eval.csv").string()));
+  EXPECT_EQ(ReadFile((straight / "train.csv").string()), ReadFile((resumed / "train.csv").string()));
+  const Json a = Json::parse(ReadFile((straight / "summary.json").string()));
+  const Json b = Json::parse(ReadFile((resumed / "summary.json").string()));
+  EXPECT_EQ(a["total_eval"], b["total_eval"]);
+  EXPECT_EQ(a["final_eval"], b["final_eval"]);
+  EXPECT_EQ(a["env_steps"], 3 * 2048);
+  EXPECT_EQ(full.eval_rows.size(), 6u);
+  fs::remove_all(straight);
+  fs::remove_all(resumed);
+}
+
+TEST_P(MethodsTest, SameSeedSameNumbers) {
+  const ShortCt8 ct8;
+  const auto a = Temp("a" + GetParam());
+  const auto b = Temp("b" + GetParam());
+  ASSERT_TRUE(ExecuteRun(ct8.Spec(GetParam(), a)).completed);
+  ASSERT_TRUE(ExecuteRun(ct8.Spec(GetParam(), b)).completed);
+  EXPECT_EQ(ReadFile((a / "train.csv").string()), ReadFile((b / "train.csv").string()));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+INSTANTIATE_TEST_SUITE_P(Chapter5, MethodsTest,
+                         testing::Values("mask-blc", "mask-lc", "mask-ri", "ewc-mh", "ewc-sh",
+                                         "ppo", "ste"),
+                         [](const auto& info) {
+                           std::string s = info.param;
+                           for (auto& c : s) {
+                             if (c == '-') c = '_';
+                           }
+                           return s;
+                         });
+
+}  // namespace
+}  // namespace neuromod::lifelong
