@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "neuromod/core/error.h"
 
@@ -11,39 +12,47 @@ namespace neuromod::nn {
 
 namespace {
 
-// S_eff = c_t·S_t + Σ_{j<t} c_j·P_j for coefficients c = softmax(β[t, 0..t]) and the detached
-// previous scores P ([t, numel]). One autograd node with hand-written backward (grad_S_t = c_t·g,
-// grad_c_j = <g, P_j>, grad_c_t = <g, S_t>): the generic graph (a [1, t] × [t, numel] product and
-// a broadcast product) cost ~10x more, mostly in the degenerate-shape GEMM of its backward.
+// S_eff = c_t·S_t + Σ_{j<t} c_j·P_j with c = softmax(β[t, 0..t]) and the detached previous scores
+// P ([t, numel]), as one autograd node with a hand-written backward: g_j = <∂L/∂S_eff, P_j>,
+// g_t = <∂L/∂S_eff, S_t>, ∂L/∂β[t, j] = c_j (g_j − Σ_k c_k g_k), ∂L/∂S_t = c_t ∂L/∂S_eff. The
+// generic graph (select/narrow/softmax on β, a [1, t] × [t, numel] product, a broadcast product)
+// cost several times more, mostly in the degenerate-shape GEMM of its backward and in tiny ops.
 class CombineScoresFunction : public torch::autograd::Function<CombineScoresFunction> {
  public:
-  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& coeff,
-                               const torch::Tensor& own, const torch::Tensor& previous) {
-    ctx->save_for_backward({coeff, own, previous});
-    const torch::Tensor c = coeff.contiguous();
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& beta,
+                               const torch::Tensor& own, const torch::Tensor& previous,
+                               int64_t task) {
+    const torch::Tensor row = beta[task].narrow(0, 0, task + 1).to(torch::kDouble).contiguous();
+    const torch::Tensor c = torch::softmax(row, 0).to(torch::kFloat);
+    ctx->save_for_backward({c, own, previous});
+    ctx->saved_data["task"] = task;
+    ctx->saved_data["num_tasks"] = beta.size(0);
     const float* cp = c.data_ptr<float>();
-    const int64_t t = previous.size(0);
-    torch::Tensor out = own.mul(static_cast<double>(cp[t]));
+    torch::Tensor out = own.mul(static_cast<double>(cp[task]));
     torch::Tensor flat = out.view({-1});
-    for (int64_t j = 0; j < t; ++j) flat.add_(previous[j], static_cast<double>(cp[j]));
+    for (int64_t j = 0; j < task; ++j) flat.add_(previous[j], static_cast<double>(cp[j]));
     return out;
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
                                                  torch::autograd::variable_list grads) {
     const auto saved = ctx->get_saved_variables();
-    const torch::Tensor& coeff = saved[0];
+    const float* c = saved[0].data_ptr<float>();
     const torch::Tensor& own = saved[1];
     const torch::Tensor& previous = saved[2];
+    const int64_t t = ctx->saved_data["task"].toInt();
+    const int64_t num_tasks = ctx->saved_data["num_tasks"].toInt();
     const torch::Tensor g = grads[0].contiguous();
     const torch::Tensor gflat = g.view({-1});
-    const int64_t t = previous.size(0);
-    torch::Tensor grad_coeff = torch::empty({t + 1});
-    float* gc = grad_coeff.data_ptr<float>();
-    for (int64_t j = 0; j < t; ++j) gc[j] = torch::dot(gflat, previous[j]).item<float>();
-    gc[t] = torch::dot(gflat, own.reshape({-1})).item<float>();
-    const float ct = coeff.contiguous().data_ptr<float>()[t];
-    return {grad_coeff, g.mul(static_cast<double>(ct)), torch::Tensor()};
+    std::vector<double> gc(static_cast<size_t>(t) + 1);
+    for (int64_t j = 0; j < t; ++j) gc[static_cast<size_t>(j)] = torch::dot(gflat, previous[j]).item<double>();
+    gc[static_cast<size_t>(t)] = torch::dot(gflat, own.reshape({-1})).item<double>();
+    double mean = 0.0;
+    for (int64_t j = 0; j <= t; ++j) mean += c[j] * gc[static_cast<size_t>(j)];
+    torch::Tensor grad_beta = torch::zeros({num_tasks, num_tasks});
+    float* gb = grad_beta.data_ptr<float>() + t * num_tasks;
+    for (int64_t j = 0; j <= t; ++j) gb[j] = static_cast<float>(c[j] * (gc[static_cast<size_t>(j)] - mean));
+    return {grad_beta, g.mul(static_cast<double>(c[t])), torch::Tensor(), torch::Tensor()};
   }
 };
 
@@ -111,8 +120,7 @@ torch::Tensor MaskedLayer::EffectiveScores() {
   const torch::Tensor& own = scores_[static_cast<size_t>(task_)];
   if (!UsesCombination()) return own;
   RefreshPrevious();
-  const torch::Tensor coeff = torch::softmax(beta_[task_].narrow(0, 0, task_ + 1), 0);
-  return CombineScoresFunction::apply(coeff, own, previous_);
+  return CombineScoresFunction::apply(beta_, own, previous_, static_cast<int64_t>(task_));
 }
 
 torch::Tensor MaskedLayer::EffectiveWeight() {
