@@ -2,9 +2,11 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "neuromod/core/error.h"
 
@@ -147,6 +149,98 @@ PpoLoss ComputePpoLoss(ActorCriticImpl& net, const PpoSamples& batch, const PpoO
   const torch::Tensor total =
       policy - options.entropy_weight * entropy + options.value_loss_weight * value;
   return {total, policy, value, entropy};
+}
+
+namespace {
+
+// Inputs: logits [B, A], value [B]; constants in saved_data. Output: [4] = {total, policy, value
+// loss, entropy}; only the first element carries gradient.
+class FusedPpoLossFunction : public torch::autograd::Function<FusedPpoLossFunction> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& logits,
+                               const torch::Tensor& value, const torch::Tensor& actions,
+                               const torch::Tensor& old_log_probs, const torch::Tensor& returns,
+                               const torch::Tensor& advantages, double clip, double entropy_weight,
+                               double value_weight) {
+    const torch::Tensor l = logits.contiguous(), v = value.contiguous();
+    const torch::Tensor a = actions.contiguous(), o = old_log_probs.contiguous(),
+                        r = returns.contiguous(), adv = advantages.contiguous();
+    const int64_t batch = l.size(0), num_actions = l.size(1);
+    const float* lp = l.data_ptr<float>();
+    const float* vp = v.data_ptr<float>();
+    const int64_t* ap = a.data_ptr<int64_t>();
+    const float* op = o.data_ptr<float>();
+    const float* rp = r.data_ptr<float>();
+    const float* advp = adv.data_ptr<float>();
+    torch::Tensor grad_logits = torch::empty({batch, num_actions});
+    torch::Tensor grad_value = torch::empty({batch});
+    float* gl = grad_logits.data_ptr<float>();
+    float* gv = grad_value.data_ptr<float>();
+    double policy = 0.0, value_loss = 0.0, entropy = 0.0;
+    const double inv_b = 1.0 / static_cast<double>(batch);
+    std::vector<double> logp(static_cast<size_t>(num_actions)), p(static_cast<size_t>(num_actions));
+    for (int64_t i = 0; i < batch; ++i) {
+      const float* li = lp + i * num_actions;
+      double m = li[0];
+      for (int64_t k = 1; k < num_actions; ++k) m = std::max(m, static_cast<double>(li[k]));
+      double z = 0.0;
+      for (int64_t k = 0; k < num_actions; ++k) z += std::exp(li[k] - m);
+      const double lse = m + std::log(z);
+      double h = 0.0;
+      for (int64_t k = 0; k < num_actions; ++k) {
+        logp[static_cast<size_t>(k)] = li[k] - lse;
+        p[static_cast<size_t>(k)] = std::exp(logp[static_cast<size_t>(k)]);
+        h -= p[static_cast<size_t>(k)] * logp[static_cast<size_t>(k)];
+      }
+      const int64_t act = ap[i];
+      const double ratio = std::exp(logp[static_cast<size_t>(act)] - op[i]);
+      const double A = advp[i];
+      const double clipped = std::clamp(ratio, 1.0 - clip, 1.0 + clip);
+      const double s1 = ratio * A, s2 = clipped * A;
+      policy -= std::min(s1, s2) * inv_b;
+      entropy += h * inv_b;
+      const double dv = vp[i] - rp[i];
+      value_loss += 0.5 * dv * dv * inv_b;
+      // d obj / d ratio with torch's min() tie rule and clamp's inclusive pass-through.
+      const double g1 = s1 < s2 ? 1.0 : (s1 == s2 ? 0.5 : 0.0);
+      const double g2 = s2 < s1 ? 1.0 : (s1 == s2 ? 0.5 : 0.0);
+      const bool inside = ratio >= 1.0 - clip && ratio <= 1.0 + clip;
+      const double dobj_dratio = g1 * A + (inside ? g2 * A : 0.0);
+      const double dpolicy_dlogp = -inv_b * dobj_dratio * ratio;
+      for (int64_t k = 0; k < num_actions; ++k) {
+        const double pk = p[static_cast<size_t>(k)];
+        const double dlogp = (k == act ? 1.0 : 0.0) - pk;
+        const double dh = -pk * (logp[static_cast<size_t>(k)] + h);
+        gl[i * num_actions + k] =
+            static_cast<float>(dpolicy_dlogp * dlogp - entropy_weight * inv_b * dh);
+      }
+      gv[i] = static_cast<float>(value_weight * dv * inv_b);
+    }
+    ctx->save_for_backward({grad_logits, grad_value});
+    const double total = policy - entropy_weight * entropy + value_weight * value_loss;
+    return torch::tensor({static_cast<float>(total), static_cast<float>(policy),
+                          static_cast<float>(value_loss), static_cast<float>(entropy)});
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const double g = grads[0][0].item<double>();
+    return {saved[0] * g,         saved[1] * g,         torch::Tensor(), torch::Tensor(),
+            torch::Tensor(),      torch::Tensor(),      torch::Tensor(), torch::Tensor(),
+            torch::Tensor()};
+  }
+};
+
+}  // namespace
+
+PpoLoss ComputePpoLossFused(ActorCriticImpl& net, const PpoSamples& batch,
+                            const PpoOptions& options) {
+  const ActorCriticOutput out = net.Forward(batch.states);
+  const torch::Tensor figures = FusedPpoLossFunction::apply(
+      out.logits, out.value, batch.actions, batch.old_log_probs, batch.returns, batch.advantages,
+      options.ppo_ratio_clip, options.entropy_weight, options.value_loss_weight);
+  return {figures[0], figures[1].detach(), figures[2].detach(), figures[3].detach()};
 }
 
 int64_t MinibatchPlan::num_updates() const {
@@ -302,7 +396,7 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
       const int64_t length = std::min(plan.batch_size, plan.num_samples - begin);
       const PpoSamples batch = shuffled.Slice(begin, length);
       optimizer_->ZeroGrad();
-      const PpoLoss loss = ComputePpoLoss(*network_, batch, options_);
+      const PpoLoss loss = ComputePpoLossFused(*network_, batch, options_);
       const torch::Tensor figures =
           torch::stack({loss.total, loss.policy, loss.value, loss.entropy}).detach();
       const float* f = figures.data_ptr<float>();

@@ -103,6 +103,12 @@ struct PpoLoss {
   torch::Tensor entropy;  // mean entropy
 };
 PpoLoss ComputePpoLoss(ActorCriticImpl& net, const PpoSamples& batch, const PpoOptions& options);
+// The same loss as one autograd node over (logits, value) with a hand-written backward (PyTorch's
+// derivative conventions, e.g. min() splits the gradient on ties), computed in double: the update
+// uses it, as the ~40 tiny autograd ops of the generic graph cost more than the network itself
+// on minibatches of 8. Tested against ComputePpoLoss.
+PpoLoss ComputePpoLossFused(ActorCriticImpl& net, const PpoSamples& batch,
+                            const PpoOptions& options);
 
 // The permutations an iteration's update walks through: minibatch k of epoch e is
 // permutations[e][k·batch_size, (k+1)·batch_size) (the last one may be shorter).

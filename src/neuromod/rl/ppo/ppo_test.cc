@@ -90,6 +90,38 @@ TEST(Ppo, ValueAndEntropyTerms) {
   EXPECT_NEAR(loss.total.item<double>(), 0.0 - 0.1 * std::log(2.0) + 2.5, 1e-6);
 }
 
+TEST(Ppo, FusedLossMatchesAutogradLoss) {
+  auto g = Gen(11);
+  CategoricalActorCriticNetImpl net(ActorCriticNetOptions(6, 3).head_init_scale(1.0), g);
+  PpoOptions o;
+  // Ratios spread across and beyond the clip range, both advantage signs; one exact tie (ratio 1).
+  PpoSamples s{torch::rand({8, 6}, g), torch::tensor({0L, 1L, 2L, 0L, 1L, 2L, 0L, 1L}),
+               torch::zeros({8}), torch::randn({8}, g), torch::randn({8}, g)};
+  {
+    torch::NoGradGuard ng;
+    const auto logp = torch::log_softmax(net.Forward(s.states).logits, -1)
+                          .gather(1, s.actions.unsqueeze(1)).squeeze(1);
+    s.old_log_probs = logp + torch::tensor({0.0f, 0.3f, -0.3f, 0.05f, -0.05f, 0.5f, -0.5f, 0.0f});
+  }
+  const auto generic = ComputePpoLoss(net, s, o);
+  generic.total.backward();
+  std::vector<torch::Tensor> expected;
+  for (auto& p : net.parameters()) {
+    expected.push_back(p.grad().clone());
+    p.mutable_grad().zero_();
+  }
+  const auto fused = ComputePpoLossFused(net, s, o);
+  EXPECT_NEAR(fused.total.item<double>(), generic.total.item<double>(), 1e-6);
+  EXPECT_NEAR(fused.policy.item<double>(), generic.policy.item<double>(), 1e-6);
+  EXPECT_NEAR(fused.value.item<double>(), generic.value.item<double>(), 1e-6);
+  EXPECT_NEAR(fused.entropy.item<double>(), generic.entropy.item<double>(), 1e-6);
+  fused.total.backward();
+  const auto params = net.parameters();
+  for (size_t i = 0; i < params.size(); ++i) {
+    EXPECT_TRUE(torch::allclose(params[i].grad(), expected[i], 1e-4, 1e-6)) << i;
+  }
+}
+
 TEST(Ppo, MinibatchSchedule) {
   auto g = Gen(3);
   PpoOptions o;
