@@ -45,13 +45,15 @@ class CombineScoresFunction : public torch::autograd::Function<CombineScoresFunc
     const torch::Tensor g = grads[0].contiguous();
     const torch::Tensor gflat = g.view({-1});
     std::vector<double> gc(static_cast<size_t>(t) + 1);
-    for (int64_t j = 0; j < t; ++j) gc[static_cast<size_t>(j)] = torch::dot(gflat, previous[j]).item<double>();
+    for (int64_t j = 0; j < t; ++j)
+      gc[static_cast<size_t>(j)] = torch::dot(gflat, previous[j]).item<double>();
     gc[static_cast<size_t>(t)] = torch::dot(gflat, own.reshape({-1})).item<double>();
     double mean = 0.0;
     for (int64_t j = 0; j <= t; ++j) mean += c[j] * gc[static_cast<size_t>(j)];
     torch::Tensor grad_beta = torch::zeros({num_tasks, num_tasks});
     float* gb = grad_beta.data_ptr<float>() + t * num_tasks;
-    for (int64_t j = 0; j <= t; ++j) gb[j] = static_cast<float>(c[j] * (gc[static_cast<size_t>(j)] - mean));
+    for (int64_t j = 0; j <= t; ++j)
+      gb[j] = static_cast<float>(c[j] * (gc[static_cast<size_t>(j)] - mean));
     return {grad_beta, g.mul(static_cast<double>(c[t])), torch::Tensor(), torch::Tensor()};
   }
 };
@@ -97,7 +99,8 @@ void MaskedLayer::RefreshPrevious() {
   bool stale = previous_task_ != task_ || !previous_.defined();
   if (!stale) {
     for (int j = 0; j < task_; ++j) {
-      if (scores_[static_cast<size_t>(j)]._version() != previous_versions_[static_cast<size_t>(j)]) {
+      if (scores_[static_cast<size_t>(j)]._version() !=
+          previous_versions_[static_cast<size_t>(j)]) {
         stale = true;
         break;
       }

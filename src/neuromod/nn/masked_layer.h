@@ -57,7 +57,9 @@ class MaskedLayer : public torch::nn::Module {
   // Parameters training on the current task updates: S_task, and β when combining.
   std::vector<torch::Tensor> CurrentTrainableParameters() const;
 
-  int64_t mask_bytes_per_task() const { return MaskStorageBytes(weight_.numel(), options_.mask_type()); }
+  int64_t mask_bytes_per_task() const {
+    return MaskStorageBytes(weight_.numel(), options_.mask_type());
+  }
   int64_t fan_in() const { return fan_in_; }
   int task() const { return task_; }
   int num_tasks_learned() const { return num_tasks_learned_; }
@@ -71,9 +73,9 @@ class MaskedLayer : public torch::nn::Module {
 
   MaskedLayerOptions options_;
   int64_t fan_in_;
-  torch::Tensor weight_;                // frozen backbone (requires_grad = false)
-  std::vector<torch::Tensor> scores_;   // S_0 .. S_{T-1}
-  torch::Tensor beta_;                  // [T, T] (LC/BLC only)
+  torch::Tensor weight_;               // frozen backbone (requires_grad = false)
+  std::vector<torch::Tensor> scores_;  // S_0 .. S_{T-1}
+  torch::Tensor beta_;                 // [T, T] (LC/BLC only)
   int task_ = 0;
   int num_tasks_learned_ = 0;
   // Detached S_0 .. S_{t-1} stacked as [t, numel] for the combination (rebuilt if they change).

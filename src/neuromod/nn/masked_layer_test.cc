@@ -175,7 +175,8 @@ TEST(MaskedLinear, NoGradCacheFollowsScoreUpdates) {
 TEST(MaskedConv2d, FanInAndForward) {
   MaskedConv2d conv(MaskedConv2dOptions(2, 3, 3).stride(1), Gen(9));
   EXPECT_EQ(conv->fan_in(), 18);
-  EXPECT_TRUE(torch::allclose(conv->weight().abs(), torch::full({3, 2, 3, 3}, std::sqrt(2.0 / 18))));
+  EXPECT_TRUE(
+      torch::allclose(conv->weight().abs(), torch::full({3, 2, 3, 3}, std::sqrt(2.0 / 18))));
   const auto x = torch::randn({1, 2, 5, 5}, Gen(1));
   const auto expected = torch::conv2d(x, conv->weight() * conv->Mask(0));
   EXPECT_TRUE(torch::allclose(conv->forward(x), expected, 1e-5, 1e-6));

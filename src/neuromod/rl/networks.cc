@@ -47,15 +47,17 @@ CategoricalActorCriticNetImpl::CategoricalActorCriticNetImpl(const ActorCriticNe
   int64_t in = options.input_dim();
   for (size_t i = 0; i < options.hidden_sizes().size(); ++i) {
     const int64_t out = options.hidden_sizes()[i];
-    trunk_.push_back(register_module("trunk_" + std::to_string(i), MakeLinear(in, out, 1.0, generator)));
+    trunk_.push_back(
+        register_module("trunk_" + std::to_string(i), MakeLinear(in, out, 1.0, generator)));
     in = out;
   }
   for (int h = 0; h < options.num_heads(); ++h) {
-    actor_heads_.push_back(
-        register_module(HeadName("actor", h, options.num_heads()),
-                        MakeLinear(in, options.num_actions(), options.head_init_scale(), generator)));
-    value_heads_.push_back(register_module(HeadName("value", h, options.num_heads()),
-                                           MakeLinear(in, 1, options.head_init_scale(), generator)));
+    actor_heads_.push_back(register_module(
+        HeadName("actor", h, options.num_heads()),
+        MakeLinear(in, options.num_actions(), options.head_init_scale(), generator)));
+    value_heads_.push_back(
+        register_module(HeadName("value", h, options.num_heads()),
+                        MakeLinear(in, 1, options.head_init_scale(), generator)));
   }
 }
 

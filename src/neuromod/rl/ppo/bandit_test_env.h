@@ -40,9 +40,10 @@ class BanditEnv : public env::Environment {
 };
 
 inline std::unique_ptr<env::VectorEnv> MakeBandits(int64_t paying_action, int workers = 4,
-                                                    int64_t num_actions = 3) {
+                                                   int64_t num_actions = 3) {
   std::vector<std::unique_ptr<env::Environment>> envs;
-  for (int i = 0; i < workers; ++i) envs.push_back(std::make_unique<BanditEnv>(paying_action, num_actions));
+  for (int i = 0; i < workers; ++i)
+    envs.push_back(std::make_unique<BanditEnv>(paying_action, num_actions));
   auto v = std::make_unique<env::VectorEnv>(std::move(envs));
   v->Reset(0);
   return v;

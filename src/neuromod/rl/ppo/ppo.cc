@@ -24,14 +24,12 @@ const Schema<PpoOptions>& PpoSchema() {
            ->Add("gamma", &PpoOptions::gamma, "discount factor", InRange(0.0, 1.0))
            .Add("use_gae", &PpoOptions::use_gae, "generalised advantage estimation")
            .Add("gae_tau", &PpoOptions::gae_tau, "GAE lambda", InRange(0.0, 1.0))
-           .Add("entropy_weight", &PpoOptions::entropy_weight, "entropy bonus weight",
-                AtLeast(0.0))
+           .Add("entropy_weight", &PpoOptions::entropy_weight, "entropy bonus weight", AtLeast(0.0))
            .Add("value_loss_weight", &PpoOptions::value_loss_weight,
                 "weight of the 0.5*MSE value loss", AtLeast(0.0))
            .Add("ppo_ratio_clip", &PpoOptions::ppo_ratio_clip, "clip range of the ratio",
                 InRange(0.0, 1.0))
-           .Add("learning_rate", &PpoOptions::learning_rate, "RMSprop learning rate",
-                AtLeast(0.0))
+           .Add("learning_rate", &PpoOptions::learning_rate, "RMSprop learning rate", AtLeast(0.0))
            .Add("rmsprop_alpha", &PpoOptions::rmsprop_alpha, "RMSprop smoothing constant",
                 InRange(0.0, 1.0))
            .Add("rmsprop_eps", &PpoOptions::rmsprop_eps, "RMSprop epsilon", AtLeast(0.0))
@@ -39,8 +37,7 @@ const Schema<PpoOptions>& PpoSchema() {
                 AtLeast(1))
            .Add("num_mini_batches", &PpoOptions::num_mini_batches,
                 "minibatches per epoch (batch = samples / this)", AtLeast(1))
-           .Add("optimization_epochs", &PpoOptions::optimization_epochs, "PPO epochs",
-                AtLeast(1))
+           .Add("optimization_epochs", &PpoOptions::optimization_epochs, "PPO epochs", AtLeast(1))
            .Add("reference_batcher", &PpoOptions::reference_batcher,
                 "reproduce the never-reset Batcher (one effective epoch)")
            .Add("gradient_clip", &PpoOptions::gradient_clip, "global gradient-norm clip",
@@ -226,9 +223,8 @@ class FusedPpoLossFunction : public torch::autograd::Function<FusedPpoLossFuncti
                                                  torch::autograd::variable_list grads) {
     const auto saved = ctx->get_saved_variables();
     const double g = grads[0][0].item<double>();
-    return {saved[0] * g,         saved[1] * g,         torch::Tensor(), torch::Tensor(),
-            torch::Tensor(),      torch::Tensor(),      torch::Tensor(), torch::Tensor(),
-            torch::Tensor()};
+    return {saved[0] * g,    saved[1] * g,    torch::Tensor(), torch::Tensor(), torch::Tensor(),
+            torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
   }
 };
 
@@ -281,11 +277,10 @@ Ppo::Ppo(const PpoOptions& options, std::shared_ptr<ActorCriticImpl> network,
 }
 
 void Ppo::SetTrainable(std::vector<torch::Tensor> trainable) {
-  auto next = std::make_unique<FlatRmsprop>(std::move(trainable),
-                                            RmspropOptions()
-                                                .lr(options_.learning_rate)
-                                                .alpha(options_.rmsprop_alpha)
-                                                .eps(options_.rmsprop_eps));
+  auto next = std::make_unique<FlatRmsprop>(std::move(trainable), RmspropOptions()
+                                                                      .lr(options_.learning_rate)
+                                                                      .alpha(options_.rmsprop_alpha)
+                                                                      .eps(options_.rmsprop_eps));
   if (optimizer_) next->InheritState(*optimizer_);
   optimizer_ = std::move(next);
 }

@@ -92,8 +92,8 @@ BENCHMARK(BM_RolloutInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // Floor: just the matmuls. Update: per minibatch, forward x·Wᵀ and backward dX, dW per layer.
 void BM_MatmulFloorUpdate(benchmark::State& state) {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(1);
-  const std::vector<std::pair<int64_t, int64_t>> shapes{{kInput, 200}, {200, 200}, {200, 200},
-                                                        {200, kActions}, {200, 1}};
+  const std::vector<std::pair<int64_t, int64_t>> shapes{
+      {kInput, 200}, {200, 200}, {200, 200}, {200, kActions}, {200, 1}};
   std::vector<torch::Tensor> w, x, g;
   for (auto [in, out] : shapes) {
     w.push_back(torch::randn({out, in}, gen));
@@ -115,8 +115,8 @@ BENCHMARK(BM_MatmulFloorUpdate)->Unit(benchmark::kMillisecond);
 
 void BM_MatmulFloorInference(benchmark::State& state) {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(1);
-  const std::vector<std::pair<int64_t, int64_t>> shapes{{kInput, 200}, {200, 200}, {200, 200},
-                                                        {200, kActions}, {200, 1}};
+  const std::vector<std::pair<int64_t, int64_t>> shapes{
+      {kInput, 200}, {200, 200}, {200, 200}, {200, kActions}, {200, 1}};
   std::vector<torch::Tensor> w, x;
   for (auto [in, out] : shapes) {
     w.push_back(torch::randn({out, in}, gen));
@@ -143,9 +143,11 @@ void BM_TrainIterationMaskBlc(benchmark::State& state) {
   c.label_dim = 8;
   c.seed = 1;
   c.threads = 1;
-  auto agent = lifelong::MethodRegistry::Global().Get("mask-blc", "method").factory(Json::object(), c);
+  auto agent =
+      lifelong::MethodRegistry::Global().Get("mask-blc", "method").factory(Json::object(), c);
   std::vector<std::unique_ptr<env::Environment>> envs;
-  for (int i = 0; i < 4; ++i) envs.push_back(std::make_unique<testing::BanditEnv>(1, kActions, 144));
+  for (int i = 0; i < 4; ++i)
+    envs.push_back(std::make_unique<testing::BanditEnv>(1, kActions, 144));
   env::VectorEnv vec(std::move(envs));
   vec.Reset(0);
   agent->BeginTask({0, 0});

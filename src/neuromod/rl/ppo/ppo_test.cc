@@ -100,7 +100,8 @@ TEST(Ppo, FusedLossMatchesAutogradLoss) {
   {
     torch::NoGradGuard ng;
     const auto logp = torch::log_softmax(net.Forward(s.states).logits, -1)
-                          .gather(1, s.actions.unsqueeze(1)).squeeze(1);
+                          .gather(1, s.actions.unsqueeze(1))
+                          .squeeze(1);
     s.old_log_probs = logp + torch::tensor({0.0f, 0.3f, -0.3f, 0.05f, -0.05f, 0.5f, -0.5f, 0.0f});
   }
   const auto generic = ComputePpoLoss(net, s, o);
@@ -140,8 +141,9 @@ TEST(Ppo, MinibatchSchedule) {
 struct Fixture {
   explicit Fixture(PpoOptions o = {}, uint64_t seed = 1) : options(o), gen(Gen(seed)) {
     net = std::make_shared<CategoricalActorCriticNetImpl>(ActorCriticNetOptions(4 + 2, 3), gen);
-    ppo = std::make_unique<Ppo>(options, net, net->TrainableParameters(), gen,
-                                ObservationEncoder(env::Space::Box({4}, env::DType::kUInt8, 0, 255), 2));
+    ppo = std::make_unique<Ppo>(
+        options, net, net->TrainableParameters(), gen,
+        ObservationEncoder(env::Space::Box({4}, env::DType::kUInt8, 0, 255), 2));
   }
   PpoOptions options;
   at::Generator gen;
@@ -160,8 +162,9 @@ TEST(Ppo, UpdateCountsAndNaNRollback) {
     EXPECT_EQ(stats.env_steps, 512);
     EXPECT_EQ(stats.episode_returns.size(), 512u);
     int calls = 0;
-    f.ppo->Update(f.ppo->ProcessRollout(),
-                  [&](const torch::Tensor&, torch::Tensor&) { return ++calls, 0.0; }, stats);
+    f.ppo->Update(
+        f.ppo->ProcessRollout(), [&](const torch::Tensor&, torch::Tensor&) { return ++calls, 0.0; },
+        stats);
     EXPECT_EQ(calls, reference ? 64 : 512);
   }
   Fixture f;
@@ -170,12 +173,12 @@ TEST(Ppo, UpdateCountsAndNaNRollback) {
   f.ppo->CollectRollout(*envs, 0, stats);
   const auto before = f.ppo->optimizer().flat_params().clone();
   int calls = 0;
-  EXPECT_THROW(f.ppo->Update(f.ppo->ProcessRollout(),
-                             [&](const torch::Tensor&, torch::Tensor&) {
-                               return ++calls == 3 ? std::nan("") : 0.0;
-                             },
-                             stats),
-               RuntimeFailure);
+  EXPECT_THROW(
+      f.ppo->Update(
+          f.ppo->ProcessRollout(),
+          [&](const torch::Tensor&, torch::Tensor&) { return ++calls == 3 ? std::nan("") : 0.0; },
+          stats),
+      RuntimeFailure);
   EXPECT_TRUE(torch::equal(before, f.ppo->optimizer().flat_params()));
 }
 
@@ -193,7 +196,8 @@ TEST(Ppo, FlatOptimiserMatchesPerTensorRmsprop) {
     auto dst = copy->parameters();
     for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
   }
-  torch::optim::RMSprop ref(copy->parameters(), torch::optim::RMSpropOptions(1.5e-4).alpha(0.99).eps(1e-8));
+  torch::optim::RMSprop ref(copy->parameters(),
+                            torch::optim::RMSpropOptions(1.5e-4).alpha(0.99).eps(1e-8));
   PpoSamples batch = samples.Slice(0, 8);
   batch.advantages = torch::linspace(-1, 1, 8);
   f.ppo->optimizer().ZeroGrad();
@@ -256,10 +260,10 @@ TEST(Ppo, LearnsTheBanditAndIsDeterministic) {
 
 TEST(Ppo, SchemaHasEveryKey) {
   const auto keys = PpoSchema().Keys();
-  for (const char* k : {"gamma", "gae_tau", "entropy_weight", "value_loss_weight",
-                        "ppo_ratio_clip", "learning_rate", "rmsprop_alpha", "rmsprop_eps",
-                        "rollout_length", "num_mini_batches", "optimization_epochs",
-                        "reference_batcher", "gradient_clip", "hidden_sizes"}) {
+  for (const char* k :
+       {"gamma", "gae_tau", "entropy_weight", "value_loss_weight", "ppo_ratio_clip",
+        "learning_rate", "rmsprop_alpha", "rmsprop_eps", "rollout_length", "num_mini_batches",
+        "optimization_epochs", "reference_batcher", "gradient_clip", "hidden_sizes"}) {
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
   }
   const auto parsed = PpoSchema().Parse(Json{{"reference_batcher", false}, {"gamma", 0.5}});

@@ -28,9 +28,9 @@ PpoAgent::PpoAgent(const rl::PpoOptions& options, const lifelong::AgentContext& 
 
 void PpoAgent::Init(std::shared_ptr<rl::ActorCriticImpl> network) {
   network_ = std::move(network);
-  ppo_ = std::make_unique<rl::Ppo>(options_, network_, network_->TrainableParameters(), generator_,
-                                   rl::ObservationEncoder(context_.observation_space,
-                                                          context_.label_dim));
+  ppo_ = std::make_unique<rl::Ppo>(
+      options_, network_, network_->TrainableParameters(), generator_,
+      rl::ObservationEncoder(context_.observation_space, context_.label_dim));
 }
 
 void PpoAgent::BeginTask(const lifelong::TaskId& task) {
@@ -91,12 +91,12 @@ void PpoAgent::Save(const std::string& dir) const {
   torch::Tensor seen = torch::empty({static_cast<int64_t>(seen_.size())}, torch::kLong);
   for (size_t i = 0; i < seen_.size(); ++i) seen[static_cast<int64_t>(i)] = seen_[i];
   archive.write("seen", seen, true);
-  archive.write("tasks", torch::tensor({static_cast<int64_t>(current_.index),
-                                        static_cast<int64_t>(current_.label),
-                                        static_cast<int64_t>(in_task_),
-                                        static_cast<int64_t>(eval_.index),
-                                        static_cast<int64_t>(eval_.label)}),
-                true);
+  archive.write(
+      "tasks",
+      torch::tensor({static_cast<int64_t>(current_.index), static_cast<int64_t>(current_.label),
+                     static_cast<int64_t>(in_task_), static_cast<int64_t>(eval_.index),
+                     static_cast<int64_t>(eval_.label)}),
+      true);
   torch::serialize::OutputArchive extra;
   SaveExtra(extra);
   archive.write("extra", extra);
@@ -114,7 +114,8 @@ void PpoAgent::Load(const std::string& dir) {
   for (size_t i = 0; i < seen_.size(); ++i) {
     seen_[i] = static_cast<uint8_t>(seen[static_cast<int64_t>(i)].item<int64_t>());
   }
-  current_ = {static_cast<int>(tasks[0].item<int64_t>()), static_cast<int>(tasks[1].item<int64_t>())};
+  current_ = {static_cast<int>(tasks[0].item<int64_t>()),
+              static_cast<int>(tasks[1].item<int64_t>())};
   in_task_ = tasks[2].item<int64_t>() != 0;
   eval_ = {static_cast<int>(tasks[3].item<int64_t>()), static_cast<int>(tasks[4].item<int64_t>())};
   torch::serialize::InputArchive net_archive;
@@ -185,11 +186,10 @@ Json MaskAgent::Analysis() const {
   out["tasks"] = tasks;
   out["tasks_learned"] = mask_net_->num_tasks_learned();
   out["mask_bytes_per_task"] = mask_net_->mask_bytes_per_task();
-  out["combination"] =
-      nn::MaskCombinationName(layers.front().second->options().combination());
-  out["mask_type"] =
-      layers.front().second->options().mask_type() == nn::MaskType::kBinary ? "binary"
-                                                                            : "continuous";
+  out["combination"] = nn::MaskCombinationName(layers.front().second->options().combination());
+  out["mask_type"] = layers.front().second->options().mask_type() == nn::MaskType::kBinary
+                         ? "binary"
+                         : "continuous";
   Json layer_list = Json::array();
   for (const auto& [name, layer] : layers) {
     Json l = Json::object();
@@ -205,7 +205,8 @@ Json MaskAgent::Analysis() const {
     }
     for (size_t a = 0; a < masks.size(); ++a) {
       Json row = Json::array();
-      for (size_t b = 0; b < masks.size(); ++b) row.push_back(nn::HammingDistance(masks[a], masks[b]));
+      for (size_t b = 0; b < masks.size(); ++b)
+        row.push_back(nn::HammingDistance(masks[a], masks[b]));
       hamming.push_back(row);
     }
     l["coefficients"] = coeff;

@@ -29,7 +29,8 @@ std::unique_ptr<lifelong::Agent> Make(const std::string& method, Json config = J
 
 std::vector<torch::Tensor> Params(lifelong::Agent& agent) {
   std::vector<torch::Tensor> out;
-  for (auto& p : dynamic_cast<PpoAgent&>(agent).network().parameters()) out.push_back(p.detach().clone());
+  for (auto& p : dynamic_cast<PpoAgent&>(agent).network().parameters())
+    out.push_back(p.detach().clone());
   return out;
 }
 
@@ -54,8 +55,9 @@ TEST(Methods, AllRegisteredWithDefaults) {
     EXPECT_EQ(cfg["ppo"]["num_mini_batches"], 64) << m;
     EXPECT_EQ(cfg["ppo"]["reference_batcher"], true) << m;
   }
-  EXPECT_EQ(lifelong::MethodRegistry::Global().Get("ewc-mh", "method").default_config()["ewc_lambda"],
-            100.0);
+  EXPECT_EQ(
+      lifelong::MethodRegistry::Global().Get("ewc-mh", "method").default_config()["ewc_lambda"],
+      100.0);
 }
 
 TEST(MaskAgent, BackboneFrozenAndOldMasksUntouched) {
@@ -95,7 +97,8 @@ TEST(MaskAgent, BackboneFrozenAndOldMasksUntouched) {
 }
 
 TEST(MaskAgent, InferenceCacheSeesOptimiserSteps) {
-  nn::MaskedLinear layer(nn::MaskedLinearOptions(3, 2), at::make_generator<at::CPUGeneratorImpl>(2));
+  nn::MaskedLinear layer(nn::MaskedLinearOptions(3, 2),
+                         at::make_generator<at::CPUGeneratorImpl>(2));
   rl::FlatRmsprop opt(layer->CurrentTrainableParameters(), rl::RmspropOptions().lr(1.0));
   const auto x = torch::ones({1, 3});
   torch::Tensor before;
@@ -174,7 +177,8 @@ TEST(Agents, DeterministicAndSaveLoadContinueBitIdentical) {
   }
 }
 
-// Free logits and value parameters (input ignored): the Fisher of the value loss is hand-computable.
+// Free logits and value parameters (input ignored): the Fisher of the value loss is
+// hand-computable.
 class FreeNet : public rl::ActorCriticImpl {
  public:
   FreeNet() {

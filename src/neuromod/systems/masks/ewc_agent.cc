@@ -29,8 +29,8 @@ torch::Tensor EwcFisher(rl::ActorCriticImpl& network, rl::FlatRmsprop& optimizer
     data.advantages = rl::NormalizeAdvantages(stored.advantages);
     const int64_t n = data.size();
     const int64_t batch = std::max<int64_t>(1, n / options.num_mini_batches);
-    const rl::PpoSamples shuffled = data.IndexSelect(
-        torch::randperm(n, generator, torch::TensorOptions().dtype(torch::kLong)));
+    const rl::PpoSamples shuffled =
+        data.IndexSelect(torch::randperm(n, generator, torch::TensorOptions().dtype(torch::kLong)));
     for (int64_t begin = 0; begin < n; begin += batch) {
       const int64_t length = std::min(batch, n - begin);
       optimizer.ZeroGrad();

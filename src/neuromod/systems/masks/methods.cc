@@ -6,9 +6,9 @@
 namespace neuromod::systems::masks {
 
 const Schema<PpoMethodOptions>& PpoMethodSchema() {
-  static const auto* schema = &(new Schema<PpoMethodOptions>)
-                                   ->AddSection("ppo", &PpoMethodOptions::ppo, rl::PpoSchema(),
-                                                "PPO hyper-parameters");
+  static const auto* schema =
+      &(new Schema<PpoMethodOptions>)
+           ->AddSection("ppo", &PpoMethodOptions::ppo, rl::PpoSchema(), "PPO hyper-parameters");
   return *schema;
 }
 
@@ -51,37 +51,40 @@ EwcMethodOptions EwcMethodOptionsDefaults() {
 }
 
 lifelong::MethodType PlainMethod(const std::string& name, const std::string& summary) {
-  return {name, summary, [] {
+  return {name, summary,
+          [] {
             const PpoMethodOptions defaults;
             return PpoMethodSchema().ToJson(defaults);
           },
           [](const Json& config, const lifelong::AgentContext& context) {
-            return std::unique_ptr<lifelong::Agent>(
-                new PlainPpoAgent(PpoMethodSchema().Parse(config, PpoMethodOptionsDefaults()).ppo, context));
+            return std::unique_ptr<lifelong::Agent>(new PlainPpoAgent(
+                PpoMethodSchema().Parse(config, PpoMethodOptionsDefaults()).ppo, context));
           }};
 }
 
 lifelong::MethodType MaskMethod(const std::string& name, nn::MaskCombination c,
                                 const std::string& summary) {
-  return {name, summary, [] {
+  return {name, summary,
+          [] {
             const MaskMethodOptions defaults;
             return MaskMethodSchema().ToJson(defaults);
           },
           [c](const Json& config, const lifelong::AgentContext& context) {
-            return std::unique_ptr<lifelong::Agent>(
-                new MaskAgent(MaskMethodSchema().Parse(config, MaskMethodOptionsDefaults()), c, context));
+            return std::unique_ptr<lifelong::Agent>(new MaskAgent(
+                MaskMethodSchema().Parse(config, MaskMethodOptionsDefaults()), c, context));
           }};
 }
 
 lifelong::MethodType EwcMethod(const std::string& name, bool multi_head,
                                const std::string& summary) {
-  return {name, summary, [] {
+  return {name, summary,
+          [] {
             const EwcMethodOptions defaults;
             return EwcMethodSchema().ToJson(defaults);
           },
           [multi_head](const Json& config, const lifelong::AgentContext& context) {
-            return std::unique_ptr<lifelong::Agent>(
-                new EwcAgent(EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults()), multi_head, context));
+            return std::unique_ptr<lifelong::Agent>(new EwcAgent(
+                EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults()), multi_head, context));
           }};
 }
 
