@@ -31,7 +31,8 @@ Result Cli(const std::string& args) {
   FILE* pipe = ::popen(cmd.c_str(), "r");
   std::array<char, 4096> buffer{};
   size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    r.out.append(buffer.data(), n);
   const int raw = ::pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   std::ifstream in(err_path);
@@ -53,8 +54,8 @@ std::vector<Json> JsonLines(const std::string& text) {
 }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("neuromod_cli_" + name + "_" +
-                                                  std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("neuromod_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
@@ -173,8 +174,10 @@ TEST(Cli, RunRefusesANonEmptyOutputDirectory) {
 
 TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   const fs::path dir = TempDir("ct8");
-  const Result r = Cli("run ct8 --method mask-blc,ppo,ste --seed 0 --steps-per-task 1024 --quiet "
-                       "--out " + dir.string());
+  const Result r =
+      Cli("run ct8 --method mask-blc,ppo,ste --seed 0 --steps-per-task 1024 --quiet "
+          "--out " +
+          dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("| mask-blc | "), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "experiment.yaml"));
@@ -198,8 +201,10 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   EXPECT_TRUE(fs::exists(dir / "report.md"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "lifelong_evaluation.png"));
   // The trained masks reload for evaluation.
-  const Result eval = Cli("run ct8 --method mask-blc --seed 0 --steps-per-task 1024 --eval-only "
-                          "--out " + dir.string());
+  const Result eval =
+      Cli("run ct8 --method mask-blc --seed 0 --steps-per-task 1024 --eval-only "
+          "--out " +
+          dir.string());
   ASSERT_EQ(eval.status, 0) << eval.err;
   std::ifstream in(dir / "mask-blc" / "seed0" / "eval_only.json");
   const Json e = Json::parse(in);
@@ -208,7 +213,9 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   EXPECT_EQ(Cli("run ct8 --method ppo --seed 0 --steps-per-task 1024 --out " + dir.string()).status,
             2);
   EXPECT_EQ(Cli("run ct8 --method mask-blc,ppo,ste --seed 0 --steps-per-task 1024 --quiet "
-                "--resume --out " + dir.string()).status,
+                "--resume --out " +
+                dir.string())
+                .status,
             0);
   const Result report = Cli("report " + dir.string() + " --no-plots");
   ASSERT_EQ(report.status, 0) << report.err;

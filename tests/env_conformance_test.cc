@@ -202,7 +202,8 @@ TEST_P(EnvConformance, VectorFormAutoResetsAndMatchesSingleCopies) {
       ASSERT_EQ(vec.truncated()[i] != 0, r.truncated);
       if (r.done()) {
         ++ended;
-        ASSERT_EQ(0, std::memcmp(vec.final_observations().data() + i * bytes, obs[i].data(), bytes));
+        ASSERT_EQ(0,
+                  std::memcmp(vec.final_observations().data() + i * bytes, obs[i].data(), bytes));
         ASSERT_GT(vec.episode_lengths()[i], 0);
         singles[i]->Reset(obs[i]);
       }

@@ -62,7 +62,8 @@ TEST_P(MethodsTest, ResumeAfterAKillEqualsAnUninterruptedRun) {
   const RunOutcome rest = ExecuteRun(second);
   ASSERT_TRUE(rest.completed) << rest.error;
   EXPECT_EQ(ReadFile((straight / "eval.csv").string()), ReadFile((resumed / "eval.csv").string()));
-  EXPECT_EQ(ReadFile((straight / "train.csv").string()), ReadFile((resumed / "train.csv").string()));
+  EXPECT_EQ(ReadFile((straight / "train.csv").string()),
+            ReadFile((resumed / "train.csv").string()));
   const Json a = Json::parse(ReadFile((straight / "summary.json").string()));
   const Json b = Json::parse(ReadFile((resumed / "summary.json").string()));
   EXPECT_EQ(a["total_eval"], b["total_eval"]);

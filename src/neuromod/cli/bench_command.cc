@@ -25,7 +25,8 @@ double SingleStepsPerSecond(env::Environment& e, double budget) {
   std::vector<std::byte> obs(e.observation_space().bytes());
   std::vector<int64_t> actions(4096);
   Rng rng(1);
-  for (auto& a : actions) a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(e.action_space().n)));
+  for (auto& a : actions)
+    a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(e.action_space().n)));
   e.Reset(0, obs);
   int64_t steps = 0;
   const auto t0 = Clock::now();
@@ -42,7 +43,8 @@ double SingleStepsPerSecond(env::Environment& e, double budget) {
   return static_cast<double>(steps) / elapsed;
 }
 
-double VectorStepsPerSecond(const std::string& name, const Json& config, int copies, double budget) {
+double VectorStepsPerSecond(const std::string& name, const Json& config, int copies,
+                            double budget) {
   std::vector<std::unique_ptr<env::Environment>> envs;
   for (int i = 0; i < copies; ++i) envs.push_back(env::MakeEnvironment(name, config));
   env::VectorEnv vec(std::move(envs));
@@ -129,8 +131,8 @@ int BenchAgent(const std::string& method, const std::string& env_name, const Jso
   std::cout << std::fixed << std::setprecision(3);
   std::cout << "method " << method << " on " << env_name << ", " << workers << " workers, "
             << iterations << " iterations, 1 compute thread\n";
-  std::cout << "  env steps/s (training, wall):  " << std::setprecision(0)
-            << total.env_steps / wall << "\n"
+  std::cout << "  env steps/s (training, wall):  " << std::setprecision(0) << total.env_steps / wall
+            << "\n"
             << std::setprecision(3);
   std::cout << "  ms per iteration:              " << 1000 * wall / iterations << "\n";
   std::cout << "    env stepping:                " << 1000 * total.seconds_env / iterations << "\n";

@@ -3,7 +3,6 @@
 #define NEUROMOD_CLI_CLI_UTIL_H_
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 

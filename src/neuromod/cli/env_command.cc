@@ -94,8 +94,8 @@ int EnvCommand(const Args& args) {
   for (size_t i = 0; i < type.cli_options.size(); ++i) {
     const auto& o = type.cli_options[i];
     const std::string flag = o.flag.starts_with("--") ? o.flag : "--" + o.flag;
-    alias_opts.push_back(app.add_option(flag, alias_values[i],
-                                        o.help + " (config key " + o.config_key + ")"));
+    alias_opts.push_back(
+        app.add_option(flag, alias_values[i], o.help + " (config key " + o.config_key + ")"));
   }
   std::vector<std::string> rest(args.begin() + 1, args.end());
   if (int code = ParseOrExitCode(app, rest); code >= 0) return code;
@@ -116,8 +116,9 @@ int EnvCommand(const Args& args) {
   std::vector<std::byte> obs(obs_space.bytes());
 
   if (!info && !actions_given && render_path.empty() && dump_path.empty()) {
-    throw UsageError("nothing to do; pass --info, --actions ... --jsonl, --render FILE.png or "
-                     "--dump-observations FILE.json");
+    throw UsageError(
+        "nothing to do; pass --info, --actions ... --jsonl, --render FILE.png or "
+        "--dump-observations FILE.json");
   }
   instance->Reset(seed, obs);
 

@@ -9,9 +9,10 @@
 namespace neuromod::cli {
 
 int ListCommand(const Args& args) {
-  CLI::App app("Lists registered environments, methods and experiments, one per line: "
-               "kind name - summary.",
-               "list");
+  CLI::App app(
+      "Lists registered environments, methods and experiments, one per line: "
+      "kind name - summary.",
+      "list");
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
   for (const auto& [name, type] : env::EnvironmentRegistry::Global().entries()) {
     std::cout << "environment " << name << " — " << type.summary << "\n";

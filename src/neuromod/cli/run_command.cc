@@ -46,8 +46,9 @@ int RunCommand(const Args& args) {
   bool quiet = false, resume = false, force = false, eval_only = false;
   int64_t steps_per_task = 0, iterations = 0, generations = 0, population = 0;
   app.add_option("experiment", target, "experiment name or YAML file")->required();
-  app.add_option("--method,--policy", methods_text, "comma-separated methods (default: the "
-                                                    "experiment's list)");
+  app.add_option("--method,--policy", methods_text,
+                 "comma-separated methods (default: the "
+                 "experiment's list)");
   app.add_option("--seeds", seeds, "run seeds 0..N-1")->check(CLI::Range(1, 1000));
   app.add_option("--seed", seed, "run this one seed")->check(CLI::NonNegativeNumber);
   app.add_option("--out", out_dir, "run directory (default runs/<experiment>)");
@@ -62,8 +63,10 @@ int RunCommand(const Args& args) {
                "reload the trained checkpoints in --out and evaluate every task once");
   app.add_option("--steps-per-task", steps_per_task, "curricula: environment steps per task")
       ->check(CLI::PositiveNumber);
-  app.add_option("--iterations", iterations, "meta-RL: outer iterations")->check(CLI::PositiveNumber);
-  app.add_option("--generations", generations, "evolution: generations")->check(CLI::PositiveNumber);
+  app.add_option("--iterations", iterations, "meta-RL: outer iterations")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--generations", generations, "evolution: generations")
+      ->check(CLI::PositiveNumber);
   app.add_option("--population", population, "evolution: population size")
       ->check(CLI::PositiveNumber);
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
@@ -113,8 +116,8 @@ int RunCommand(const Args& args) {
   request.quiet = quiet;
   request.eval_only = eval_only;
   request.existing = resume || eval_only ? ExistingDirectory::kResume
-                     : force            ? ExistingDirectory::kReplace
-                                        : ExistingDirectory::kRefuse;
+                     : force             ? ExistingDirectory::kReplace
+                                         : ExistingDirectory::kRefuse;
   if (eval_only && !fs::exists(request.out_dir)) {
     throw UsageError("--eval-only: run directory '" + request.out_dir + "' does not exist");
   }

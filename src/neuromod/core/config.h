@@ -20,14 +20,13 @@
 
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "neuromod/core/error.h"
 
@@ -76,12 +75,18 @@ void RejectUnknownKeys(const Json& tree, const std::vector<std::string>& known_p
 
 template <class F>
 constexpr const char* ExpectedType() {
-  if constexpr (std::is_same_v<F, Json>) return "any value";
-  else if constexpr (std::is_same_v<F, bool>) return "a boolean";
-  else if constexpr (std::is_integral_v<F>) return "an integer";
-  else if constexpr (std::is_floating_point_v<F>) return "a number";
-  else if constexpr (std::is_same_v<F, std::string>) return "a string";
-  else return "a list";
+  if constexpr (std::is_same_v<F, Json>)
+    return "any value";
+  else if constexpr (std::is_same_v<F, bool>)
+    return "a boolean";
+  else if constexpr (std::is_integral_v<F>)
+    return "an integer";
+  else if constexpr (std::is_floating_point_v<F>)
+    return "a number";
+  else if constexpr (std::is_same_v<F, std::string>)
+    return "a string";
+  else
+    return "a list";
 }
 
 template <class F>
@@ -194,7 +199,9 @@ class Schema {
     return *this;
   }
 
-  T Parse(const Json& tree, const std::string& prefix = "") const { return Parse(tree, T{}, prefix); }
+  T Parse(const Json& tree, const std::string& prefix = "") const {
+    return Parse(tree, T{}, prefix);
+  }
 
   // Parses on top of `base` (keys absent from `tree` keep base's values).
   T Parse(const Json& tree, T base, const std::string& prefix = "") const {

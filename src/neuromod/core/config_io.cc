@@ -62,7 +62,8 @@ void Emit(YAML::Emitter& out, const Json& j) {
     }
     out << YAML::EndMap;
   } else if (j.is_array()) {
-    const bool flat = std::all_of(j.begin(), j.end(), [](const Json& e) { return e.is_primitive(); });
+    const bool flat =
+        std::all_of(j.begin(), j.end(), [](const Json& e) { return e.is_primitive(); });
     out << (flat ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
     for (const auto& e : j) Emit(out, e);
     out << YAML::EndSeq;
@@ -75,7 +76,8 @@ void Emit(YAML::Emitter& out, const Json& j) {
   } else if (j.is_number_float()) {
     // Shortest round-trip form, always with a decimal point so it reads back as a number.
     std::string s = Json(j.get<double>()).dump();
-    if (s.find_first_of(".eE") == std::string::npos && s.find("inf") == std::string::npos) s += ".0";
+    if (s.find_first_of(".eE") == std::string::npos && s.find("inf") == std::string::npos)
+      s += ".0";
     out << s;
   } else if (j.is_string()) {
     out << YAML::DoubleQuoted << j.get<std::string>();

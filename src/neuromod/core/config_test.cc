@@ -49,8 +49,9 @@ TEST(Config, DefaultsWhenKeysAreAbsent) {
 }
 
 TEST(Config, ReadsNestedKeysAndSections) {
-  const Outer o = OuterSchema().Parse(ParseYaml("shape: {depth: 5}\nflag: true\nrange: [3, 9]\n"
-                                                "inner: {rate: 0.25, mode: slow}\n"));
+  const Outer o =
+      OuterSchema().Parse(ParseYaml("shape: {depth: 5}\nflag: true\nrange: [3, 9]\n"
+                                    "inner: {rate: 0.25, mode: slow}\n"));
   EXPECT_EQ(o.depth, 5);
   EXPECT_TRUE(o.flag);
   EXPECT_EQ(o.range, (std::vector<int>{3, 9}));
@@ -108,8 +109,8 @@ TEST(Config, ResolvedConfigRoundTripsThroughYaml) {
 
 TEST(Config, KeysListsEveryLeaf) {
   const auto keys = OuterSchema().Keys();
-  EXPECT_EQ(keys, (std::vector<std::string>{"shape.depth", "flag", "range", "inner.rate",
-                                            "inner.mode"}));
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"shape.depth", "flag", "range", "inner.rate", "inner.mode"}));
 }
 
 }  // namespace

@@ -47,12 +47,13 @@ std::string Concat(const Args&... args) {
 }  // namespace neuromod
 
 // Always-on invariant check; throws neuromod::RuntimeFailure naming file, line and condition.
-#define NEUROMOD_CHECK(condition, ...)                                                       \
-  do {                                                                                       \
-    if (!(condition)) {                                                                      \
-      ::neuromod::internal::FailCheck(__FILE__, __LINE__, #condition,                        \
-                                      ::neuromod::internal::Concat("" __VA_OPT__(, ) __VA_ARGS__)); \
-    }                                                                                        \
+#define NEUROMOD_CHECK(condition, ...)                                  \
+  do {                                                                  \
+    if (!(condition)) {                                                 \
+      ::neuromod::internal::FailCheck(                                  \
+          __FILE__, __LINE__, #condition,                               \
+          ::neuromod::internal::Concat("" __VA_OPT__(, ) __VA_ARGS__)); \
+    }                                                                   \
   } while (false)
 
 #endif  // NEUROMOD_CORE_ERROR_H_

@@ -22,8 +22,8 @@ void Environment::ValidateAction(const Action& action) const {
   }
   for (float v : action.values) {
     if (!std::isfinite(v)) {
-      throw UsageError(internal::Concat("environment '", name(), "': action value ", v,
-                                        " is not finite"));
+      throw UsageError(
+          internal::Concat("environment '", name(), "': action value ", v, " is not finite"));
     }
   }
 }

@@ -12,13 +12,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "neuromod/env/space.h"
 
@@ -42,9 +41,9 @@ struct StepResult {
 
 // One distinct observation an environment can emit, for rendering and dumps.
 struct LabelledObservation {
-  std::string label;             // e.g. "12 leaf"
-  std::vector<uint8_t> pixels;   // the observation's bytes (uint8 spaces) ...
-  std::vector<float> values;     // ... or values (float spaces)
+  std::string label;            // e.g. "12 leaf"
+  std::vector<uint8_t> pixels;  // the observation's bytes (uint8 spaces) ...
+  std::vector<float> values;    // ... or values (float spaces)
 };
 
 // A picture for humans (`neuromod env <name> --render`): 8-bit RGB, row-major, with a caption.

@@ -31,7 +31,8 @@ int64_t Space::numel() const {
 
 nlohmann::json Space::ToJson() const {
   if (is_discrete()) return {{"type", "discrete"}, {"n", n}};
-  return {{"type", "box"}, {"shape", shape}, {"dtype", DTypeName(dtype)}, {"low", low}, {"high", high}};
+  return {
+      {"type", "box"}, {"shape", shape}, {"dtype", DTypeName(dtype)}, {"low", low}, {"high", high}};
 }
 
 }  // namespace neuromod::env

@@ -54,8 +54,8 @@ void VectorEnv::AfterStep(size_t i, const StepResult& r) {
 
 void VectorEnv::Step(std::span<const int64_t> actions) {
   if (actions.size() != envs_.size()) {
-    throw UsageError(internal::Concat("VectorEnv::Step: got ", actions.size(),
-                                      " actions for ", envs_.size(), " environments"));
+    throw UsageError(internal::Concat("VectorEnv::Step: got ", actions.size(), " actions for ",
+                                      envs_.size(), " environments"));
   }
   for (size_t i = 0; i < envs_.size(); ++i) {
     AfterStep(i, envs_[i]->Step(Action::Discrete(actions[i]), Slot(obs_, i)));

@@ -42,13 +42,13 @@ struct TaskId {
 
 // Figures from one training iteration (one rollout + one update).
 struct IterationStats {
-  int64_t env_steps = 0;                   // environment steps taken in this iteration
-  std::vector<double> episode_returns;     // returns of training episodes that ended
+  int64_t env_steps = 0;                // environment steps taken in this iteration
+  std::vector<double> episode_returns;  // returns of training episodes that ended
   double policy_loss = 0.0;
   double value_loss = 0.0;
   double entropy = 0.0;
-  double penalty = 0.0;                    // e.g. EWC penalty
-  double grad_norm = 0.0;                  // global norm before clipping
+  double penalty = 0.0;    // e.g. EWC penalty
+  double grad_norm = 0.0;  // global norm before clipping
   // Seconds spent in environment stepping, rollout inference and updates (for benchmarks).
   double seconds_env = 0.0;
   double seconds_inference = 0.0;
@@ -86,7 +86,7 @@ class Agent {
 };
 
 struct MethodType {
-  std::string name;     // e.g. "mask-blc"
+  std::string name;  // e.g. "mask-blc"
   std::string summary;
   // Default method config and its key paths (for --set validation and experiment.yaml).
   std::function<Json()> default_config;
@@ -104,10 +104,10 @@ struct MethodRegistrar {
 
 }  // namespace neuromod::lifelong
 
-#define NEUROMOD_REGISTER_METHOD(type_expr)                                                     \
-  namespace {                                                                                   \
-  const ::neuromod::lifelong::MethodRegistrar NEUROMOD_CONCAT(neuromod_method_registrar_,       \
-                                                              __LINE__)(type_expr);             \
+#define NEUROMOD_REGISTER_METHOD(type_expr)                                               \
+  namespace {                                                                             \
+  const ::neuromod::lifelong::MethodRegistrar NEUROMOD_CONCAT(neuromod_method_registrar_, \
+                                                              __LINE__)(type_expr);       \
   }
 
 #endif  // NEUROMOD_LIFELONG_AGENT_H_

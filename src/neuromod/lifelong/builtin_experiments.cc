@@ -1,4 +1,5 @@
-// The built-in experiments `neuromod run <name>` knows; each is a YAML file users can read and copy.
+// The built-in experiments `neuromod run <name>` knows; each is a YAML file users can read and
+// copy.
 #include "neuromod/lifelong/experiment.h"
 
 namespace neuromod::lifelong {
@@ -10,8 +11,7 @@ NEUROMOD_REGISTER_EXPERIMENT((ExperimentType{
     "ct12", "Chapter 5 CT12 curriculum: depth-2 and depth-3 CT-graph leaves (Table 5.2)",
     "experiments/ct12.yaml"}));
 NEUROMOD_REGISTER_EXPERIMENT((ExperimentType{
-    "ct8-multidepth",
-    "Chapter 5 CT8 multi-depth curriculum: 2 leaves each of depth 2..5 CT-graphs",
+    "ct8-multidepth", "Chapter 5 CT8 multi-depth curriculum: 2 leaves each of depth 2..5 CT-graphs",
     "experiments/ct8-multidepth.yaml"}));
 
 }  // namespace neuromod::lifelong

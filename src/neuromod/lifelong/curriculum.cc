@@ -56,8 +56,7 @@ const Schema<CurriculumOptions>& CurriculumSchema() {
   return *s;
 }
 
-std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_root,
-                                 int label_dim) {
+std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_root, int label_dim) {
   std::vector<TaskSpec> out;
   static const std::set<std::string> kKeys = {"name", "env", "config", "set", "label"};
   for (size_t i = 0; i < tasks.size(); ++i) {

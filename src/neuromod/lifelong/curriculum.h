@@ -41,8 +41,8 @@ struct CurriculumOptions {
   // Fig. 5.8: record the action probabilities along the optimal trajectory of this task (index)
   // when its training starts; -1 = off. Needs an environment whose --info has optimal_actions.
   int analysis_task = -1;
-  Json tasks = Json::array();         // as written; see ParseTasks
-  Json agent = Json::object();        // config merged into every method's defaults
+  Json tasks = Json::array();              // as written; see ParseTasks
+  Json agent = Json::object();             // config merged into every method's defaults
   Json method_overrides = Json::object();  // per-method config: {mask-blc: {...}}
 };
 
@@ -50,8 +50,7 @@ const Schema<CurriculumOptions>& CurriculumSchema();
 
 // Parses the `tasks` list: each entry {name?, env, config?: file or mapping, set?: mapping,
 // label}; `config` files are relative to `config_root`. Env configs are validated and resolved.
-std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_root,
-                                 int label_dim);
+std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_root, int label_dim);
 
 // The method config a run uses: the method's defaults, then `agent`, then its override.
 Json MethodConfig(const CurriculumOptions& options, const std::string& method);

@@ -35,8 +35,8 @@ Json ResolveCurriculum(const Json& config) {
   Json resolved = CurriculumSchema().ToJson(options);
   Json task_list = Json::array();
   for (const auto& t : tasks) {
-    task_list.push_back({{"name", t.name}, {"env", t.env}, {"config", t.env_config},
-                         {"label", t.label}});
+    task_list.push_back(
+        {{"name", t.name}, {"env", t.env}, {"config", t.env_config}, {"label", t.label}});
   }
   resolved["tasks"] = task_list;  // env configs written out in full
   Json methods = Json::object();
@@ -86,8 +86,8 @@ int RunCurriculum(const Json& resolved_in, const RunRequest& request) {
   std::atomic<size_t> next{0};
   std::mutex mutex;
   std::vector<std::string> errors;
-  const int64_t total_steps =
-      static_cast<int64_t>(jobs.size()) * options.steps_per_task * static_cast<int64_t>(tasks.size());
+  const int64_t total_steps = static_cast<int64_t>(jobs.size()) * options.steps_per_task *
+                              static_cast<int64_t>(tasks.size());
   auto worker = [&]() {
     for (size_t i = next++; i < jobs.size(); i = next++) {
       RunSpec spec;
@@ -139,7 +139,7 @@ int RunCurriculum(const Json& resolved_in, const RunRequest& request) {
 }
 
 NEUROMOD_REGISTER_EXPERIMENT_KIND((ExperimentKind{
-    "curriculum", "lifelong curriculum of tasks learned in sequence (Chapter 5)",
-    ResolveCurriculum, RunCurriculum}));
+    "curriculum", "lifelong curriculum of tasks learned in sequence (Chapter 5)", ResolveCurriculum,
+    RunCurriculum}));
 
 }  // namespace neuromod::lifelong

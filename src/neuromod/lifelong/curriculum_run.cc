@@ -16,7 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::unique_ptr<env::VectorEnv> MakeVector(const TaskSpec& task, int copies) {
   std::vector<std::unique_ptr<env::Environment>> envs;
@@ -126,13 +128,14 @@ class CurriculumRun {
     int t = 0;
     for (const auto& a : described["optimal_actions"]) {
       const auto probs = agent_->ActionProbabilities(obs);
-      steps.push_back({{"t", t++}, {"state", state}, {"optimal_action", a}, {"probabilities", probs}});
+      steps.push_back(
+          {{"t", t++}, {"state", state}, {"optimal_action", a}, {"probabilities", probs}});
       const auto r = e->Step(env::Action::Discrete(a.get<int64_t>()), obs);
       state = std::string(e->state_name());
       if (r.done()) break;
     }
-    const Json out = {{"task", task_}, {"task_name", task.name}, {"method", spec_.method},
-                      {"steps", steps}};
+    const Json out = {
+        {"task", task_}, {"task_name", task.name}, {"method", spec_.method}, {"steps", steps}};
     WriteFileAtomic(spec_.dir + "/action_probabilities.json", out.dump(1) + "\n");
   }
 
@@ -158,7 +161,8 @@ class CurriculumRun {
     row.episodes = static_cast<int>(stats.episode_returns.size());
     double sum = 0;
     for (double r : stats.episode_returns) sum += r;
-    row.mean_return = row.episodes > 0 ? sum / row.episodes : std::numeric_limits<double>::quiet_NaN();
+    row.mean_return =
+        row.episodes > 0 ? sum / row.episodes : std::numeric_limits<double>::quiet_NaN();
     row.policy_loss = stats.policy_loss;
     row.value_loss = stats.value_loss;
     row.entropy = stats.entropy;

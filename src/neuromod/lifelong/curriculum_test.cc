@@ -60,7 +60,8 @@ class ScriptedAgent : public Agent {
   void Save(const std::string& dir) const override {
     Json j = {{"learned", learned_}, {"training", training_.index}, {"label", training_.label}};
     WriteFileAtomic(dir + "/scripted.json", j.dump());
-    WriteFileAtomic(dir + "/rng.bin", std::string(reinterpret_cast<const char*>(&rng_), sizeof rng_));
+    WriteFileAtomic(dir + "/rng.bin",
+                    std::string(reinterpret_cast<const char*>(&rng_), sizeof rng_));
   }
   void Load(const std::string& dir) override {
     const Json j = Json::parse(ReadFile(dir + "/scripted.json"));
@@ -218,10 +219,14 @@ TEST(ForwardTransfer, ContinualWorldFormulaByHand) {
   // FT_0 = (0.5 - 0.25) / (1 - 0.25) = 1/3. Task 1: method 1.0, expert 1.0 -> the raw
   // difference 0 (metrics' convention for a perfect expert).
   const double nan = std::nan("");
-  std::vector<EvalRow> method = {{1, 10, 0, {0.0, 0.0}}, {2, 20, 0, {1.0, 0.0}},
-                                 {3, 30, 1, {1.0, 1.0}}, {4, 40, 1, {1.0, 1.0}}};
-  std::vector<EvalRow> expert = {{1, 10, 0, {0.0, nan}}, {2, 20, 0, {0.5, nan}},
-                                 {3, 30, 1, {nan, 1.0}}, {4, 40, 1, {nan, 1.0}}};
+  std::vector<EvalRow> method = {{1, 10, 0, {0.0, 0.0}},
+                                 {2, 20, 0, {1.0, 0.0}},
+                                 {3, 30, 1, {1.0, 1.0}},
+                                 {4, 40, 1, {1.0, 1.0}}};
+  std::vector<EvalRow> expert = {{1, 10, 0, {0.0, nan}},
+                                 {2, 20, 0, {0.5, nan}},
+                                 {3, 30, 1, {nan, 1.0}},
+                                 {4, 40, 1, {nan, 1.0}}};
   const ForwardTransfer ft = ComputeForwardTransfer(method, expert, 2);
   ASSERT_EQ(ft.per_task.size(), 2u);
   EXPECT_NEAR(ft.per_task[0], 1.0 / 3.0, 1e-12);

@@ -22,10 +22,10 @@ struct RunRequest {
   std::string out_dir;
   std::vector<std::string> methods;  // empty: the experiment's default list
   std::vector<uint64_t> seeds;
-  int threads = 1;                   // runs executed in parallel, one intra-op thread each
+  int threads = 1;  // runs executed in parallel, one intra-op thread each
   bool quiet = false;
   ExistingDirectory existing = ExistingDirectory::kRefuse;
-  bool eval_only = false;            // reload trained checkpoints and evaluate only
+  bool eval_only = false;  // reload trained checkpoints and evaluate only
 };
 
 struct ExperimentKind {
@@ -59,15 +59,15 @@ struct ExperimentRegistrar {
 
 }  // namespace neuromod::lifelong
 
-#define NEUROMOD_REGISTER_EXPERIMENT_KIND(kind_expr)                                           \
-  namespace {                                                                                  \
-  const ::neuromod::lifelong::ExperimentKindRegistrar NEUROMOD_CONCAT(                         \
-      neuromod_experiment_kind_registrar_, __LINE__)(kind_expr);                               \
+#define NEUROMOD_REGISTER_EXPERIMENT_KIND(kind_expr)                   \
+  namespace {                                                          \
+  const ::neuromod::lifelong::ExperimentKindRegistrar NEUROMOD_CONCAT( \
+      neuromod_experiment_kind_registrar_, __LINE__)(kind_expr);       \
   }
-#define NEUROMOD_REGISTER_EXPERIMENT(type_expr)                                                \
-  namespace {                                                                                  \
-  const ::neuromod::lifelong::ExperimentRegistrar NEUROMOD_CONCAT(                             \
-      neuromod_experiment_registrar_, __LINE__)(type_expr);                                    \
+#define NEUROMOD_REGISTER_EXPERIMENT(type_expr)                                                   \
+  namespace {                                                                                     \
+  const ::neuromod::lifelong::ExperimentRegistrar NEUROMOD_CONCAT(neuromod_experiment_registrar_, \
+                                                                  __LINE__)(type_expr);           \
   }
 
 #endif  // NEUROMOD_LIFELONG_EXPERIMENT_H_

@@ -49,8 +49,7 @@ void AttachForwardTransfer(const std::string& out_dir, size_t num_tasks) {
     if (!method_dir.is_directory() || method_dir.path().filename() == "ste") continue;
     for (const auto& seed_dir : fs::directory_iterator(method_dir.path())) {
       const fs::path summary_path = seed_dir.path() / "summary.json";
-      const fs::path ste_eval =
-          fs::path(out_dir) / "ste" / seed_dir.path().filename() / "eval.csv";
+      const fs::path ste_eval = fs::path(out_dir) / "ste" / seed_dir.path().filename() / "eval.csv";
       if (!fs::exists(summary_path) || !fs::exists(ste_eval)) continue;
       const auto rows = ReadEvalCsv((seed_dir.path() / "eval.csv").string(), nullptr);
       const auto expert = ReadEvalCsv(ste_eval.string(), nullptr);
@@ -58,8 +57,8 @@ void AttachForwardTransfer(const std::string& out_dir, size_t num_tasks) {
       Json per_task = Json::array();
       for (double v : ft.per_task) per_task.push_back(std::isnan(v) ? Json(nullptr) : Json(v));
       Json summary = Json::parse(ReadFile(summary_path.string()));
-      summary["forward_transfer"] = {
-          {"mean", std::isnan(ft.mean) ? Json(nullptr) : Json(ft.mean)}, {"per_task", per_task}};
+      summary["forward_transfer"] = {{"mean", std::isnan(ft.mean) ? Json(nullptr) : Json(ft.mean)},
+                                     {"per_task", per_task}};
       WriteFileAtomic(summary_path.string(), summary.dump(2) + "\n");
     }
   }

@@ -13,8 +13,8 @@
 namespace neuromod::lifelong {
 
 struct ForwardTransfer {
-  double mean = 0.0;              // mean over tasks with a defined FT_i (NaN if none)
-  std::vector<double> per_task;   // NaN where there is no expert curve
+  double mean = 0.0;             // mean over tasks with a defined FT_i (NaN if none)
+  std::vector<double> per_task;  // NaN where there is no expert curve
 };
 
 // metrics::ComputeForwardTransfer (Continual World's normalised FT, see lifelong_metrics.h) on a

@@ -76,8 +76,8 @@ std::string TrainCsv(const std::vector<TrainRow>& rows) {
   out << "task,iteration,env_steps,mean_return,episodes,policy_loss,value_loss,entropy,penalty,"
          "grad_norm\n";
   for (const auto& r : rows) {
-    out << r.task << "," << r.iteration << "," << r.env_steps << "," << Number(r.mean_return)
-        << "," << r.episodes << "," << Number(r.policy_loss) << "," << Number(r.value_loss) << ","
+    out << r.task << "," << r.iteration << "," << r.env_steps << "," << Number(r.mean_return) << ","
+        << r.episodes << "," << Number(r.policy_loss) << "," << Number(r.value_loss) << ","
         << Number(r.entropy) << "," << Number(r.penalty) << "," << Number(r.grad_norm) << "\n";
   }
   return out.str();
@@ -136,7 +136,9 @@ double NullToNan(const Json& j) {
 Json ToJson(const EvalRow& row) {
   Json returns = Json::array();
   for (double v : row.returns) returns.push_back(NanToNull(v));
-  return {{"iteration", row.iteration}, {"env_steps", row.env_steps}, {"task", row.task},
+  return {{"iteration", row.iteration},
+          {"env_steps", row.env_steps},
+          {"task", row.task},
           {"returns", returns}};
 }
 

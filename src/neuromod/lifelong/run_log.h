@@ -13,17 +13,17 @@
 namespace neuromod::lifelong {
 
 struct EvalRow {
-  int64_t iteration = 0;   // global training iteration after which the evaluation ran
-  int64_t env_steps = 0;   // global environment steps at that point
-  int task = 0;            // index of the task being trained
+  int64_t iteration = 0;        // global training iteration after which the evaluation ran
+  int64_t env_steps = 0;        // global environment steps at that point
+  int task = 0;                 // index of the task being trained
   std::vector<double> returns;  // mean greedy return per curriculum task (NaN: not evaluated)
 };
 
 struct TrainRow {
   int task = 0;
-  int64_t iteration = 0;       // global iteration
-  int64_t env_steps = 0;       // global environment steps after this iteration
-  double mean_return = 0.0;    // mean return of training episodes that ended (NaN if none)
+  int64_t iteration = 0;     // global iteration
+  int64_t env_steps = 0;     // global environment steps after this iteration
+  double mean_return = 0.0;  // mean return of training episodes that ended (NaN if none)
   int episodes = 0;
   double policy_loss = 0, value_loss = 0, entropy = 0, penalty = 0, grad_norm = 0;
 };

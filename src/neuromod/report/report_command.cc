@@ -139,7 +139,8 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
   if (reference != nullptr) {
     md << "\nSignificance against " << against << " (µ1 = " << against
        << ", µ2 = the row's method): two-sided Welch t-test p-value and bootstrap 95% CI of "
-       << "µ1 − µ2 (" << options.bootstrap_resamples << " resamples); bold = significant at 5%.\n\n";
+       << "µ1 − µ2 (" << options.bootstrap_resamples
+       << " resamples); bold = significant at 5%.\n\n";
     Rng rng(options.bootstrap_seed);
     metrics::BootstrapOptions bootstrap;
     bootstrap.resamples = options.bootstrap_resamples;
@@ -148,8 +149,8 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
       if (&m == reference || m.method == "ste") continue;
       SignificanceRow row;
       row.method = m.method;
-      row.cells.push_back(CompareSamples(Finite(TotalEval(*reference)), Finite(TotalEval(m)), rng,
-                                         bootstrap));
+      row.cells.push_back(
+          CompareSamples(Finite(TotalEval(*reference)), Finite(TotalEval(m)), rng, bootstrap));
       if (ReportsForwardTransfer(m.method) && ReportsForwardTransfer(reference->method)) {
         row.cells.push_back(CompareSamples(Finite(PooledForwardTransfer(*reference)),
                                            Finite(PooledForwardTransfer(m)), rng, bootstrap));

@@ -14,7 +14,7 @@
 namespace neuromod::report {
 
 struct ReportOptions {
-  std::string against;   // reference method of the significance tests ("" = experiment's)
+  std::string against;  // reference method of the significance tests ("" = experiment's)
   bool plots = true;
   int bootstrap_resamples = 10000;
   uint64_t bootstrap_seed = 0;
@@ -27,7 +27,7 @@ struct MethodRuns {
   std::vector<Json> summaries;
   std::vector<std::vector<lifelong::EvalRow>> eval;
   std::vector<std::vector<lifelong::TrainRow>> train;
-  std::vector<Json> analysis;  // analysis.json per seed (empty object if absent)
+  std::vector<Json> analysis;              // analysis.json per seed (empty object if absent)
   std::vector<Json> action_probabilities;  // action_probabilities.json per seed (or empty)
 };
 

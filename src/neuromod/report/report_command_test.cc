@@ -16,16 +16,21 @@ void WriteRun(const fs::path& dir, const std::string& method, int seed, double t
   const fs::path d = dir / method / ("seed" + std::to_string(seed));
   Json per_task = Json::array();
   for (double v : ft) per_task.push_back(v);
-  Json summary = {{"experiment", "toy"}, {"method", method}, {"seed", seed},
-                  {"total_eval", total},  {"forward_transfer", {{"mean", nullptr}, {"per_task", per_task}}}};
+  Json summary = {{"experiment", "toy"},
+                  {"method", method},
+                  {"seed", seed},
+                  {"total_eval", total},
+                  {"forward_transfer", {{"mean", nullptr}, {"per_task", per_task}}}};
   WriteFileAtomic((d / "summary.json").string(), summary.dump());
   WriteFileAtomic((d / "eval.csv").string(),
                   "iteration,env_steps,task,a,b\n10,100,0,0,0\n20,200,0,1,0\n30,300,1,1,0.5\n"
-                  "40,400,1,1," + std::to_string(seed % 2) + "\n");
+                  "40,400,1,1," +
+                      std::to_string(seed % 2) + "\n");
 }
 
 TEST(Report, ThesisStyleTableWithTIntervalsAndSignificance) {
-  const fs::path dir = fs::temp_directory_path() / ("neuromod_report_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("neuromod_report_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   WriteFileAtomic((dir / "experiment.yaml").string(),
                   "experiment: toy\nmethods: [mask-lc, ppo]\nagainst: mask-lc\n");
@@ -53,7 +58,8 @@ TEST(Report, ThesisStyleTableWithTIntervalsAndSignificance) {
 }
 
 TEST(Report, EmptyDirectoryIsAUsageError) {
-  const fs::path dir = fs::temp_directory_path() / ("neuromod_report_empty" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("neuromod_report_empty" + std::to_string(::getpid()));
   fs::create_directories(dir);
   EXPECT_THROW(BuildRunReport({dir.string()}, {}), UsageError);
   fs::remove_all(dir);

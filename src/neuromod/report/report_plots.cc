@@ -70,7 +70,8 @@ std::string LifelongCurve(const RunReport& report, const std::string& dir) {
   const auto& rows = report.methods[0].eval[0];
   for (size_t i = 1; i < rows.size(); ++i) {
     if (rows[i].task != rows[i - 1].task) {
-      plot.vertical_lines.push_back(0.5 * static_cast<double>(rows[i].env_steps + rows[i - 1].env_steps));
+      plot.vertical_lines.push_back(0.5 *
+                                    static_cast<double>(rows[i].env_steps + rows[i - 1].env_steps));
     }
   }
   const std::string path = dir + "/lifelong_evaluation.png";
