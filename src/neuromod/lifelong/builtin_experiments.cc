@@ -14,4 +14,8 @@ NEUROMOD_REGISTER_EXPERIMENT((ExperimentType{
     "ct8-multidepth", "Chapter 5 CT8 multi-depth curriculum: 2 leaves each of depth 2..5 CT-graphs",
     "experiments/ct8-multidepth.yaml"}));
 
+NEUROMOD_REGISTER_EXPERIMENT((ExperimentType{
+    "mg10", "Chapter 5 MG10 curriculum: Minigrid crossing worlds, two layouts each (Table 5.3)",
+    "experiments/mg10.yaml"}));
+
 }  // namespace neuromod::lifelong

@@ -6,7 +6,8 @@
 
 namespace neuromod::runtime {
 
-// Sets LibTorch's intra-op and inter-op thread counts (call before any tensor work).
+// Sets LibTorch's intra-op (and OpenBLAS's) thread count and one inter-op thread (call before
+// any tensor work).
 void SetTorchThreads(int intra_op_threads);
 int TorchThreads();
 
