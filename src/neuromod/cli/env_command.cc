@@ -8,6 +8,7 @@
 #include "neuromod/cli/render_observations.h"
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/files.h"
+#include "neuromod/core/strings.h"
 #include "neuromod/env/registry.h"
 
 namespace neuromod::cli {
@@ -16,9 +17,7 @@ namespace {
 std::vector<int64_t> ParseActionList(const std::string& text) {
   std::vector<int64_t> actions;
   if (text.empty()) return actions;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
+  for (const auto& item : Split(text, ',')) {
     size_t used = 0;
     long long value = 0;
     try {

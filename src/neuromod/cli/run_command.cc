@@ -9,6 +9,7 @@
 #include "neuromod/cli/cli_util.h"
 #include "neuromod/cli/commands.h"
 #include "neuromod/core/config_io.h"
+#include "neuromod/core/strings.h"
 #include "neuromod/lifelong/experiment.h"
 #include "neuromod/report/report_command.h"
 #include "neuromod/systems/runtime/compute.h"
@@ -26,10 +27,8 @@ namespace {
 
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) out.push_back(item);
+  for (auto& item : Split(text, ',')) {
+    if (!item.empty()) out.push_back(std::move(item));
   }
   return out;
 }

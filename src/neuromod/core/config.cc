@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "neuromod/core/strings.h"
+
 namespace neuromod {
 
 Check<std::string> OneOf(std::vector<std::string> allowed) {
@@ -16,20 +18,7 @@ Check<std::string> OneOf(std::vector<std::string> allowed) {
 
 namespace internal {
 
-std::vector<std::string> SplitPath(const std::string& path) {
-  std::vector<std::string> parts;
-  std::string current;
-  for (char c : path) {
-    if (c == '.') {
-      parts.push_back(current);
-      current.clear();
-    } else {
-      current += c;
-    }
-  }
-  parts.push_back(current);
-  return parts;
-}
+std::vector<std::string> SplitPath(const std::string& path) { return Split(path, '.'); }
 
 std::string JoinPath(const std::vector<std::string>& parts, size_t count) {
   std::string out;

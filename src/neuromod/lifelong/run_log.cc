@@ -6,6 +6,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
+#include "neuromod/core/strings.h"
 
 namespace neuromod::lifelong {
 namespace {
@@ -29,19 +30,9 @@ double ParseNumber(const std::string& cell, const std::string& path) {
   throw RuntimeFailure("malformed number '" + cell + "' in " + path);
 }
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  for (char c : line) {
-    if (c == ',') {
-      cells.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  cells.push_back(cell);
-  return cells;
+std::vector<std::string> SplitCsvLine(std::string_view line) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF files
+  return Split(line, ',');
 }
 
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path, std::string* header) {
