@@ -17,8 +17,8 @@ void RenderObservations(const env::Environment& environment,
                          "' has nothing to render");
   }
   report::ImageGrid grid;
-  grid.title = std::string(environment.name()) + ": " + std::to_string(images.size()) +
-               " distinct observations";
+  grid.title = std::string(environment.name()) + " (" + std::to_string(images.size()) +
+               (images.size() == 1 ? " picture)" : " pictures)");
   int widest = 1;
   for (const auto& img : images) {
     report::RasterImage r;
