@@ -136,7 +136,10 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
   for (const auto& m : report.methods) {
     if (m.method == against) reference = &m;
   }
-  if (reference != nullptr) {
+  const bool has_comparisons =
+      std::any_of(report.methods.begin(), report.methods.end(),
+                  [&](const MethodRuns& m) { return &m != reference && m.method != "ste"; });
+  if (reference != nullptr && has_comparisons) {
     md << "\nSignificance against " << against << " (µ1 = " << against
        << ", µ2 = the row's method): two-sided Welch t-test p-value and bootstrap 95% CI of "
        << "µ1 − µ2 (" << options.bootstrap_resamples
