@@ -223,4 +223,17 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, ShortMg10RunOnTheGridWorlds) {
+  const fs::path dir = TempDir("mg10");
+  const Result r = Cli(
+      "run mg10 --method mask-blc,ste --seed 0 --steps-per-task 512 --quiet --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir / "mask-blc" / "seed0" / "summary.json");
+  const Json s = Json::parse(in);
+  EXPECT_EQ(s["env_steps"], 10 * 512);
+  EXPECT_EQ(s["final_eval"].size(), 10u);
+  EXPECT_EQ(s["forward_transfer"]["per_task"].size(), 10u);
+  fs::remove_all(dir);
+}
+
 }  // namespace
