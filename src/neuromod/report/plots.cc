@@ -83,6 +83,21 @@ struct Range {
   }
 };
 
+// The value axis: the given limits, else the data's range widened and snapped outwards to the
+// tick step (shared by line plots and bar charts).
+std::pair<double, double> ValueAxis(std::optional<double> lo, std::optional<double> hi,
+                                    const Range& data) {
+  double y_min = lo.value_or(data.lo);
+  double y_max = hi.value_or(data.hi);
+  Widen(y_min, y_max);
+  if (!lo || !hi) {
+    const double step = TickStep(y_min, y_max, 6);
+    if (!lo) y_min = std::floor(y_min / step + 1e-9) * step;
+    if (!hi) y_max = std::ceil(y_max / step - 1e-9) * step;
+  }
+  return {y_min, y_max};
+}
+
 void ValidateSeries(const Series& s) {
   if (s.x.size() != s.y.size()) {
     throw UsageError(internal::Concat("series '", s.label, "' has ", s.x.size(), " x values and ",
@@ -258,14 +273,7 @@ PlotArea DrawLinePlot(Canvas& canvas, const Rect& bounds, const LinePlot& plot,
   double x_min = plot.x_min.value_or(xr.lo);
   double x_max = plot.x_max.value_or(xr.hi);
   Widen(x_min, x_max);
-  double y_min = plot.y_min.value_or(yr.lo);
-  double y_max = plot.y_max.value_or(yr.hi);
-  Widen(y_min, y_max);
-  if (!plot.y_min || !plot.y_max) {
-    const double step = TickStep(y_min, y_max, 6);
-    if (!plot.y_min) y_min = std::floor(y_min / step + 1e-9) * step;
-    if (!plot.y_max) y_max = std::ceil(y_max / step - 1e-9) * step;
-  }
+  auto [y_min, y_max] = ValueAxis(plot.y_min, plot.y_max, yr);
   const std::vector<double> x_ticks = TicksWithin(x_min, x_max, 7);
   const std::vector<double> y_ticks = TicksWithin(y_min, y_max, 6);
   const PlotArea area = DrawAxes(canvas, bounds, plot.title, plot.x_label, plot.y_label, x_min,
@@ -645,14 +653,7 @@ BarLayout RenderBarChart(const BarChart& chart, const std::string& path, int wid
       yr.Add(g.values[c] - e);
     }
   }
-  double y_min = chart.y_min.value_or(yr.lo);
-  double y_max = chart.y_max.value_or(yr.hi);
-  Widen(y_min, y_max);
-  if (!chart.y_min || !chart.y_max) {
-    const double step = TickStep(y_min, y_max, 6);
-    if (!chart.y_min) y_min = std::floor(y_min / step + 1e-9) * step;
-    if (!chart.y_max) y_max = std::ceil(y_max / step - 1e-9) * step;
-  }
+  auto [y_min, y_max] = ValueAxis(chart.y_min, chart.y_max, yr);
   std::vector<double> x_ticks;
   for (int c = 0; c < categories; ++c) x_ticks.push_back(c);
   Canvas canvas(width, height);
