@@ -1,7 +1,10 @@
 # MG10 curriculum (thesis §5.5.2, §5.9.4, Table 5.3): five Minigrid crossing worlds, two fixed
 # layouts each (seeds 860 and 861), three actions (left, right, forward), in the order of thesis
 # Fig. 5.12. PPO hyper-parameters of Table 5.14 (256,000 steps = 500 iterations per task,
-# evaluation every 20 iterations); labels = position.
+# evaluation every 20 iterations); labels = position. The 7x7x3 object/colour/state indices (0-10)
+# enter the network unscaled, as DeepRL's default `RescaleNormalizer(1)` leaves them (the CT-graph
+# runs scale pixels by 1/255): scaled by 1/255 the inputs are ~0.01 and PPO learns only the
+# easiest layouts (measured: a single-task expert learned 0 of 3 hard tasks, unscaled 3 of 3).
 experiment: mg10
 kind: curriculum
 summary: "MG10: Minigrid Simple/Lava crossing worlds, two layouts each (Table 5.3)"
@@ -14,6 +17,7 @@ eval_interval: 20
 eval_episodes: 10
 eval_max_episode_steps: 1000
 checkpoint_interval: 100
+agent: {ppo: {observation_scale: 1.0}}
 tasks:
   - {name: "SimpleCrossingS9N1-860", env: minigrid, config: {name: SimpleCrossingS9N1, num_actions: 3, fixed_layout_seed: 860}, label: 0}
   - {name: "SimpleCrossingS9N1-861", env: minigrid, config: {name: SimpleCrossingS9N1, num_actions: 3, fixed_layout_seed: 861}, label: 1}

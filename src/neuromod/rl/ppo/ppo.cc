@@ -42,12 +42,18 @@ const Schema<PpoOptions>& PpoSchema() {
                 "reproduce the never-reset Batcher (one effective epoch)")
            .Add("gradient_clip", &PpoOptions::gradient_clip, "global gradient-norm clip",
                 AtLeast(0.0))
-           .Add("hidden_sizes", &PpoOptions::hidden_sizes, "trunk hidden layer sizes");
+           .Add("hidden_sizes", &PpoOptions::hidden_sizes, "trunk hidden layer sizes")
+           .Add("observation_scale", &PpoOptions::observation_scale,
+                "factor applied to uint8 observations (1/255: CT-graph; 1: MiniGrid indices)",
+                InRange(0.0, 1.0));
   return *schema;
 }
 
-ObservationEncoder::ObservationEncoder(const env::Space& space, int label_dim)
-    : dtype_(space.dtype), obs_dim_(space.numel()), label_dim_(label_dim) {
+ObservationEncoder::ObservationEncoder(const env::Space& space, int label_dim, double uint8_scale)
+    : dtype_(space.dtype),
+      obs_dim_(space.numel()),
+      label_dim_(label_dim),
+      uint8_scale_(static_cast<float>(uint8_scale)) {
   NEUROMOD_CHECK(!space.is_discrete(), "observation space must be a Box");
   NEUROMOD_CHECK(label_dim >= 0, "negative label_dim");
 }
@@ -64,7 +70,7 @@ void ObservationEncoder::Encode(std::span<const std::byte> obs, int batch, int l
     float* row = out + b * width;
     if (dtype_ == env::DType::kUInt8) {
       const auto* src = reinterpret_cast<const uint8_t*>(obs.data()) + b * obs_dim_;
-      for (int64_t i = 0; i < obs_dim_; ++i) row[i] = static_cast<float>(src[i]) / 255.0f;
+      for (int64_t i = 0; i < obs_dim_; ++i) row[i] = static_cast<float>(src[i]) * uint8_scale_;
     } else {
       std::memcpy(row, obs.data() + static_cast<size_t>(b * obs_dim_) * 4,
                   static_cast<size_t>(obs_dim_) * 4);

@@ -11,7 +11,7 @@
 // reset, so of its 8 epochs only the first draws minibatches — 64 of 8 samples from one shuffle —
 // and that is the default (`reference_batcher`); `reference_batcher: false` runs true multi-epoch
 // PPO (a fresh shuffle and all minibatches in every epoch). Observations are encoded as uint8
-// values / 255 (float spaces as is) followed by the one-hot task label.
+// values × `observation_scale` (1/255 by default; float spaces as is) followed by the one-hot task label.
 #ifndef NEUROMOD_RL_PPO_PPO_H_
 #define NEUROMOD_RL_PPO_PPO_H_
 
@@ -49,17 +49,21 @@ struct PpoOptions {
   bool reference_batcher = true;
   double gradient_clip = 5.0;
   std::vector<int64_t> hidden_sizes{200, 200, 200};
+  // uint8 observations are multiplied by this before entering the network: 1/255 is mask-lrl's
+  // `ImageNormalizer` (CT-graph); MiniGrid's 0–10 object/colour/state indices go in unscaled
+  // (DeepRL's `RescaleNormalizer(1)`), see configs/experiments/mg10.yaml.
+  double observation_scale = 1.0 / 255.0;
 };
 
 // Keys: gamma, use_gae, gae_tau, entropy_weight, value_loss_weight, ppo_ratio_clip,
 // learning_rate, rmsprop_alpha, rmsprop_eps, rollout_length, num_mini_batches,
-// optimization_epochs, reference_batcher, gradient_clip, hidden_sizes.
+// optimization_epochs, reference_batcher, gradient_clip, hidden_sizes, observation_scale.
 const Schema<PpoOptions>& PpoSchema();
 
-// obs (uint8 / 255, or float32 as is) ++ one-hot(label, label_dim).
+// obs (uint8 × scale, or float32 as is) ++ one-hot(label, label_dim).
 class ObservationEncoder {
  public:
-  ObservationEncoder(const env::Space& space, int label_dim);
+  ObservationEncoder(const env::Space& space, int label_dim, double uint8_scale = 1.0 / 255.0);
   int64_t obs_dim() const { return obs_dim_; }
   int64_t encoded_dim() const { return obs_dim_ + label_dim_; }
   // Writes `batch` encoded rows to `out` (batch × encoded_dim floats).
@@ -70,6 +74,7 @@ class ObservationEncoder {
   env::DType dtype_;
   int64_t obs_dim_;
   int64_t label_dim_;
+  float uint8_scale_;
 };
 
 struct ReturnsAndAdvantages {

@@ -15,6 +15,22 @@ namespace {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
+TEST(Ppo, EncoderScalesUint8ObservationsAndAppendsTheLabel) {
+  const env::Space space = env::Space::Box({3}, env::DType::kUInt8, 0, 255);
+  const uint8_t raw[6] = {0, 10, 255, 5, 51, 1};
+  const auto bytes = std::as_bytes(std::span<const uint8_t>(raw, 6));
+  float out[10];
+  ObservationEncoder(space, 2).Encode(bytes, 2, 1, out);  // default: 1/255 (CT-graph)
+  EXPECT_FLOAT_EQ(out[1], 10.0f / 255.0f);
+  EXPECT_FLOAT_EQ(out[2], 1.0f);
+  EXPECT_FLOAT_EQ(out[3], 0.0f);
+  EXPECT_FLOAT_EQ(out[4], 1.0f);
+  EXPECT_FLOAT_EQ(out[6], 0.2f);
+  ObservationEncoder(space, 2, 1.0).Encode(bytes, 2, 0, out);  // MiniGrid indices unscaled
+  const float expected[10] = {0, 10, 255, 1, 0, 5, 51, 1, 1, 0};
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(out[i], expected[i]) << i;
+}
+
 TEST(Ppo, ReturnsAndGaeMatchHandComputedValues) {
   // One worker, T = 3, done after step 1; γ = 0.9, τ = 0.5, V = [0.5, 1, -1], V(s_T) = 3.
   const auto rewards = torch::tensor({1.0f, 0.0f, 2.0f}).view({3, 1});

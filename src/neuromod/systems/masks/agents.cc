@@ -30,7 +30,8 @@ void PpoAgent::Init(std::shared_ptr<rl::ActorCriticImpl> network) {
   network_ = std::move(network);
   ppo_ = std::make_unique<rl::Ppo>(
       options_, network_, network_->TrainableParameters(), generator_,
-      rl::ObservationEncoder(context_.observation_space, context_.label_dim));
+      rl::ObservationEncoder(context_.observation_space, context_.label_dim,
+                             options_.observation_scale));
 }
 
 void PpoAgent::BeginTask(const lifelong::TaskId& task) {
