@@ -5,6 +5,9 @@ find_package(nlohmann_json 3 REQUIRED)  # nlohmann-json3-dev
 find_package(yaml-cpp REQUIRED)         # libyaml-cpp-dev
 find_package(PNG REQUIRED)              # libpng-dev
 find_package(Threads REQUIRED)
+# CBLAS entry points for the hand-differentiated masked layers (libblas-dev's link name; at run
+# time libblas.so.3 resolves to OpenBLAS through Debian's alternatives, as for LibTorch).
+find_library(NEUROMOD_BLAS_LIBRARY NAMES blas REQUIRED)
 find_package(PkgConfig REQUIRED)        # pkg-config
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev (PNG figures)
 if(NEUROMOD_BUILD_TESTS)

@@ -6,6 +6,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libtorch-dev            # LibTorch 1.13 C++ API (CPU)
   libopenblas0-pthread    # fast BLAS for LibTorch (reference BLAS is ~10x slower)
+  libblas-dev             # link name of the CBLAS calls in nn/blas.cc (runs on OpenBLAS)
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   libpng-dev libcairo2-dev fonts-dejavu-core   # PNG figures with text
   libssl-dev              # SHA-256 in the dataset tests

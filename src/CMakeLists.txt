@@ -28,7 +28,7 @@ foreach(src IN LISTS _all_sources)
 endforeach()
 
 set(_public_deps nlohmann_json::nlohmann_json Threads::Threads)
-set(_private_deps yaml-cpp PNG::PNG PkgConfig::CAIRO)
+set(_private_deps yaml-cpp PNG::PNG PkgConfig::CAIRO ${NEUROMOD_BLAS_LIBRARY})
 
 add_library(neuromod_plain OBJECT ${_plain_sources})
 target_include_directories(neuromod_plain PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -119,6 +119,12 @@ void MaskedLayer::RefreshPrevious() {
   cached_task_ = -1;
 }
 
+const torch::Tensor& MaskedLayer::PreviousScores() {
+  NEUROMOD_CHECK(UsesCombination(), "previous scores exist only while combining masks");
+  RefreshPrevious();
+  return previous_;
+}
+
 torch::Tensor MaskedLayer::EffectiveScores() {
   const torch::Tensor& own = scores_[static_cast<size_t>(task_)];
   if (!UsesCombination()) return own;

@@ -47,6 +47,9 @@ class MaskedLayer : public torch::nn::Module {
   bool UsesCombination() const;
   // The current task's (combined) scores, differentiable w.r.t. S_t and β.
   torch::Tensor EffectiveScores();
+  // S_0 .. S_{t−1} of the current task t, detached and stacked as [t, numel] (rebuilt when they
+  // change). Defined only while UsesCombination().
+  const torch::Tensor& PreviousScores();
   // W ⊙ g(S_eff). Without grad mode it is cached until the scores, β or the task change.
   torch::Tensor EffectiveWeight();
 

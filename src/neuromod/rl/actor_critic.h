@@ -10,6 +10,8 @@
 
 #include <torch/torch.h>
 
+#include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,23 @@ class ActorCriticImpl : public torch::nn::Module {
   virtual void SetTask(int task_index, bool new_task) { (void)task_index, (void)new_task; }
   // Called once training on the current task ends.
   virtual void EndTask() {}
+  // Optional hand-differentiated path (the masked network has one): when true, PPO calls
+  // ManualForward/ManualBackward instead of Forward + autograd. Tested against autograd.
+  virtual bool has_manual_gradients() const { return false; }
+  // Logits per row ManualForward writes.
+  virtual int64_t manual_num_actions() const { return 0; }
+  // logits [batch, num_actions] and value [batch] of `encoded` [batch, D] (row-major), keeping
+  // what ManualBackward needs. No autograd graph is built.
+  virtual void ManualForward(const float* encoded, int64_t batch, float* logits, float* value) {
+    (void)encoded, (void)batch, (void)logits, (void)value;
+    throw std::logic_error("this network has no manual forward");
+  }
+  // Adds ∂L/∂θ of the last ManualForward, given ∂L/∂logits and ∂L/∂value, to the trainable
+  // parameters' `.grad()` buffers.
+  virtual void ManualBackward(const float* grad_logits, const float* grad_value) {
+    (void)grad_logits, (void)grad_value;
+    throw std::logic_error("this network has no manual backward");
+  }
   // Parameters the optimiser updates (frozen backbones excluded). Default: all that require grad.
   virtual std::vector<torch::Tensor> TrainableParameters() {
     std::vector<torch::Tensor> out;

@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <cmath>
+
 #include "neuromod/core/error.h"
 
 namespace neuromod::rl {
@@ -19,7 +21,6 @@ FlatRmsprop::FlatRmsprop(std::vector<torch::Tensor> params, RmspropOptions optio
   flat_ = torch::empty({total});
   flat_grad_ = torch::zeros({total});
   square_avg_ = torch::zeros({total});
-  scratch_ = torch::empty({total});
   for (size_t i = 0; i < params_.size(); ++i) {
     auto& p = params_[i];
     const auto sizes = p.sizes().vec();
@@ -40,19 +41,50 @@ bool FlatRmsprop::GradientsBound() const {
   return true;
 }
 
+double FlatRmsprop::GradNorm() const {
+  // Eight float partial sums (vectorisable), combined in double.
+  const float* g = flat_grad_.data_ptr<float>();
+  const int64_t n = flat_grad_.numel();
+  float partial[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int64_t e = 0;
+  for (; e + 8 <= n; e += 8) {
+    for (int k = 0; k < 8; ++k) partial[k] += g[e + k] * g[e + k];
+  }
+  double sum = 0.0;
+  for (; e < n; ++e) sum += static_cast<double>(g[e]) * g[e];
+  for (float p : partial) sum += p;
+  return std::sqrt(sum);
+}
+
 double FlatRmsprop::ClipGradNorm(double max_norm) {
-  torch::NoGradGuard no_grad;
-  const double norm = flat_grad_.norm().item<double>();
-  const double coef = max_norm / (norm + 1e-6);
-  if (coef < 1.0) flat_grad_.mul_(coef);
+  const double norm = GradNorm();
+  ClipGradNorm(max_norm, norm);
   return norm;
 }
 
+void FlatRmsprop::ClipGradNorm(double max_norm, double norm) {
+  const double coef = max_norm / (norm + 1e-6);
+  if (coef >= 1.0) return;
+  const float c = static_cast<float>(coef);
+  float* g = flat_grad_.data_ptr<float>();
+  const int64_t n = flat_grad_.numel();
+  for (int64_t e = 0; e < n; ++e) g[e] *= c;
+}
+
 void FlatRmsprop::Step() {
-  torch::NoGradGuard no_grad;
-  square_avg_.mul_(options_.alpha()).addcmul_(flat_grad_, flat_grad_, 1.0 - options_.alpha());
-  torch::sqrt_out(scratch_, square_avg_).add_(options_.eps());
-  flat_.addcdiv_(flat_grad_, scratch_, -options_.lr());
+  // v ← αv + (1−α)g²; θ ← θ − lr·g / (√v + eps), one pass over the flat buffers.
+  const float alpha = static_cast<float>(options_.alpha());
+  const float one_minus_alpha = static_cast<float>(1.0 - options_.alpha());
+  const float eps = static_cast<float>(options_.eps());
+  const float neg_lr = static_cast<float>(-options_.lr());
+  const float* g = flat_grad_.data_ptr<float>();
+  float* v = square_avg_.data_ptr<float>();
+  float* theta = flat_.data_ptr<float>();
+  const int64_t n = flat_.numel();
+  for (int64_t e = 0; e < n; ++e) {
+    v[e] = v[e] * alpha + one_minus_alpha * g[e] * g[e];
+    theta[e] += neg_lr * (g[e] / (std::sqrt(v[e]) + eps));
+  }
   MarkParamsModified();
 }
 

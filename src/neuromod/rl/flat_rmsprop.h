@@ -37,6 +37,10 @@ class FlatRmsprop {
   // Global L2 norm of the gradients; scales them to `max_norm` if larger (PyTorch's
   // clip_grad_norm_: coefficient max_norm / (norm + 1e-6)). Returns the norm before clipping.
   double ClipGradNorm(double max_norm);
+  // The same with the norm already computed by GradNorm().
+  void ClipGradNorm(double max_norm, double norm);
+  // ‖flat g‖₂.
+  double GradNorm() const;
   void Step();
   // Bumps every parameter's version counter. Writes through the flat buffer do not (the
   // parameters are not views of it), and caches keyed on `_version()` (the masked layers'
@@ -64,7 +68,6 @@ class FlatRmsprop {
   torch::Tensor flat_;
   torch::Tensor flat_grad_;
   torch::Tensor square_avg_;
-  torch::Tensor scratch_;
 };
 
 }  // namespace neuromod::rl

@@ -13,6 +13,10 @@
 namespace neuromod::rl {
 
 namespace {
+void Grow(std::vector<float>& v, int64_t n) {
+  if (static_cast<int64_t>(v.size()) < n) v.resize(static_cast<size_t>(n));
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -154,6 +158,61 @@ PpoLoss ComputePpoLoss(ActorCriticImpl& net, const PpoSamples& batch, const PpoO
   return {total, policy, value, entropy};
 }
 
+PpoLossValues PpoLossAndGradient(const float* logits, const float* values, const int64_t* actions,
+                                 const float* old_log_probs, const float* returns,
+                                 const float* advantages, int64_t batch, int64_t num_actions,
+                                 const PpoOptions& options, float* grad_logits, float* grad_value) {
+  const double clip = options.ppo_ratio_clip;
+  const double entropy_weight = options.entropy_weight;
+  const double value_weight = options.value_loss_weight;
+  double policy = 0.0, value_loss = 0.0, entropy = 0.0;
+  const double inv_b = 1.0 / static_cast<double>(batch);
+  for (int64_t i = 0; i < batch; ++i) {
+    const float* li = logits + i * num_actions;
+    double m = li[0];
+    for (int64_t k = 1; k < num_actions; ++k) m = std::max(m, static_cast<double>(li[k]));
+    double z = 0.0;
+    for (int64_t k = 0; k < num_actions; ++k) z += std::exp(li[k] - m);
+    const double lse = m + std::log(z);
+    // log p_k = l_k − lse; p_k = exp(log p_k) is recomputed where needed (A is tiny).
+    double h = 0.0;
+    for (int64_t k = 0; k < num_actions; ++k) {
+      const double logp = li[k] - lse;
+      h -= std::exp(logp) * logp;
+    }
+    const int64_t act = actions[i];
+    const double ratio = std::exp((li[act] - lse) - old_log_probs[i]);
+    const double A = advantages[i];
+    const double clipped = std::clamp(ratio, 1.0 - clip, 1.0 + clip);
+    const double s1 = ratio * A, s2 = clipped * A;
+    policy -= std::min(s1, s2) * inv_b;
+    entropy += h * inv_b;
+    const double dv = values[i] - returns[i];
+    value_loss += 0.5 * dv * dv * inv_b;
+    // d obj / d ratio with torch's min() tie rule and clamp's inclusive pass-through.
+    const double g1 = s1 < s2 ? 1.0 : (s1 == s2 ? 0.5 : 0.0);
+    const double g2 = s2 < s1 ? 1.0 : (s1 == s2 ? 0.5 : 0.0);
+    const bool inside = ratio >= 1.0 - clip && ratio <= 1.0 + clip;
+    const double dobj_dratio = g1 * A + (inside ? g2 * A : 0.0);
+    const double dpolicy_dlogp = -inv_b * dobj_dratio * ratio;
+    for (int64_t k = 0; k < num_actions; ++k) {
+      const double logp = li[k] - lse;
+      const double pk = std::exp(logp);
+      const double dlogp = (k == act ? 1.0 : 0.0) - pk;
+      const double dh = -pk * (logp + h);
+      grad_logits[i * num_actions + k] =
+          static_cast<float>(dpolicy_dlogp * dlogp - entropy_weight * inv_b * dh);
+    }
+    grad_value[i] = static_cast<float>(value_weight * dv * inv_b);
+  }
+  PpoLossValues out;
+  out.total = policy - entropy_weight * entropy + value_weight * value_loss;
+  out.policy = policy;
+  out.value = value_loss;
+  out.entropy = entropy;
+  return out;
+}
+
 namespace {
 
 // Inputs: logits [B, A], value [B]; constants in saved_data. Output: [4] = {total, policy, value
@@ -169,60 +228,19 @@ class FusedPpoLossFunction : public torch::autograd::Function<FusedPpoLossFuncti
     const torch::Tensor a = actions.contiguous(), o = old_log_probs.contiguous(),
                         r = returns.contiguous(), adv = advantages.contiguous();
     const int64_t batch = l.size(0), num_actions = l.size(1);
-    const float* lp = l.data_ptr<float>();
-    const float* vp = v.data_ptr<float>();
-    const int64_t* ap = a.data_ptr<int64_t>();
-    const float* op = o.data_ptr<float>();
-    const float* rp = r.data_ptr<float>();
-    const float* advp = adv.data_ptr<float>();
     torch::Tensor grad_logits = torch::empty({batch, num_actions});
     torch::Tensor grad_value = torch::empty({batch});
-    float* gl = grad_logits.data_ptr<float>();
-    float* gv = grad_value.data_ptr<float>();
-    double policy = 0.0, value_loss = 0.0, entropy = 0.0;
-    const double inv_b = 1.0 / static_cast<double>(batch);
-    std::vector<double> logp(static_cast<size_t>(num_actions)), p(static_cast<size_t>(num_actions));
-    for (int64_t i = 0; i < batch; ++i) {
-      const float* li = lp + i * num_actions;
-      double m = li[0];
-      for (int64_t k = 1; k < num_actions; ++k) m = std::max(m, static_cast<double>(li[k]));
-      double z = 0.0;
-      for (int64_t k = 0; k < num_actions; ++k) z += std::exp(li[k] - m);
-      const double lse = m + std::log(z);
-      double h = 0.0;
-      for (int64_t k = 0; k < num_actions; ++k) {
-        logp[static_cast<size_t>(k)] = li[k] - lse;
-        p[static_cast<size_t>(k)] = std::exp(logp[static_cast<size_t>(k)]);
-        h -= p[static_cast<size_t>(k)] * logp[static_cast<size_t>(k)];
-      }
-      const int64_t act = ap[i];
-      const double ratio = std::exp(logp[static_cast<size_t>(act)] - op[i]);
-      const double A = advp[i];
-      const double clipped = std::clamp(ratio, 1.0 - clip, 1.0 + clip);
-      const double s1 = ratio * A, s2 = clipped * A;
-      policy -= std::min(s1, s2) * inv_b;
-      entropy += h * inv_b;
-      const double dv = vp[i] - rp[i];
-      value_loss += 0.5 * dv * dv * inv_b;
-      // d obj / d ratio with torch's min() tie rule and clamp's inclusive pass-through.
-      const double g1 = s1 < s2 ? 1.0 : (s1 == s2 ? 0.5 : 0.0);
-      const double g2 = s2 < s1 ? 1.0 : (s1 == s2 ? 0.5 : 0.0);
-      const bool inside = ratio >= 1.0 - clip && ratio <= 1.0 + clip;
-      const double dobj_dratio = g1 * A + (inside ? g2 * A : 0.0);
-      const double dpolicy_dlogp = -inv_b * dobj_dratio * ratio;
-      for (int64_t k = 0; k < num_actions; ++k) {
-        const double pk = p[static_cast<size_t>(k)];
-        const double dlogp = (k == act ? 1.0 : 0.0) - pk;
-        const double dh = -pk * (logp[static_cast<size_t>(k)] + h);
-        gl[i * num_actions + k] =
-            static_cast<float>(dpolicy_dlogp * dlogp - entropy_weight * inv_b * dh);
-      }
-      gv[i] = static_cast<float>(value_weight * dv * inv_b);
-    }
+    PpoOptions options;
+    options.ppo_ratio_clip = clip;
+    options.entropy_weight = entropy_weight;
+    options.value_loss_weight = value_weight;
+    const PpoLossValues f = PpoLossAndGradient(
+        l.data_ptr<float>(), v.data_ptr<float>(), a.data_ptr<int64_t>(), o.data_ptr<float>(),
+        r.data_ptr<float>(), adv.data_ptr<float>(), batch, num_actions, options,
+        grad_logits.data_ptr<float>(), grad_value.data_ptr<float>());
     ctx->save_for_backward({grad_logits, grad_value});
-    const double total = policy - entropy_weight * entropy + value_weight * value_loss;
-    return torch::tensor({static_cast<float>(total), static_cast<float>(policy),
-                          static_cast<float>(value_loss), static_cast<float>(entropy)});
+    return torch::tensor({static_cast<float>(f.total), static_cast<float>(f.policy),
+                          static_cast<float>(f.value), static_cast<float>(f.entropy)});
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
@@ -297,6 +315,7 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
   if (!storage_ || storage_->states.size(1) != workers) {
     storage_ = std::make_unique<RolloutStorage>(steps, workers, encoder_.encoded_dim());
     action_buffer_.assign(static_cast<size_t>(workers), 0);
+    bootstrap_rows_.assign(static_cast<size_t>(workers * encoder_.encoded_dim()), 0.0f);
   }
   RolloutStorage& s = *storage_;
   torch::NoGradGuard no_grad;
@@ -310,34 +329,31 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
   double seconds_env = 0.0, seconds_inference = 0.0;
   for (int64_t t = 0; t <= steps; ++t) {
     auto start = std::chrono::steady_clock::now();
-    if (t == steps) {
-      // V(s_T) for bootstrapping, encoded into a scratch row block.
-      const torch::Tensor last = encoder_.Encode(envs.observations(), workers, label);
-      const torch::Tensor v = network_->Forward(last).value.contiguous();
-      std::memcpy(values + steps * workers, v.data_ptr<float>(), sizeof(float) * workers);
+    float* row = t == steps ? bootstrap_rows_.data() : states + t * workers * width;
+    encoder_.Encode(envs.observations(), workers, label, row);
+    const int64_t num_actions = InferenceForward(row, workers);
+    if (t == steps) {  // V(s_T) for bootstrapping
+      std::memcpy(values + steps * workers, values_.data(), sizeof(float) * workers);
       seconds_inference += Seconds(start);
       break;
     }
-    float* row = states + t * workers * width;
-    encoder_.Encode(envs.observations(), workers, label, row);
-    const ActorCriticOutput out = network_->Forward(s.states[t]);
-    const torch::Tensor logp = torch::log_softmax(out.logits, -1).contiguous();
     const torch::Tensor u = torch::rand({workers}, generator_);
-    const torch::Tensor v = out.value.contiguous();
-    const int64_t num_actions = logp.size(1);
-    const float* lp = logp.data_ptr<float>();
     const float* up = u.data_ptr<float>();
-    const float* vp = v.data_ptr<float>();
     for (int w = 0; w < workers; ++w) {
-      // Inverse-CDF sample from the categorical distribution.
-      const float* l = lp + w * num_actions;
+      // log-softmax, then an inverse-CDF sample from the categorical distribution.
+      const float* logits = logits_.data() + w * num_actions;
+      double top = logits[0];
+      for (int64_t a = 1; a < num_actions; ++a) top = std::max(top, static_cast<double>(logits[a]));
+      double z = 0.0;
+      for (int64_t a = 0; a < num_actions; ++a) z += std::exp(logits[a] - top);
+      const double lse = top + std::log(z);
       double total = 0.0;
-      for (int64_t a = 0; a < num_actions; ++a) total += std::exp(static_cast<double>(l[a]));
+      for (int64_t a = 0; a < num_actions; ++a) total += std::exp(logits[a] - lse);
       const double target = static_cast<double>(up[w]) * total;
       double cumulative = 0.0;
       int64_t chosen = num_actions - 1;
       for (int64_t a = 0; a < num_actions; ++a) {
-        cumulative += std::exp(static_cast<double>(l[a]));
+        cumulative += std::exp(logits[a] - lse);
         if (target < cumulative) {
           chosen = a;
           break;
@@ -345,8 +361,8 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
       }
       action_buffer_[static_cast<size_t>(w)] = chosen;
       actions[t * workers + w] = chosen;
-      log_probs[t * workers + w] = l[chosen];
-      values[t * workers + w] = vp[w];
+      log_probs[t * workers + w] = static_cast<float>(logits[chosen] - lse);
+      values[t * workers + w] = values_[static_cast<size_t>(w)];
     }
     seconds_inference += Seconds(start);
     start = std::chrono::steady_clock::now();
@@ -377,6 +393,54 @@ PpoSamples Ppo::ProcessRollout() const {
           s.log_probs.reshape({m}).clone(), ra.returns.reshape({m}), ra.advantages.reshape({m})};
 }
 
+PpoLossValues Ppo::MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin,
+                                             int64_t length) {
+  if (!network_->has_manual_gradients()) {
+    const PpoLoss loss = ComputePpoLossFused(*network_, shuffled.Slice(begin, length), options_);
+    const torch::Tensor figures =
+        torch::stack({loss.total, loss.policy, loss.value, loss.entropy}).detach();
+    const float* f = figures.data_ptr<float>();
+    if (std::isfinite(f[0])) loss.total.backward();
+    return {f[0], f[1], f[2], f[3]};
+  }
+  const int64_t width = shuffled.states.size(1);
+  const int64_t num_actions = network_->manual_num_actions();
+  Grow(logits_, length * num_actions);
+  Grow(grad_logits_, length * num_actions);
+  Grow(values_, length);
+  Grow(grad_values_, length);
+  network_->ManualForward(shuffled.states.data_ptr<float>() + begin * width, length,
+                          logits_.data(), values_.data());
+  const PpoLossValues f = PpoLossAndGradient(
+      logits_.data(), values_.data(), shuffled.actions.data_ptr<int64_t>() + begin,
+      shuffled.old_log_probs.data_ptr<float>() + begin, shuffled.returns.data_ptr<float>() + begin,
+      shuffled.advantages.data_ptr<float>() + begin, length, num_actions, options_,
+      grad_logits_.data(), grad_values_.data());
+  if (std::isfinite(f.total)) network_->ManualBackward(grad_logits_.data(), grad_values_.data());
+  return f;
+}
+
+int64_t Ppo::InferenceForward(const float* encoded, int64_t batch) {
+  if (network_->has_manual_gradients()) {
+    const int64_t num_actions = network_->manual_num_actions();
+    Grow(logits_, batch * num_actions);
+    Grow(values_, batch);
+    network_->ManualForward(encoded, batch, logits_.data(), values_.data());
+    return num_actions;
+  }
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::from_blob(const_cast<float*>(encoded),
+                                           {batch, encoder_.encoded_dim()}, torch::kFloat);
+  const ActorCriticOutput out = network_->Forward(x);
+  const torch::Tensor l = out.logits.contiguous(), v = out.value.contiguous();
+  const int64_t num_actions = l.size(1);
+  Grow(logits_, batch * num_actions);
+  Grow(values_, batch);
+  std::memcpy(logits_.data(), l.data_ptr<float>(), sizeof(float) * batch * num_actions);
+  std::memcpy(values_.data(), v.data_ptr<float>(), sizeof(float) * batch);
+  return num_actions;
+}
+
 void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
                  lifelong::IterationStats& stats) {
   const auto start = std::chrono::steady_clock::now();
@@ -395,35 +459,33 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
     const PpoSamples shuffled = data.IndexSelect(permutation);
     for (int64_t begin = 0; begin < plan.num_samples; begin += plan.batch_size) {
       const int64_t length = std::min(plan.batch_size, plan.num_samples - begin);
-      const PpoSamples batch = shuffled.Slice(begin, length);
       optimizer_->ZeroGrad();
-      const PpoLoss loss = ComputePpoLossFused(*network_, batch, options_);
-      const torch::Tensor figures =
-          torch::stack({loss.total, loss.policy, loss.value, loss.entropy}).detach();
-      const float* f = figures.data_ptr<float>();
+      const PpoLossValues f = MinibatchLossAndGradient(shuffled, begin, length);
       double pen = 0.0;
-      if (std::isfinite(f[0])) {
-        loss.total.backward();
-        if (penalty) {
-          torch::NoGradGuard no_grad;
-          torch::Tensor grad = optimizer_->flat_grad();
-          pen = penalty(optimizer_->flat_params(), grad);
-        }
+      if (std::isfinite(f.total) && penalty) {
+        torch::NoGradGuard no_grad;
+        torch::Tensor grad = optimizer_->flat_grad();
+        pen = penalty(optimizer_->flat_params(), grad);
       }
-      if (!std::isfinite(f[0]) || !std::isfinite(pen)) {
+      const double norm =
+          std::isfinite(f.total) && std::isfinite(pen) ? optimizer_->GradNorm() : f.total + pen;
+      // A finite loss can still have a non-finite gradient; neither may reach the parameters.
+      if (!std::isfinite(norm)) {
         torch::NoGradGuard no_grad;
         optimizer_->flat_params().copy_(params_before);
         optimizer_->square_avg().copy_(square_avg_before);
         optimizer_->MarkParamsModified();
         optimizer_->ZeroGrad();
-        throw RuntimeFailure(internal::Concat("PPO loss is not finite (", f[0] + pen,
+        throw RuntimeFailure(internal::Concat("PPO loss or gradient is not finite (loss ",
+                                              f.total + pen, ", gradient norm ", norm,
                                               ") at update ", updates, "; parameters restored"));
       }
-      sum_norm += optimizer_->ClipGradNorm(options_.gradient_clip);
+      optimizer_->ClipGradNorm(options_.gradient_clip, norm);
+      sum_norm += norm;
       optimizer_->Step();
-      sum_policy += f[1];
-      sum_value += f[2];
-      sum_entropy += f[3];
+      sum_policy += f.policy;
+      sum_value += f.value;
+      sum_entropy += f.entropy;
       sum_penalty += pen;
       ++updates;
     }
@@ -441,21 +503,32 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
 void Ppo::ActGreedy(std::span<const std::byte> observations, int batch, int label,
                     std::span<int64_t> actions) {
   NEUROMOD_CHECK(static_cast<int>(actions.size()) >= batch, "action buffer too small");
-  torch::NoGradGuard no_grad;
-  if (!eval_buffer_.defined() || eval_buffer_.size(0) != batch) {
-    eval_buffer_ = torch::empty({batch, encoder_.encoded_dim()});
+  Grow(eval_rows_, batch * encoder_.encoded_dim());
+  encoder_.Encode(observations, batch, label, eval_rows_.data());
+  const int64_t num_actions = InferenceForward(eval_rows_.data(), batch);
+  for (int i = 0; i < batch; ++i) {
+    // argmax, first maximum on ties (as torch.argmax)
+    const float* l = logits_.data() + i * num_actions;
+    int64_t best = 0;
+    for (int64_t a = 1; a < num_actions; ++a) {
+      if (l[a] > l[best]) best = a;
+    }
+    actions[static_cast<size_t>(i)] = best;
   }
-  encoder_.Encode(observations, batch, label, eval_buffer_.data_ptr<float>());
-  const torch::Tensor best = network_->Forward(eval_buffer_).logits.argmax(-1).contiguous();
-  const int64_t* b = best.data_ptr<int64_t>();
-  for (int i = 0; i < batch; ++i) actions[static_cast<size_t>(i)] = b[i];
 }
 
 std::vector<float> Ppo::ActionProbabilities(std::span<const std::byte> observation, int label) {
-  torch::NoGradGuard no_grad;
-  const torch::Tensor x = encoder_.Encode(observation, 1, label);
-  const torch::Tensor p = torch::softmax(network_->Forward(x).logits, -1).contiguous();
-  return std::vector<float>(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+  Grow(eval_rows_, encoder_.encoded_dim());
+  encoder_.Encode(observation, 1, label, eval_rows_.data());
+  const int64_t num_actions = InferenceForward(eval_rows_.data(), 1);
+  double top = logits_[0];
+  for (int64_t a = 1; a < num_actions; ++a) top = std::max(top, static_cast<double>(logits_[a]));
+  double z = 0.0;
+  for (int64_t a = 0; a < num_actions; ++a) z += std::exp(logits_[a] - top);
+  std::vector<float> p(static_cast<size_t>(num_actions));
+  for (int64_t a = 0; a < num_actions; ++a)
+    p[static_cast<size_t>(a)] = static_cast<float>(std::exp(logits_[a] - top) / z);
+  return p;
 }
 
 }  // namespace neuromod::rl

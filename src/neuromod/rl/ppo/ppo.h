@@ -115,6 +115,18 @@ PpoLoss ComputePpoLoss(ActorCriticImpl& net, const PpoSamples& batch, const PpoO
 PpoLoss ComputePpoLossFused(ActorCriticImpl& net, const PpoSamples& batch,
                             const PpoOptions& options);
 
+// The same loss on raw buffers — logits [batch, A], values [batch], the minibatch's actions, old
+// log-probabilities, returns and (normalised) advantages — with its gradient w.r.t. logits and
+// values written to `grad_logits` / `grad_value`. ComputePpoLossFused and the networks with a
+// manual backward use it.
+struct PpoLossValues {
+  double total = 0, policy = 0, value = 0, entropy = 0;
+};
+PpoLossValues PpoLossAndGradient(const float* logits, const float* values, const int64_t* actions,
+                                 const float* old_log_probs, const float* returns,
+                                 const float* advantages, int64_t batch, int64_t num_actions,
+                                 const PpoOptions& options, float* grad_logits, float* grad_value);
+
 // The permutations an iteration's update walks through: minibatch k of epoch e is
 // permutations[e][k·batch_size, (k+1)·batch_size) (the last one may be shorter).
 struct MinibatchPlan {
@@ -175,8 +187,17 @@ class Ppo {
   at::Generator generator_;
   ObservationEncoder encoder_;
   std::unique_ptr<RolloutStorage> storage_;
+  // One minibatch's loss; its gradient is added to the parameters' grads when finite. Uses the
+  // network's manual backward when it has one, autograd otherwise.
+  PpoLossValues MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin,
+                                         int64_t length);
+  // logits_ / values_ of `batch` encoded rows; returns the number of actions.
+  int64_t InferenceForward(const float* encoded, int64_t batch);
+
   std::vector<int64_t> action_buffer_;
-  torch::Tensor eval_buffer_;
+  // Scratch reused across steps and minibatches (grown, never shrunk).
+  std::vector<float> bootstrap_rows_, eval_rows_;
+  std::vector<float> logits_, values_, grad_logits_, grad_values_;
 };
 
 }  // namespace neuromod::rl

@@ -21,6 +21,22 @@ MaskActorCriticNetImpl::MaskActorCriticNetImpl(const MaskNetOptions& options,
   }
   add("actor", in, options.num_actions());
   add("value", in, 1);
+  std::vector<nn::MaskedLayer*> trunk, heads;
+  for (size_t i = 0; i < layers_.size(); ++i) {
+    (i + 2 < layers_.size() ? trunk : heads).push_back(layers_[i].second.get());
+  }
+  fused_ = std::make_unique<nn::FusedMaskedMlp>(std::move(trunk), std::move(heads));
+}
+
+void MaskActorCriticNetImpl::ManualForward(const float* encoded, int64_t batch, float* logits,
+                                           float* value) {
+  float* outputs[2] = {logits, value};
+  fused_->Forward(encoded, batch, outputs);
+}
+
+void MaskActorCriticNetImpl::ManualBackward(const float* grad_logits, const float* grad_value) {
+  const float* grads[2] = {grad_logits, grad_value};
+  fused_->Backward(grads);
 }
 
 rl::ActorCriticOutput MaskActorCriticNetImpl::Forward(const torch::Tensor& encoded_obs) {

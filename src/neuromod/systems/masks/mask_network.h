@@ -8,9 +8,11 @@
 
 #include <ATen/core/Generator.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "neuromod/nn/fused_masked_mlp.h"
 #include "neuromod/nn/masked_linear.h"
 #include "neuromod/rl/actor_critic.h"
 
@@ -34,6 +36,11 @@ class MaskActorCriticNetImpl : public rl::ActorCriticImpl {
   void EndTask() override;
   // The current task's scores and the β of every layer.
   std::vector<torch::Tensor> TrainableParameters() override;
+  // Hand-differentiated forward/backward (nn::FusedMaskedMlp), same maths as Forward + autograd.
+  bool has_manual_gradients() const override { return true; }
+  int64_t manual_num_actions() const override { return options_.num_actions(); }
+  void ManualForward(const float* encoded, int64_t batch, float* logits, float* value) override;
+  void ManualBackward(const float* grad_logits, const float* grad_value) override;
 
   // Every masked layer with its name (trunk_0.., actor, value).
   const std::vector<std::pair<std::string, nn::MaskedLinear>>& layers() const { return layers_; }
@@ -45,6 +52,7 @@ class MaskActorCriticNetImpl : public rl::ActorCriticImpl {
  private:
   MaskNetOptions options_;
   std::vector<std::pair<std::string, nn::MaskedLinear>> layers_;
+  std::unique_ptr<nn::FusedMaskedMlp> fused_;
   int task_ = 0;
 };
 TORCH_MODULE(MaskActorCriticNet);

@@ -1,0 +1,216 @@
+#include "neuromod/nn/fused_masked_mlp.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "neuromod/core/error.h"
+#include "neuromod/nn/blas.h"
+#include "neuromod/nn/masked_layer.h"
+
+namespace neuromod::nn {
+
+namespace {
+
+void Grow(std::vector<float>& v, int64_t n) {
+  if (static_cast<int64_t>(v.size()) < n) v.resize(static_cast<size_t>(n));
+}
+
+float* GradPointer(const torch::Tensor& param, const char* what) {
+  const torch::Tensor& grad = param.grad();
+  NEUROMOD_CHECK(grad.defined() && grad.is_contiguous(), "fused masked MLP: ", what,
+                 " has no contiguous gradient buffer (bind the parameters to an optimiser)");
+  return grad.data_ptr<float>();
+}
+
+// W_eff = W ⊙ g(S), written branch-free (weight × 0/1) so that it vectorises: the signs of the
+// scores are random, so a branch mispredicts half the time. A NaN score gives a zero mask entry
+// here, but a NaN can only come from a non-finite gradient, which PPO's update stops at before it
+// reaches the scores.
+void MaskWeight(const float* scores, const float* weight, int64_t n, MaskType type, bool strict,
+                float* out) {
+  if (type == MaskType::kContinuous) {
+    for (int64_t e = 0; e < n; ++e) {
+      const float s = scores[e];
+      out[e] = weight[e] * (s > 0.0f ? s : 0.0f);
+    }
+  } else if (strict) {
+    for (int64_t e = 0; e < n; ++e) out[e] = weight[e] * static_cast<float>(scores[e] > 0.0f);
+  } else {
+    for (int64_t e = 0; e < n; ++e) out[e] = weight[e] * static_cast<float>(scores[e] >= 0.0f);
+  }
+}
+
+}  // namespace
+
+FusedMaskedMlp::FusedMaskedMlp(std::vector<MaskedLayer*> trunk, std::vector<MaskedLayer*> heads) {
+  NEUROMOD_CHECK(!trunk.empty() && !heads.empty(), "fused masked MLP needs a trunk and heads");
+  auto make = [](MaskedLayer* layer) {
+    NEUROMOD_CHECK(layer != nullptr && layer->weight().dim() == 2,
+                   "fused masked MLP: layers must be linear");
+    Layer l;
+    l.layer = layer;
+    l.out = layer->weight().size(0);
+    l.in = layer->weight().size(1);
+    l.effective_weight.resize(static_cast<size_t>(l.out * l.in));
+    l.scratch.resize(static_cast<size_t>(l.out * l.in));
+    return l;
+  };
+  for (MaskedLayer* layer : trunk) trunk_.push_back(make(layer));
+  for (MaskedLayer* layer : heads) heads_.push_back(make(layer));
+  for (size_t i = 1; i < trunk_.size(); ++i) {
+    NEUROMOD_CHECK(trunk_[i].in == trunk_[i - 1].out, "fused masked MLP: trunk shapes differ");
+  }
+  for (const Layer& h : heads_) {
+    NEUROMOD_CHECK(h.in == trunk_.back().out, "fused masked MLP: head input size differs");
+  }
+  activations_.resize(trunk_.size());
+}
+
+void FusedMaskedMlp::Refresh(Layer& l) {
+  MaskedLayer& layer = *l.layer;
+  const int t = layer.task();
+  const bool combination = layer.UsesCombination();
+  const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
+  const void* previous_data = nullptr;
+  if (combination) previous_data = layer.PreviousScores().data_ptr();
+  const void* beta_data = combination ? layer.beta().data_ptr() : nullptr;
+  const int64_t beta_version = combination ? layer.beta()._version() : -1;
+  if (l.task == t && l.combination == combination && l.own_data == own.data_ptr() &&
+      l.own_version == own._version() && l.beta_data == beta_data &&
+      l.beta_version == beta_version && l.previous_data == previous_data) {
+    return;
+  }
+  const int64_t n = l.out * l.in;
+  const float* own_p = own.data_ptr<float>();
+  const float* source = own_p;
+  if (combination) {
+    // c = softmax(β[t, 0..t]) in double, used as float — as CombineScoresFunction.
+    const float* beta_row = layer.beta().data_ptr<float>() + t * layer.beta().size(1);
+    l.coefficients.assign(static_cast<size_t>(t) + 1, 0.0);
+    double top = beta_row[0];
+    for (int j = 1; j <= t; ++j) top = std::max(top, static_cast<double>(beta_row[j]));
+    double sum = 0.0;
+    for (int j = 0; j <= t; ++j) {
+      l.coefficients[static_cast<size_t>(j)] = std::exp(static_cast<double>(beta_row[j]) - top);
+      sum += l.coefficients[static_cast<size_t>(j)];
+    }
+    l.coefficients_f.resize(static_cast<size_t>(t) + 1);
+    for (int j = 0; j <= t; ++j) {
+      l.coefficients_f[static_cast<size_t>(j)] =
+          static_cast<float>(l.coefficients[static_cast<size_t>(j)] / sum);
+    }
+    const float c_t = l.coefficients_f[static_cast<size_t>(t)];
+    float* s = l.scratch.data();
+    for (int64_t e = 0; e < n; ++e) s[e] = c_t * own_p[e];
+    // S_eff += Pᵀ c[0..t−1] with P stacked [t, n].
+    blas::Gemv(/*trans=*/true, t, n, 1.0f, layer.PreviousScores().data_ptr<float>(),
+               l.coefficients_f.data(), 1.0f, s);
+    source = s;
+  }
+  MaskWeight(source, layer.weight().data_ptr<float>(), n, layer.options().mask_type(),
+             layer.options().strict_threshold(), l.effective_weight.data());
+  l.task = t;
+  l.combination = combination;
+  l.own_data = own.data_ptr();
+  l.own_version = own._version();
+  l.beta_data = beta_data;
+  l.beta_version = beta_version;
+  l.previous_data = previous_data;
+}
+
+void FusedMaskedMlp::Forward(const float* x, int64_t batch, std::span<float* const> head_outputs) {
+  NEUROMOD_CHECK(batch > 0, "fused masked MLP: empty batch");
+  NEUROMOD_CHECK(head_outputs.size() == heads_.size(), "fused masked MLP: expected ",
+                 heads_.size(), " head outputs");
+  batch_ = batch;
+  const int64_t in0 = trunk_.front().in;
+  Grow(input_, batch * in0);
+  std::copy(x, x + batch * in0, input_.begin());
+  const float* h = input_.data();
+  for (size_t i = 0; i < trunk_.size(); ++i) {
+    Layer& l = trunk_[i];
+    Refresh(l);
+    std::vector<float>& y = activations_[i];
+    Grow(y, batch * l.out);
+    blas::Gemm(false, true, batch, l.out, l.in, 1.0f, h, l.in, l.effective_weight.data(), l.in,
+               0.0f, y.data(), l.out);
+    for (int64_t e = 0; e < batch * l.out; ++e) y[e] = y[e] > 0.0f ? y[e] : 0.0f;
+    h = y.data();
+  }
+  for (size_t k = 0; k < heads_.size(); ++k) {
+    Layer& l = heads_[k];
+    Refresh(l);
+    blas::Gemm(false, true, batch, l.out, l.in, 1.0f, h, l.in, l.effective_weight.data(), l.in,
+               0.0f, head_outputs[k], l.out);
+  }
+}
+
+void FusedMaskedMlp::AccumulateParameterGradients(Layer& l) {
+  MaskedLayer& layer = *l.layer;
+  const int t = layer.task();
+  const int64_t n = l.out * l.in;
+  const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
+  float* grad = GradPointer(own, "the task's scores");
+  const float* weight = layer.weight().data_ptr<float>();
+  float* d = l.scratch.data();  // holds ∂L/∂W_eff on entry
+  for (int64_t e = 0; e < n; ++e) d[e] *= weight[e];
+  if (!l.combination) {
+    for (int64_t e = 0; e < n; ++e) grad[e] += d[e];
+    return;
+  }
+  const float c_t = l.coefficients_f[static_cast<size_t>(t)];
+  for (int64_t e = 0; e < n; ++e) grad[e] += c_t * d[e];
+  l.dots.resize(static_cast<size_t>(t) + 1);
+  blas::Gemv(/*trans=*/false, t, n, 1.0f, layer.PreviousScores().data_ptr<float>(), d, 0.0f,
+             l.dots.data());
+  l.dots[static_cast<size_t>(t)] = blas::Dot(n, d, own.data_ptr<float>());
+  double mean = 0.0;
+  for (int j = 0; j <= t; ++j) {
+    mean += static_cast<double>(l.coefficients_f[static_cast<size_t>(j)]) *
+            static_cast<double>(l.dots[static_cast<size_t>(j)]);
+  }
+  float* beta_grad = GradPointer(layer.beta(), "beta") + t * layer.beta().size(1);
+  for (int j = 0; j <= t; ++j) {
+    beta_grad[j] += static_cast<float>(static_cast<double>(l.coefficients_f[static_cast<size_t>(j)]) *
+                                       (static_cast<double>(l.dots[static_cast<size_t>(j)]) - mean));
+  }
+}
+
+void FusedMaskedMlp::Backward(std::span<const float* const> head_output_grads) {
+  NEUROMOD_CHECK(batch_ > 0, "fused masked MLP: Backward without Forward");
+  NEUROMOD_CHECK(head_output_grads.size() == heads_.size(), "fused masked MLP: expected ",
+                 heads_.size(), " head gradients");
+  const int64_t batch = batch_;
+  const int64_t hidden = trunk_.back().out;
+  Grow(grad_hidden_, batch * hidden);
+  const float* h_last = activations_.back().data();
+  for (size_t k = 0; k < heads_.size(); ++k) {
+    Layer& l = heads_[k];
+    // ∂L/∂W_eff = dYᵀ·h; ∂L/∂h (+)= dY·W_eff.
+    blas::Gemm(true, false, l.out, l.in, batch, 1.0f, head_output_grads[k], l.out, h_last, l.in,
+               0.0f, l.scratch.data(), l.in);
+    blas::Gemm(false, false, batch, l.in, l.out, 1.0f, head_output_grads[k], l.out,
+               l.effective_weight.data(), l.in, k == 0 ? 0.0f : 1.0f, grad_hidden_.data(), l.in);
+    AccumulateParameterGradients(l);
+  }
+  for (size_t i = trunk_.size(); i-- > 0;) {
+    Layer& l = trunk_[i];
+    const std::vector<float>& y = activations_[i];
+    float* dz = grad_hidden_.data();
+    for (int64_t e = 0; e < batch * l.out; ++e) dz[e] *= static_cast<float>(y[e] > 0.0f);
+    const float* x = i == 0 ? input_.data() : activations_[i - 1].data();
+    blas::Gemm(true, false, l.out, l.in, batch, 1.0f, dz, l.out, x, l.in, 0.0f, l.scratch.data(),
+               l.in);
+    if (i > 0) {
+      Grow(grad_hidden_next_, batch * l.in);
+      blas::Gemm(false, false, batch, l.in, l.out, 1.0f, dz, l.out, l.effective_weight.data(),
+                 l.in, 0.0f, grad_hidden_next_.data(), l.in);
+    }
+    AccumulateParameterGradients(l);
+    if (i > 0) std::swap(grad_hidden_, grad_hidden_next_);
+  }
+}
+
+}  // namespace neuromod::nn
