@@ -3,8 +3,9 @@ function(neuromod_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
   # Nothing reads errno or floating-point exception flags; without these GCC vectorises neither
   # loops with sqrt (the RMSprop step) nor loops with float comparisons (mask thresholds, ReLU).
-  # Computed values are unchanged.
-  target_compile_options(${target} PRIVATE -fno-math-errno -fno-trapping-math)
+  # Computed values are unchanged. No FMA contraction, so that the AVX2 clones of
+  # core/vector_math.cc give the baseline's results bit for bit.
+  target_compile_options(${target} PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
   # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O2/-O3
   # (GCC bug 105329); they are not about our code.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -1,5 +1,7 @@
 // Entry point of the `neuromod` command-line tool. Maps errors to the contract's exit statuses:
 // 0 success, 2 usage or configuration error, 1 runtime failure.
+#include <malloc.h>
+
 #include <exception>
 #include <iostream>
 #include <string>
@@ -25,6 +27,10 @@ constexpr const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Keep large blocks (rollout samples, parameter backups: a few hundred KB each, allocated every
+  // PPO iteration) on the heap instead of fresh mmap()s whose pages fault in on every first touch.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     std::cout << kUsage;

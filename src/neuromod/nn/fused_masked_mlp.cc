@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/vector_math.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/masked_layer.h"
 
@@ -24,22 +25,10 @@ float* GradPointer(const torch::Tensor& param, const char* what) {
   return grad.data_ptr<float>();
 }
 
-// W_eff = W ⊙ g(S), written branch-free (weight × 0/1) so that it vectorises: the signs of the
-// scores are random, so a branch mispredicts half the time. A NaN score gives a zero mask entry
-// here, but a NaN can only come from a non-finite gradient, which PPO's update stops at before it
-// reaches the scores.
-void MaskWeight(const float* scores, const float* weight, int64_t n, MaskType type, bool strict,
-                float* out) {
-  if (type == MaskType::kContinuous) {
-    for (int64_t e = 0; e < n; ++e) {
-      const float s = scores[e];
-      out[e] = weight[e] * (s > 0.0f ? s : 0.0f);
-    }
-  } else if (strict) {
-    for (int64_t e = 0; e < n; ++e) out[e] = weight[e] * static_cast<float>(scores[e] > 0.0f);
-  } else {
-    for (int64_t e = 0; e < n; ++e) out[e] = weight[e] * static_cast<float>(scores[e] >= 0.0f);
-  }
+vec::MaskFunction MaskFunctionOf(const MaskedLayerOptions& options) {
+  if (options.mask_type() == MaskType::kContinuous) return vec::MaskFunction::kContinuous;
+  return options.strict_threshold() ? vec::MaskFunction::kBinaryStrict
+                                    : vec::MaskFunction::kBinary;
 }
 
 }  // namespace
@@ -103,14 +92,16 @@ void FusedMaskedMlp::Refresh(Layer& l) {
     }
     const float c_t = l.coefficients_f[static_cast<size_t>(t)];
     float* s = l.scratch.data();
-    for (int64_t e = 0; e < n; ++e) s[e] = c_t * own_p[e];
+    vec::Scale(c_t, own_p, n, s);
     // S_eff += Pᵀ c[0..t−1] with P stacked [t, n].
     blas::Gemv(/*trans=*/true, t, n, 1.0f, layer.PreviousScores().data_ptr<float>(),
                l.coefficients_f.data(), 1.0f, s);
     source = s;
   }
-  MaskWeight(source, layer.weight().data_ptr<float>(), n, layer.options().mask_type(),
-             layer.options().strict_threshold(), l.effective_weight.data());
+  // A NaN score gives a zero mask entry here (LibTorch's path gives NaN), but a NaN can only come
+  // from a non-finite gradient, which PPO's update stops at before it reaches the scores.
+  vec::MaskedProduct(source, layer.weight().data_ptr<float>(), n, MaskFunctionOf(layer.options()),
+                     l.effective_weight.data());
   l.task = t;
   l.combination = combination;
   l.own_data = own.data_ptr();
@@ -136,7 +127,7 @@ void FusedMaskedMlp::Forward(const float* x, int64_t batch, std::span<float* con
     Grow(y, batch * l.out);
     blas::Gemm(false, true, batch, l.out, l.in, 1.0f, h, l.in, l.effective_weight.data(), l.in,
                0.0f, y.data(), l.out);
-    for (int64_t e = 0; e < batch * l.out; ++e) y[e] = y[e] > 0.0f ? y[e] : 0.0f;
+    vec::ReluInPlace(y.data(), batch * l.out);
     h = y.data();
   }
   for (size_t k = 0; k < heads_.size(); ++k) {
@@ -154,14 +145,12 @@ void FusedMaskedMlp::AccumulateParameterGradients(Layer& l) {
   const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
   float* grad = GradPointer(own, "the task's scores");
   const float* weight = layer.weight().data_ptr<float>();
-  float* d = l.scratch.data();  // holds ∂L/∂W_eff on entry
-  for (int64_t e = 0; e < n; ++e) d[e] *= weight[e];
+  float* d = l.scratch.data();  // ∂L/∂W_eff on entry, d = ∂L/∂W_eff ⊙ W after
   if (!l.combination) {
-    for (int64_t e = 0; e < n; ++e) grad[e] += d[e];
+    vec::StraightThroughAccumulate(d, weight, 1.0f, grad, n);
     return;
   }
-  const float c_t = l.coefficients_f[static_cast<size_t>(t)];
-  for (int64_t e = 0; e < n; ++e) grad[e] += c_t * d[e];
+  vec::StraightThroughAccumulate(d, weight, l.coefficients_f[static_cast<size_t>(t)], grad, n);
   l.dots.resize(static_cast<size_t>(t) + 1);
   blas::Gemv(/*trans=*/false, t, n, 1.0f, layer.PreviousScores().data_ptr<float>(), d, 0.0f,
              l.dots.data());
@@ -199,7 +188,7 @@ void FusedMaskedMlp::Backward(std::span<const float* const> head_output_grads) {
     Layer& l = trunk_[i];
     const std::vector<float>& y = activations_[i];
     float* dz = grad_hidden_.data();
-    for (int64_t e = 0; e < batch * l.out; ++e) dz[e] *= static_cast<float>(y[e] > 0.0f);
+    vec::ReluBackwardInPlace(y.data(), dz, batch * l.out);
     const float* x = i == 0 ? input_.data() : activations_[i - 1].data();
     blas::Gemm(true, false, l.out, l.in, batch, 1.0f, dz, l.out, x, l.in, 0.0f, l.scratch.data(),
                l.in);

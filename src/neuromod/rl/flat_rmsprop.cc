@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/vector_math.h"
 
 namespace neuromod::rl {
 
@@ -42,18 +43,7 @@ bool FlatRmsprop::GradientsBound() const {
 }
 
 double FlatRmsprop::GradNorm() const {
-  // Eight float partial sums (vectorisable), combined in double.
-  const float* g = flat_grad_.data_ptr<float>();
-  const int64_t n = flat_grad_.numel();
-  float partial[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  int64_t e = 0;
-  for (; e + 8 <= n; e += 8) {
-    for (int k = 0; k < 8; ++k) partial[k] += g[e + k] * g[e + k];
-  }
-  double sum = 0.0;
-  for (; e < n; ++e) sum += static_cast<double>(g[e]) * g[e];
-  for (float p : partial) sum += p;
-  return std::sqrt(sum);
+  return std::sqrt(vec::SumOfSquares(flat_grad_.data_ptr<float>(), flat_grad_.numel()));
 }
 
 double FlatRmsprop::ClipGradNorm(double max_norm) {
@@ -72,19 +62,9 @@ void FlatRmsprop::ClipGradNorm(double max_norm, double norm) {
 }
 
 void FlatRmsprop::Step() {
-  // v ← αv + (1−α)g²; θ ← θ − lr·g / (√v + eps), one pass over the flat buffers.
-  const float alpha = static_cast<float>(options_.alpha());
-  const float one_minus_alpha = static_cast<float>(1.0 - options_.alpha());
-  const float eps = static_cast<float>(options_.eps());
-  const float neg_lr = static_cast<float>(-options_.lr());
-  const float* g = flat_grad_.data_ptr<float>();
-  float* v = square_avg_.data_ptr<float>();
-  float* theta = flat_.data_ptr<float>();
-  const int64_t n = flat_.numel();
-  for (int64_t e = 0; e < n; ++e) {
-    v[e] = v[e] * alpha + one_minus_alpha * g[e] * g[e];
-    theta[e] += neg_lr * (g[e] / (std::sqrt(v[e]) + eps));
-  }
+  vec::RmspropStep(flat_grad_.data_ptr<float>(), static_cast<float>(options_.alpha()),
+                   static_cast<float>(options_.eps()), static_cast<float>(options_.lr()),
+                   square_avg_.data_ptr<float>(), flat_.data_ptr<float>(), flat_.numel());
   MarkParamsModified();
 }
 

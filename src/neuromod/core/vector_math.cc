@@ -1,0 +1,82 @@
+#include "neuromod/core/vector_math.h"
+
+#include <cmath>
+
+// One AVX2 clone next to the baseline one, dispatched once at load time (glibc ifunc).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define NEUROMOD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define NEUROMOD_CLONES
+#endif
+
+namespace neuromod::vec {
+
+// The loops are written branch-free (products with 0/1) so that they vectorise: score signs are
+// random, and a branch would mispredict half the time.
+NEUROMOD_CLONES void MaskedProduct(const float* scores, const float* weight, int64_t n,
+                                   MaskFunction f, float* out) {
+  switch (f) {
+    case MaskFunction::kBinary:
+      for (int64_t e = 0; e < n; ++e) out[e] = weight[e] * static_cast<float>(scores[e] >= 0.0f);
+      break;
+    case MaskFunction::kBinaryStrict:
+      for (int64_t e = 0; e < n; ++e) out[e] = weight[e] * static_cast<float>(scores[e] > 0.0f);
+      break;
+    case MaskFunction::kContinuous:
+      for (int64_t e = 0; e < n; ++e) {
+        const float s = scores[e];
+        out[e] = weight[e] * (s > 0.0f ? s : 0.0f);
+      }
+      break;
+  }
+}
+
+NEUROMOD_CLONES void Scale(float c, const float* x, int64_t n, float* out) {
+  for (int64_t e = 0; e < n; ++e) out[e] = c * x[e];
+}
+
+NEUROMOD_CLONES void ReluInPlace(float* y, int64_t n) {
+  for (int64_t e = 0; e < n; ++e) y[e] = y[e] > 0.0f ? y[e] : 0.0f;
+}
+
+NEUROMOD_CLONES void ReluBackwardInPlace(const float* y, float* dz, int64_t n) {
+  for (int64_t e = 0; e < n; ++e) dz[e] *= static_cast<float>(y[e] > 0.0f);
+}
+
+NEUROMOD_CLONES void StraightThroughAccumulate(float* g, const float* w, float c, float* grad,
+                                               int64_t n) {
+  if (c == 1.0f) {
+    for (int64_t e = 0; e < n; ++e) {
+      g[e] *= w[e];
+      grad[e] += g[e];
+    }
+    return;
+  }
+  for (int64_t e = 0; e < n; ++e) {
+    g[e] *= w[e];
+    grad[e] += c * g[e];
+  }
+}
+
+NEUROMOD_CLONES double SumOfSquares(const float* x, int64_t n) {
+  float partial[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int64_t e = 0;
+  for (; e + 8 <= n; e += 8) {
+    for (int k = 0; k < 8; ++k) partial[k] += x[e + k] * x[e + k];
+  }
+  double sum = 0.0;
+  for (; e < n; ++e) sum += static_cast<double>(x[e]) * x[e];
+  for (float p : partial) sum += p;
+  return sum;
+}
+
+NEUROMOD_CLONES void RmspropStep(const float* g, float alpha, float eps, float lr, float* v,
+                                 float* theta, int64_t n) {
+  const float one_minus_alpha = 1.0f - alpha;
+  for (int64_t e = 0; e < n; ++e) {
+    v[e] = v[e] * alpha + one_minus_alpha * g[e] * g[e];
+    theta[e] -= lr * (g[e] / (std::sqrt(v[e]) + eps));
+  }
+}
+
+}  // namespace neuromod::vec

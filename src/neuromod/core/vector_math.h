@@ -1,0 +1,35 @@
+// Element-wise loops of the hand-differentiated masked layers and the flat RMSprop step (thesis
+// §5.4; see nn/fused_masked_mlp.h and rl/flat_rmsprop.h), kept in one place so that each is
+// compiled for AVX2 as well as the x86-64 baseline and picked at run time (GCC target clones).
+// Every variant performs the same IEEE operations per element (no contraction into FMA: the
+// project builds with -ffp-contract=off) and the one reduction has a fixed lane structure, so the
+// results do not depend on which variant runs.
+#ifndef NEUROMOD_CORE_VECTOR_MATH_H_
+#define NEUROMOD_CORE_VECTOR_MATH_H_
+
+#include <cstdint>
+
+namespace neuromod::vec {
+
+// out = weight ⊙ 1[scores ≥ 0] (binary), weight ⊙ 1[scores > 0] (binary, strict) or
+// weight ⊙ max(scores, 0) (continuous).
+enum class MaskFunction { kBinary, kBinaryStrict, kContinuous };
+void MaskedProduct(const float* scores, const float* weight, int64_t n, MaskFunction f,
+                   float* out);
+// out = c · x.
+void Scale(float c, const float* x, int64_t n, float* out);
+// y = max(y, 0).
+void ReluInPlace(float* y, int64_t n);
+// dz ← dz ⊙ 1[y > 0] (the gradient through a ReLU whose output is y).
+void ReluBackwardInPlace(const float* y, float* dz, int64_t n);
+// Straight-through gradient of W_eff = W ⊙ g(S): g ← g ⊙ w (in place), then grad += c · g.
+void StraightThroughAccumulate(float* g, const float* w, float c, float* grad, int64_t n);
+// Σ x² (eight float partial sums, combined in double).
+double SumOfSquares(const float* x, int64_t n);
+// RMSprop without momentum: v ← αv + (1−α)g²; θ ← θ − lr·g / (√v + eps).
+void RmspropStep(const float* g, float alpha, float eps, float lr, float* v, float* theta,
+                 int64_t n);
+
+}  // namespace neuromod::vec
+
+#endif  // NEUROMOD_CORE_VECTOR_MATH_H_
