@@ -209,6 +209,14 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   std::ifstream in(dir / "mask-blc" / "seed0" / "eval_only.json");
   const Json e = Json::parse(in);
   EXPECT_EQ(e["eval"].size(), 8u);
+  // A crash between SaveCheckpoint's two renames leaves only checkpoint.old: still loadable.
+  const fs::path seed_dir = dir / "mask-blc" / "seed0";
+  fs::rename(seed_dir / "checkpoint", seed_dir / "checkpoint.old");
+  const Result eval_old =
+      Cli("run ct8 --method mask-blc --seed 0 --steps-per-task 1024 --eval-only --out " +
+          dir.string());
+  EXPECT_EQ(eval_old.status, 0) << eval_old.err;
+  fs::rename(seed_dir / "checkpoint.old", seed_dir / "checkpoint");
   // A finished directory is refused without --resume/--force; --resume leaves it as it is.
   EXPECT_EQ(Cli("run ct8 --method ppo --seed 0 --steps-per-task 1024 --out " + dir.string()).status,
             2);

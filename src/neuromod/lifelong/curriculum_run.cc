@@ -278,13 +278,19 @@ class CurriculumRun {
     FlushLogs();
   }
 
+  // The complete checkpoint on disk: `checkpoint`, or `checkpoint.old` if a crash interrupted
+  // SaveCheckpoint between its two renames; empty if there is none.
+  std::string CheckpointDir() const {
+    for (const char* name : {"/checkpoint", "/checkpoint.old"}) {
+      if (fs::exists(spec_.dir + name + "/state.json")) return spec_.dir + name;
+    }
+    return "";
+  }
+
   // Restores the run from its checkpoint; returns true if it stopped mid-task.
   bool LoadCheckpoint(std::unique_ptr<env::VectorEnv>* envs) {
-    std::string dir = spec_.dir + "/checkpoint";
-    if (!fs::exists(dir + "/state.json") && fs::exists(spec_.dir + "/checkpoint.old/state.json")) {
-      dir = spec_.dir + "/checkpoint.old";
-    }
-    if (!fs::exists(dir + "/state.json")) return false;  // nothing saved yet: start afresh
+    const std::string dir = CheckpointDir();
+    if (dir.empty()) return false;  // nothing saved yet: start afresh
     const Json state = Json::parse(ReadFile(dir + "/state.json"));
     task_ = state.at("next_task").get<int>();
     iteration_in_task_ = state.at("iteration_in_task").get<int64_t>();
@@ -363,9 +369,9 @@ class CurriculumRun {
 
   RunOutcome EvaluateOnly() {
     RunOutcome outcome;
-    const std::string dir = spec_.dir + "/checkpoint";
-    if (!fs::exists(dir + "/state.json")) {
-      throw UsageError("eval_only: no checkpoint in " + dir + "; train the run first");
+    const std::string dir = CheckpointDir();
+    if (dir.empty()) {
+      throw UsageError("eval_only: no checkpoint in " + spec_.dir + "; train the run first");
     }
     const Json state = Json::parse(ReadFile(dir + "/state.json"));
     if (!state.at("has_agent").get<bool>()) {
