@@ -1,0 +1,66 @@
+#include "neuromod/core/vector_math.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace neuromod::vec {
+namespace {
+
+TEST(VectorMath, MaskedProductThresholdsAtZeroAsTheReference) {
+  const float scores[5] = {-0.5f, 0.0f, 0.25f, -0.0f, 2.0f};
+  const float weight[5] = {1.0f, -2.0f, 3.0f, 4.0f, -5.0f};
+  float out[5];
+  MaskedProduct(scores, weight, 5, MaskFunction::kBinary, out);  // S >= 0 (ties, -0 → 1)
+  const float binary[5] = {0.0f, -2.0f, 3.0f, 4.0f, -5.0f};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(out[i], binary[i]) << i;
+  MaskedProduct(scores, weight, 5, MaskFunction::kBinaryStrict, out);  // S > 0
+  const float strict[5] = {0.0f, 0.0f, 3.0f, 0.0f, -5.0f};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(out[i], strict[i]) << i;
+  MaskedProduct(scores, weight, 5, MaskFunction::kContinuous, out);  // W · max(S, 0)
+  const float continuous[5] = {0.0f, 0.0f, 0.75f, 0.0f, -10.0f};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(out[i], continuous[i]) << i;
+}
+
+TEST(VectorMath, ReluAndItsGradient) {
+  float y[4] = {-1.0f, 0.0f, 2.0f, 0.5f};
+  ReluInPlace(y, 4);
+  EXPECT_EQ(y[0], 0.0f);
+  EXPECT_EQ(y[2], 2.0f);
+  float dz[4] = {7.0f, 7.0f, 7.0f, -3.0f};
+  ReluBackwardInPlace(y, dz, 4);  // no gradient where the output is 0
+  const float expected[4] = {0.0f, 0.0f, 7.0f, -3.0f};
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(dz[i], expected[i]) << i;
+}
+
+TEST(VectorMath, StraightThroughAccumulatesScaledProducts) {
+  float g[3] = {1.0f, -2.0f, 0.5f};
+  const float w[3] = {0.5f, 0.5f, -0.5f};
+  float grad[3] = {1.0f, 0.0f, 0.0f};
+  StraightThroughAccumulate(g, w, 0.25f, grad, 3);
+  EXPECT_EQ(g[0], 0.5f);  // g ⊙ w
+  EXPECT_EQ(g[1], -1.0f);
+  EXPECT_EQ(g[2], -0.25f);
+  EXPECT_EQ(grad[0], 1.125f);  // 1 + 0.25 · 0.5
+  EXPECT_EQ(grad[1], -0.25f);
+  EXPECT_EQ(grad[2], -0.0625f);
+}
+
+TEST(VectorMath, SumOfSquaresIncludesTheTail) {
+  std::vector<float> x(19);
+  for (int i = 0; i < 19; ++i) x[static_cast<size_t>(i)] = static_cast<float>(i + 1);
+  EXPECT_DOUBLE_EQ(SumOfSquares(x.data(), 19), 19.0 * 20.0 * 39.0 / 6.0);  // Σ i², i = 1..19
+}
+
+TEST(VectorMath, RmspropStepMatchesHandComputedValues) {
+  // v = 0.9·1 + 0.1·4 = 1.3; θ = 1 − 0.01·2 / (√1.3 + 1e-8).
+  const float g[1] = {2.0f};
+  float v[1] = {1.0f}, theta[1] = {1.0f};
+  RmspropStep(g, 0.9f, 1e-8f, 0.01f, v, theta, 1);
+  EXPECT_FLOAT_EQ(v[0], 1.3f);
+  EXPECT_NEAR(theta[0], 1.0 - 0.02 / std::sqrt(1.3), 1e-7);
+}
+
+}  // namespace
+}  // namespace neuromod::vec
