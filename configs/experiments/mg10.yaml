@@ -17,6 +17,8 @@ eval_interval: 20
 eval_episodes: 10
 eval_max_episode_steps: 1000
 checkpoint_interval: 100
+# Fig. 5.8: the policy task 7 (the first lava world) starts from, along its shortest path.
+analysis_task: 6
 agent: {ppo: {observation_scale: 1.0}}
 tasks:
   - {name: "SimpleCrossingS9N1-860", env: minigrid, config: {name: SimpleCrossingS9N1, num_actions: 3, fixed_layout_seed: 860}, label: 0}

@@ -287,6 +287,49 @@ std::vector<uint8_t> CrossingEnv::EncodeFullGrid(bool with_agent) const {
   return out;
 }
 
+std::vector<int64_t> CrossingEnv::OptimalActions() const {
+  // Breadth-first search over (x, y, direction); every action costs one step.
+  const int w = grid_.width(), h = grid_.height();
+  auto index = [&](int x, int y, int d) { return (y * w + x) * 4 + d; };
+  std::vector<int> parent(static_cast<size_t>(w * h * 4), -2);  // -2: unvisited
+  std::vector<int64_t> via(parent.size(), -1);
+  std::vector<int> queue{index(kAgentStartX, kAgentStartY, kAgentStartDir)};
+  parent[static_cast<size_t>(queue.front())] = -1;
+  int goal_state = -1;
+  for (size_t head = 0; head < queue.size() && goal_state < 0; ++head) {
+    const int s = queue[head];
+    const int d = s % 4, x = (s / 4) % w, y = s / 4 / w;
+    const auto [dx, dy] = kDirToVec[static_cast<size_t>(d)];
+    const std::array<std::pair<int64_t, int>, 3> moves = {{
+        {static_cast<int64_t>(Action::kLeft), index(x, y, (d + 3) % 4)},
+        {static_cast<int64_t>(Action::kRight), index(x, y, (d + 1) % 4)},
+        {static_cast<int64_t>(Action::kForward), index(x + dx, y + dy, d)},
+    }};
+    for (const auto& [action, next] : moves) {
+      if (action == static_cast<int64_t>(Action::kForward)) {
+        const Cell& front = grid_.GetOrWall(x + dx, y + dy);
+        if (!front.CanEnter() || front.type == ObjectType::kLava) continue;
+      }
+      if (parent[static_cast<size_t>(next)] != -2) continue;
+      parent[static_cast<size_t>(next)] = s;
+      via[static_cast<size_t>(next)] = action;
+      if (grid_.Get(x + dx, y + dy).type == ObjectType::kGoal &&
+          action == static_cast<int64_t>(Action::kForward)) {
+        goal_state = next;
+        break;
+      }
+      queue.push_back(next);
+    }
+  }
+  std::vector<int64_t> actions;
+  for (int s = goal_state; s >= 0 && parent[static_cast<size_t>(s)] != -1;
+       s = parent[static_cast<size_t>(s)]) {
+    actions.push_back(via[static_cast<size_t>(s)]);
+  }
+  std::reverse(actions.begin(), actions.end());
+  return actions;  // empty if the goal is unreachable
+}
+
 nlohmann::json CrossingEnv::Describe() const {
   nlohmann::json j;
   j["variant"] = std::string(variant_.name);
@@ -303,6 +346,7 @@ nlohmann::json CrossingEnv::Describe() const {
   j["max_steps"] = max_steps_;
   j["num_actions"] = options_.num_actions;
   j["fixed_layout_seed"] = options_.fixed_layout_seed;
+  if (options_.fixed_layout_seed >= 0) j["optimal_actions"] = OptimalActions();
   j["mission"] = variant_.obstacle == ObjectType::kLava
                      ? "avoid the lava and get to the green goal square"
                      : "find the opening and get to the green goal square";

@@ -115,6 +115,11 @@ class CrossingEnv final : public env::Environment {
   // The current observation (147 bytes), as the last Reset/Step wrote it.
   void EncodeObservation(std::span<uint8_t> out) const;
 
+  // A shortest action sequence (left, right, forward) from the start to the goal of the current
+  // grid, avoiding lava — optimal, as the goal reward falls with the step count. Describe()
+  // lists it as `optimal_actions` for fixed layouts (used by the Fig. 5.8 analysis).
+  std::vector<int64_t> OptimalActions() const;
+
   const CrossingVariant& variant() const { return variant_; }
   const Grid& grid() const { return grid_; }
   int agent_x() const { return agent_x_; }

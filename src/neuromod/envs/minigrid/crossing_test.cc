@@ -763,3 +763,52 @@ TEST(CrossingRegistry, ShippedMg10ConfigsBuildTheGoldenLayouts) {
 
 }  // namespace
 }  // namespace neuromod::minigrid
+
+namespace neuromod::minigrid {
+namespace {
+
+// Replays `actions` from a reset; returns the episode's return and whether it reached the goal.
+std::pair<double, bool> Replay(CrossingEnv& env, const std::vector<int64_t>& actions) {
+  std::vector<std::byte> obs(env.observation_space().bytes());
+  env.Reset(0, obs);
+  double total = 0.0;
+  for (int64_t a : actions) {
+    const env::StepResult r = env.Step(env::Action::Discrete(a), obs);
+    total += r.reward;
+    if (r.terminated) return {total, env.state_name() == "goal"};
+  }
+  return {total, false};
+}
+
+TEST(CrossingOptimalActions, ShortestPathsOnHandCheckedLayouts) {
+  // SimpleCrossingS9N1 seed 861: the gap is on the top row, so 6 × forward, right, 6 × forward.
+  CrossingOptions s1;
+  s1.name = "SimpleCrossingS9N1";
+  s1.num_actions = 3;
+  s1.fixed_layout_seed = 861;
+  CrossingEnv simple(s1);
+  const std::vector<int64_t> expected = {2, 2, 2, 2, 2, 2, 1, 2, 2, 2, 2, 2, 2};
+  EXPECT_EQ(simple.OptimalActions(), expected);
+  const auto [ret, reached] = Replay(simple, expected);
+  EXPECT_TRUE(reached);
+  EXPECT_DOUBLE_EQ(ret, 1.0 - 0.9 * 13.0 / 324.0);
+  EXPECT_EQ(simple.Describe()["optimal_actions"].size(), 13u);
+
+  // LavaCrossingS9N2 seed 860 (lava column x = 2 and row y = 2, gaps at (2, 6) and (1, 2)):
+  // right, 5 × forward down column 1, left, 6 × forward along row 6, right, forward = 15 steps.
+  CrossingOptions l2;
+  l2.name = "LavaCrossingS9N2";
+  l2.num_actions = 3;
+  l2.fixed_layout_seed = 860;
+  CrossingEnv lava(l2);
+  const std::vector<int64_t> path = lava.OptimalActions();
+  EXPECT_EQ(path.size(), 15u);
+  EXPECT_TRUE(Replay(lava, path).second);
+
+  // Without a fixed layout, Describe() has no single optimal path to offer.
+  s1.fixed_layout_seed = -1;
+  EXPECT_FALSE(CrossingEnv(s1).Describe().contains("optimal_actions"));
+}
+
+}  // namespace
+}  // namespace neuromod::minigrid
