@@ -196,6 +196,7 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
     EXPECT_TRUE(fs::exists(run / "checkpoint" / "state.json"));
     if (m != "ste") {
       EXPECT_EQ(s["forward_transfer"]["per_task"].size(), 8u) << m;
+      EXPECT_EQ(s["forward_transfer_evaluation"]["per_task"].size(), 8u) << m;
     }
   }
   EXPECT_TRUE(fs::exists(dir / "report.md"));
@@ -228,6 +229,10 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   const Result report = Cli("report " + dir.string() + " --no-plots");
   ASSERT_EQ(report.status, 0) << report.err;
   EXPECT_NE(report.out.find("| ppo | "), std::string::npos);
+  EXPECT_EQ(Cli("report " + dir.string() + " --no-plots --forward-transfer evaluation").status, 0);
+  const Result bad_ft = Cli("report " + dir.string() + " --no-plots --forward-transfer eval");
+  EXPECT_EQ(bad_ft.status, 2);
+  EXPECT_NE(bad_ft.err.find("forward-transfer"), std::string::npos) << bad_ft.err;
   fs::remove_all(dir);
 }
 

@@ -19,6 +19,9 @@ int ReportCommand(const Args& args) {
   app.add_option("--resamples", options.bootstrap_resamples, "bootstrap resamples")
       ->check(CLI::Range(100, 10000000));
   app.add_option("--bootstrap-seed", options.bootstrap_seed, "bootstrap RNG seed");
+  app.add_option("--forward-transfer", options.forward_transfer,
+                 "forward transfer from the training curves (thesis) or the evaluation windows")
+      ->check(CLI::IsMember({"training", "evaluation"}));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
   options.plots = !no_plots;

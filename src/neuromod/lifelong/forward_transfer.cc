@@ -43,22 +43,58 @@ ForwardTransfer ComputeForwardTransfer(const std::vector<EvalRow>& rows,
   return ft;
 }
 
+ForwardTransfer ComputeTrainingForwardTransfer(const std::vector<TrainRow>& rows,
+                                               const std::vector<TrainRow>& expert,
+                                               size_t num_tasks) {
+  std::vector<std::vector<double>> curves(num_tasks);
+  std::vector<std::optional<std::vector<double>>> expert_curves(num_tasks);
+  for (const auto& r : rows) {
+    if (r.task >= 0 && static_cast<size_t>(r.task) < num_tasks) {
+      curves[static_cast<size_t>(r.task)].push_back(r.mean_return);
+    }
+  }
+  for (const auto& r : expert) {
+    if (r.task < 0 || static_cast<size_t>(r.task) >= num_tasks) continue;
+    auto& curve = expert_curves[static_cast<size_t>(r.task)];
+    if (!curve) curve.emplace();
+    curve->push_back(r.mean_return);
+  }
+  const auto result = metrics::ComputeTrainingForwardTransfer(curves, expert_curves);
+  ForwardTransfer ft;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& v : result.per_task) ft.per_task.push_back(v ? *v : nan);
+  ft.mean = result.mean ? *result.mean : nan;
+  return ft;
+}
+
+namespace {
+Json ToJson(const ForwardTransfer& ft) {
+  Json per_task = Json::array();
+  for (double v : ft.per_task) per_task.push_back(std::isnan(v) ? Json(nullptr) : Json(v));
+  return {{"mean", std::isnan(ft.mean) ? Json(nullptr) : Json(ft.mean)}, {"per_task", per_task}};
+}
+}  // namespace
+
 void AttachForwardTransfer(const std::string& out_dir, size_t num_tasks) {
   if (!fs::exists(out_dir)) return;
   for (const auto& method_dir : fs::directory_iterator(out_dir)) {
     if (!method_dir.is_directory() || method_dir.path().filename() == "ste") continue;
     for (const auto& seed_dir : fs::directory_iterator(method_dir.path())) {
       const fs::path summary_path = seed_dir.path() / "summary.json";
-      const fs::path ste_eval = fs::path(out_dir) / "ste" / seed_dir.path().filename() / "eval.csv";
-      if (!fs::exists(summary_path) || !fs::exists(ste_eval)) continue;
+      const fs::path ste = fs::path(out_dir) / "ste" / seed_dir.path().filename();
+      if (!fs::exists(summary_path) || !fs::exists(ste / "eval.csv") ||
+          !fs::exists(ste / "train.csv")) {
+        continue;
+      }
       const auto rows = ReadEvalCsv((seed_dir.path() / "eval.csv").string(), nullptr);
-      const auto expert = ReadEvalCsv(ste_eval.string(), nullptr);
-      const ForwardTransfer ft = ComputeForwardTransfer(rows, expert, num_tasks);
-      Json per_task = Json::array();
-      for (double v : ft.per_task) per_task.push_back(std::isnan(v) ? Json(nullptr) : Json(v));
+      const auto expert = ReadEvalCsv((ste / "eval.csv").string(), nullptr);
+      const auto train = ReadTrainCsv((seed_dir.path() / "train.csv").string());
+      const auto expert_train = ReadTrainCsv((ste / "train.csv").string());
       Json summary = Json::parse(ReadFile(summary_path.string()));
-      summary["forward_transfer"] = {{"mean", std::isnan(ft.mean) ? Json(nullptr) : Json(ft.mean)},
-                                     {"per_task", per_task}};
+      summary["forward_transfer"] =
+          ToJson(ComputeTrainingForwardTransfer(train, expert_train, num_tasks));
+      summary["forward_transfer_evaluation"] =
+          ToJson(ComputeForwardTransfer(rows, expert, num_tasks));
       WriteFileAtomic(summary_path.string(), summary.dump(2) + "\n");
     }
   }

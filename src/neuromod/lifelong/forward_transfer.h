@@ -23,8 +23,16 @@ struct ForwardTransfer {
 ForwardTransfer ComputeForwardTransfer(const std::vector<EvalRow>& rows,
                                        const std::vector<EvalRow>& expert, size_t num_tasks);
 
-// For every DIR/<method>/seed<k>/summary.json (method ≠ ste) whose DIR/ste/seed<k>/eval.csv
-// exists, writes "forward_transfer": {"mean", "per_task"} into the summary.
+// The thesis's wording (§5.5): the same formula on the training curves — task i's per-iteration
+// mean training return during its window, against the single-task expert's on task i
+// (metrics::ComputeTrainingForwardTransfer). It reproduces Tables 5.1 and 5.6 (see
+// docs/fidelity.md), so it is the default.
+ForwardTransfer ComputeTrainingForwardTransfer(const std::vector<TrainRow>& rows,
+                                               const std::vector<TrainRow>& expert,
+                                               size_t num_tasks);
+// For every DIR/<method>/seed<k>/summary.json (method ≠ ste) whose DIR/ste/seed<k> exists,
+// writes "forward_transfer" (training curves) and "forward_transfer_evaluation" (evaluation
+// windows), each {"mean", "per_task"}, into the summary.
 void AttachForwardTransfer(const std::string& out_dir, size_t num_tasks);
 
 }  // namespace neuromod::lifelong

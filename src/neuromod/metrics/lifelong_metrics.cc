@@ -1,5 +1,7 @@
 #include "neuromod/metrics/lifelong_metrics.h"
 
+#include <cmath>
+
 #include "neuromod/core/error.h"
 
 namespace neuromod::metrics {
@@ -133,6 +135,51 @@ ForwardTransferResult ComputeForwardTransfer(
     auc_b /= static_cast<double>(expert->size());
     result.auc_expert.push_back(auc_b);
     const double ft = ForwardTransfer(auc, auc_b);
+    result.per_task.push_back(ft);
+    sum += ft;
+    ++count;
+  }
+  if (count > 0) result.mean = sum / count;
+  return result;
+}
+
+namespace {
+// Mean of the finite values / max_return; nullopt if there is none.
+std::optional<double> FiniteMean(const std::vector<double>& values, double max_return) {
+  double sum = 0.0;
+  int count = 0;
+  for (double v : values) {
+    if (!std::isfinite(v)) continue;
+    sum += v / max_return;
+    ++count;
+  }
+  if (count == 0) return std::nullopt;
+  return sum / count;
+}
+}  // namespace
+
+ForwardTransferResult ComputeTrainingForwardTransfer(
+    const std::vector<std::vector<double>>& curves,
+    const std::vector<std::optional<std::vector<double>>>& expert_curves, double max_return) {
+  CheckMaxReturn(max_return);
+  if (expert_curves.size() != curves.size()) {
+    throw UsageError(internal::Concat("got ", expert_curves.size(),
+                                      " single-task expert curves for ", curves.size(), " tasks"));
+  }
+  ForwardTransferResult result;
+  double sum = 0.0;
+  int count = 0;
+  for (size_t task = 0; task < curves.size(); ++task) {
+    const std::optional<double> auc = FiniteMean(curves[task], max_return);
+    result.auc.push_back(auc.value_or(std::nan("")));
+    const std::optional<double> auc_b =
+        expert_curves[task] ? FiniteMean(*expert_curves[task], max_return) : std::nullopt;
+    result.auc_expert.push_back(auc_b);
+    if (!auc || !auc_b) {
+      result.per_task.push_back(std::nullopt);
+      continue;
+    }
+    const double ft = ForwardTransfer(*auc, *auc_b);
     result.per_task.push_back(ft);
     sum += ft;
     ++count;

@@ -86,6 +86,16 @@ ForwardTransferResult ComputeForwardTransfer(
     const EvalMatrix& eval, int points_per_task,
     const std::vector<std::optional<std::vector<double>>>& expert_curves, double max_return = 1.0);
 
+// Forward transfer from training curves — the thesis's wording (§5.5: "the normalized difference
+// between the AUC of the training plot for the lifelong learning agent and the AUC for the
+// reference single task expert"). `curves[i]` / `expert_curves[i]`: task i's per-iteration mean
+// training returns during its window, NaN where no episode ended in an iteration (skipped).
+// AUC_i is the mean of the finite values / max_return; FT_i = ForwardTransfer(AUC_i, AUC_i^b);
+// nullopt where either curve has no finite value or the expert curve is missing.
+ForwardTransferResult ComputeTrainingForwardTransfer(
+    const std::vector<std::vector<double>>& curves,
+    const std::vector<std::optional<std::vector<double>>>& expert_curves, double max_return = 1.0);
+
 // Forgetting per task: (eval[end of window i − 1][i] − eval[last row][i]) / max_return.
 std::vector<double> Forgetting(const EvalMatrix& eval, int points_per_task,
                                double max_return = 1.0);

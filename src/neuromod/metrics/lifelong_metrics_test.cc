@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -84,6 +85,29 @@ TEST(LifelongMetricsTest, ForwardTransferHandComputed) {
   EXPECT_DOUBLE_EQ(*ft.mean, (1.0 / 3.0 - 0.25) / 2.0);
   EXPECT_DOUBLE_EQ(ft.auc[2], 0.75);
   EXPECT_DOUBLE_EQ(*ft.auc_expert[0], 0.25);
+}
+
+TEST(LifelongMetricsTest, TrainingCurveForwardTransferHandComputed) {
+  const double nan = std::nan("");
+  // Task 0: AUC = mean(0.2, 0.6) = 0.4 (the NaN iteration had no finished episode);
+  // expert mean(0.0, 0.4, 0.2) = 0.2 → FT = (0.4 − 0.2) / 0.8 = 0.25.
+  // Task 1: AUC 0.5, expert 1.0 (perfect) → raw difference −0.5. Task 2: no expert.
+  const std::vector<std::vector<double>> curves = {{nan, 0.2, 0.6}, {0.5, 0.5}, {1.0}};
+  const std::vector<std::optional<std::vector<double>>> experts = {
+      std::vector<double>{0.0, 0.4, 0.2}, std::vector<double>{1.0, 1.0}, std::nullopt};
+  const ForwardTransferResult ft = ComputeTrainingForwardTransfer(curves, experts);
+  ASSERT_EQ(ft.per_task.size(), 3u);
+  EXPECT_NEAR(*ft.per_task[0], 0.25, 1e-12);
+  EXPECT_NEAR(*ft.per_task[1], -0.5, 1e-12);
+  EXPECT_FALSE(ft.per_task[2].has_value());
+  EXPECT_NEAR(*ft.mean, -0.125, 1e-12);
+  // A curve without any finished episode has no FT; max_return rescales.
+  const auto none = ComputeTrainingForwardTransfer({{nan, nan}}, {std::vector<double>{0.5}});
+  EXPECT_FALSE(none.per_task[0].has_value());
+  EXPECT_FALSE(none.mean.has_value());
+  const auto scaled = ComputeTrainingForwardTransfer({{4.0}}, {std::vector<double>{2.0}}, 10.0);
+  EXPECT_NEAR(*scaled.per_task[0], 0.25, 1e-12);  // (0.4 − 0.2) / 0.8
+  EXPECT_THROW(ComputeTrainingForwardTransfer({{1.0}}, {}), UsageError);
 }
 
 TEST(LifelongMetricsTest, ForwardTransferFormula) {

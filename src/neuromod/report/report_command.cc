@@ -40,11 +40,11 @@ std::vector<double> TotalEval(const MethodRuns& m) {
 }
 
 // Forward transfer samples pooled over seeds × tasks, as the thesis computes its CI (§5.5).
-std::vector<double> PooledForwardTransfer(const MethodRuns& m) {
+std::vector<double> PooledForwardTransfer(const MethodRuns& m, const std::string& key) {
   std::vector<double> out;
   for (const auto& s : m.summaries) {
-    if (!s.contains("forward_transfer") || !s["forward_transfer"].is_object()) continue;
-    for (const auto& v : s["forward_transfer"]["per_task"]) {
+    if (!s.contains(key) || !s[key].is_object()) continue;
+    for (const auto& v : s[key]["per_task"]) {
       if (v.is_number()) out.push_back(v.get<double>());
     }
   }
@@ -109,6 +109,13 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
   std::vector<std::string> order;
   RunReport report;
   std::string against = options.against;
+  if (options.forward_transfer != "training" && options.forward_transfer != "evaluation") {
+    throw UsageError("--forward-transfer: '" + options.forward_transfer +
+                     "' is not allowed; expected training or evaluation");
+  }
+  const std::string ft_key = options.forward_transfer == "training"
+                                 ? "forward_transfer"
+                                 : "forward_transfer_evaluation";
   for (const auto& d : dirs) {
     if (!fs::is_directory(d)) throw UsageError("report: '" + d + "' is not a directory");
     LoadDirectory(d, by_name, order, report.task_names, against);
@@ -127,7 +134,7 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
     ResultRow row;
     row.method = m.method;
     row.cells.push_back(Interval(TotalEval(m)));
-    row.cells.push_back(ReportsForwardTransfer(m.method) ? Interval(PooledForwardTransfer(m))
+    row.cells.push_back(ReportsForwardTransfer(m.method) ? Interval(PooledForwardTransfer(m, ft_key))
                                                          : std::nullopt);
     rows.push_back(std::move(row));
   }
@@ -155,8 +162,8 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
       row.cells.push_back(
           CompareSamples(Finite(TotalEval(*reference)), Finite(TotalEval(m)), rng, bootstrap));
       if (ReportsForwardTransfer(m.method) && ReportsForwardTransfer(reference->method)) {
-        row.cells.push_back(CompareSamples(Finite(PooledForwardTransfer(*reference)),
-                                           Finite(PooledForwardTransfer(m)), rng, bootstrap));
+        row.cells.push_back(CompareSamples(Finite(PooledForwardTransfer(*reference, ft_key)),
+                                           Finite(PooledForwardTransfer(m, ft_key)), rng, bootstrap));
       } else {
         row.cells.push_back(SignificanceCell{});
       }

@@ -18,6 +18,9 @@ struct ReportOptions {
   bool plots = true;
   int bootstrap_resamples = 10000;
   uint64_t bootstrap_seed = 0;
+  // Which forward transfer the table shows: "training" (summary key forward_transfer, the
+  // thesis's training-curve AUCs) or "evaluation" (forward_transfer_evaluation).
+  std::string forward_transfer = "training";
 };
 
 // Everything read from one method's seed directories.
