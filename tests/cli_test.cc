@@ -246,6 +246,18 @@ TEST(Cli, ShortMg10RunOnTheGridWorlds) {
   EXPECT_EQ(s["env_steps"], 10 * 512);
   EXPECT_EQ(s["final_eval"].size(), 10u);
   EXPECT_EQ(s["forward_transfer"]["per_task"].size(), 10u);
+  // MiniGrid's indices enter the network unscaled (configs/experiments/mg10.yaml).
+  std::ifstream config(dir / "mask-blc" / "seed0" / "config.yaml");
+  const std::string text((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("observation_scale: 1.0"), std::string::npos);
+  // Fig. 5.8 on MG10: task 7 (the first lava world) along its shortest path, which ends on the
+  // goal: turn right, 6 × forward down column 1, turn left, 6 × forward along the bottom row.
+  std::ifstream probs(dir / "mask-blc" / "seed0" / "action_probabilities.json");
+  const Json p = Json::parse(probs);
+  EXPECT_EQ(p["task"], 6);
+  ASSERT_EQ(p["steps"].size(), 14u);
+  EXPECT_EQ(p["steps"][0]["optimal_action"], 1);
+  EXPECT_EQ(p["steps"][0]["probabilities"].size(), 3u);
   fs::remove_all(dir);
 }
 
