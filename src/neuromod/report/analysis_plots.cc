@@ -5,6 +5,7 @@
 //   binary masks = √(Hamming distance);
 //   action probabilities along a new task's optimal trajectory at the start of its training
 //   (Fig. 5.8), with the optimal action marked.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -93,7 +94,9 @@ std::string ActionProbabilities(const MethodRuns& m, const Json& record, const s
     }
   }
   const std::string path = dir + "/action_probabilities_" + m.method + ".png";
-  RenderBarChart(chart, path, 1100, 480);
+  // ~90 px per step keeps the "t state *a" labels apart on long trajectories (MG10: 14 steps).
+  const int width = std::max(1100, 90 * static_cast<int>(steps.size()) + 120);
+  RenderBarChart(chart, path, width, 480);
   return path;
 }
 
