@@ -213,9 +213,8 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   // A crash between SaveCheckpoint's two renames leaves only checkpoint.old: still loadable.
   const fs::path seed_dir = dir / "mask-blc" / "seed0";
   fs::rename(seed_dir / "checkpoint", seed_dir / "checkpoint.old");
-  const Result eval_old =
-      Cli("run ct8 --method mask-blc --seed 0 --steps-per-task 1024 --eval-only --out " +
-          dir.string());
+  const Result eval_old = Cli(
+      "run ct8 --method mask-blc --seed 0 --steps-per-task 1024 --eval-only --out " + dir.string());
   EXPECT_EQ(eval_old.status, 0) << eval_old.err;
   fs::rename(seed_dir / "checkpoint.old", seed_dir / "checkpoint");
   // A finished directory is refused without --resume/--force; --resume leaves it as it is.
@@ -248,7 +247,8 @@ TEST(Cli, ShortMg10RunOnTheGridWorlds) {
   EXPECT_EQ(s["forward_transfer"]["per_task"].size(), 10u);
   // MiniGrid's indices enter the network unscaled (configs/experiments/mg10.yaml).
   std::ifstream config(dir / "mask-blc" / "seed0" / "config.yaml");
-  const std::string text((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(config)),
+                         std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("observation_scale: 1.0"), std::string::npos);
   // Fig. 5.8 on MG10: task 7 (the first lava world) along its shortest path, which ends on the
   // goal: turn right, 6 × forward down column 1, turn left, 6 × forward along the bottom row.

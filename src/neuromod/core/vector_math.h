@@ -14,8 +14,7 @@ namespace neuromod::vec {
 // out = weight ⊙ 1[scores ≥ 0] (binary), weight ⊙ 1[scores > 0] (binary, strict) or
 // weight ⊙ max(scores, 0) (continuous).
 enum class MaskFunction { kBinary, kBinaryStrict, kContinuous };
-void MaskedProduct(const float* scores, const float* weight, int64_t n, MaskFunction f,
-                   float* out);
+void MaskedProduct(const float* scores, const float* weight, int64_t n, MaskFunction f, float* out);
 // out = c · x.
 void Scale(float c, const float* x, int64_t n, float* out);
 // y = max(y, 0).

@@ -27,8 +27,7 @@ float* GradPointer(const torch::Tensor& param, const char* what) {
 
 vec::MaskFunction MaskFunctionOf(const MaskedLayerOptions& options) {
   if (options.mask_type() == MaskType::kContinuous) return vec::MaskFunction::kContinuous;
-  return options.strict_threshold() ? vec::MaskFunction::kBinaryStrict
-                                    : vec::MaskFunction::kBinary;
+  return options.strict_threshold() ? vec::MaskFunction::kBinaryStrict : vec::MaskFunction::kBinary;
 }
 
 }  // namespace
@@ -113,8 +112,8 @@ void FusedMaskedMlp::Refresh(Layer& l) {
 
 void FusedMaskedMlp::Forward(const float* x, int64_t batch, std::span<float* const> head_outputs) {
   NEUROMOD_CHECK(batch > 0, "fused masked MLP: empty batch");
-  NEUROMOD_CHECK(head_outputs.size() == heads_.size(), "fused masked MLP: expected ",
-                 heads_.size(), " head outputs");
+  NEUROMOD_CHECK(head_outputs.size() == heads_.size(), "fused masked MLP: expected ", heads_.size(),
+                 " head outputs");
   batch_ = batch;
   const int64_t in0 = trunk_.front().in;
   Grow(input_, batch * in0);
@@ -162,8 +161,9 @@ void FusedMaskedMlp::AccumulateParameterGradients(Layer& l) {
   }
   float* beta_grad = GradPointer(layer.beta(), "beta") + t * layer.beta().size(1);
   for (int j = 0; j <= t; ++j) {
-    beta_grad[j] += static_cast<float>(static_cast<double>(l.coefficients_f[static_cast<size_t>(j)]) *
-                                       (static_cast<double>(l.dots[static_cast<size_t>(j)]) - mean));
+    beta_grad[j] +=
+        static_cast<float>(static_cast<double>(l.coefficients_f[static_cast<size_t>(j)]) *
+                           (static_cast<double>(l.dots[static_cast<size_t>(j)]) - mean));
   }
 }
 
@@ -194,8 +194,8 @@ void FusedMaskedMlp::Backward(std::span<const float* const> head_output_grads) {
                l.in);
     if (i > 0) {
       Grow(grad_hidden_next_, batch * l.in);
-      blas::Gemm(false, false, batch, l.in, l.out, 1.0f, dz, l.out, l.effective_weight.data(),
-                 l.in, 0.0f, grad_hidden_next_.data(), l.in);
+      blas::Gemm(false, false, batch, l.in, l.out, 1.0f, dz, l.out, l.effective_weight.data(), l.in,
+                 0.0f, grad_hidden_next_.data(), l.in);
     }
     AccumulateParameterGradients(l);
     if (i > 0) std::swap(grad_hidden_, grad_hidden_next_);

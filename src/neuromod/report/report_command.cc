@@ -113,9 +113,8 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
     throw UsageError("--forward-transfer: '" + options.forward_transfer +
                      "' is not allowed; expected training or evaluation");
   }
-  const std::string ft_key = options.forward_transfer == "training"
-                                 ? "forward_transfer"
-                                 : "forward_transfer_evaluation";
+  const std::string ft_key =
+      options.forward_transfer == "training" ? "forward_transfer" : "forward_transfer_evaluation";
   for (const auto& d : dirs) {
     if (!fs::is_directory(d)) throw UsageError("report: '" + d + "' is not a directory");
     LoadDirectory(d, by_name, order, report.task_names, against);
@@ -134,8 +133,9 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
     ResultRow row;
     row.method = m.method;
     row.cells.push_back(Interval(TotalEval(m)));
-    row.cells.push_back(ReportsForwardTransfer(m.method) ? Interval(PooledForwardTransfer(m, ft_key))
-                                                         : std::nullopt);
+    row.cells.push_back(ReportsForwardTransfer(m.method)
+                            ? Interval(PooledForwardTransfer(m, ft_key))
+                            : std::nullopt);
     rows.push_back(std::move(row));
   }
   md << ResultsTable(ThesisResultColumns(), rows);
@@ -163,7 +163,8 @@ RunReport BuildRunReport(const std::vector<std::string>& dirs, const ReportOptio
           CompareSamples(Finite(TotalEval(*reference)), Finite(TotalEval(m)), rng, bootstrap));
       if (ReportsForwardTransfer(m.method) && ReportsForwardTransfer(reference->method)) {
         row.cells.push_back(CompareSamples(Finite(PooledForwardTransfer(*reference, ft_key)),
-                                           Finite(PooledForwardTransfer(m, ft_key)), rng, bootstrap));
+                                           Finite(PooledForwardTransfer(m, ft_key)), rng,
+                                           bootstrap));
       } else {
         row.cells.push_back(SignificanceCell{});
       }

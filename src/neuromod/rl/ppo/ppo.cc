@@ -394,7 +394,7 @@ PpoSamples Ppo::ProcessRollout() const {
 }
 
 PpoLossValues Ppo::MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin,
-                                             int64_t length) {
+                                            int64_t length) {
   if (!network_->has_manual_gradients()) {
     const PpoLoss loss = ComputePpoLossFused(*network_, shuffled.Slice(begin, length), options_);
     const torch::Tensor figures =
@@ -409,8 +409,8 @@ PpoLossValues Ppo::MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t 
   Grow(grad_logits_, length * num_actions);
   Grow(values_, length);
   Grow(grad_values_, length);
-  network_->ManualForward(shuffled.states.data_ptr<float>() + begin * width, length,
-                          logits_.data(), values_.data());
+  network_->ManualForward(shuffled.states.data_ptr<float>() + begin * width, length, logits_.data(),
+                          values_.data());
   const PpoLossValues f = PpoLossAndGradient(
       logits_.data(), values_.data(), shuffled.actions.data_ptr<int64_t>() + begin,
       shuffled.old_log_probs.data_ptr<float>() + begin, shuffled.returns.data_ptr<float>() + begin,
@@ -429,8 +429,8 @@ int64_t Ppo::InferenceForward(const float* encoded, int64_t batch) {
     return num_actions;
   }
   torch::NoGradGuard no_grad;
-  const torch::Tensor x = torch::from_blob(const_cast<float*>(encoded),
-                                           {batch, encoder_.encoded_dim()}, torch::kFloat);
+  const torch::Tensor x =
+      torch::from_blob(const_cast<float*>(encoded), {batch, encoder_.encoded_dim()}, torch::kFloat);
   const ActorCriticOutput out = network_->Forward(x);
   const torch::Tensor l = out.logits.contiguous(), v = out.value.contiguous();
   const int64_t num_actions = l.size(1);

@@ -11,7 +11,8 @@
 // reset, so of its 8 epochs only the first draws minibatches — 64 of 8 samples from one shuffle —
 // and that is the default (`reference_batcher`); `reference_batcher: false` runs true multi-epoch
 // PPO (a fresh shuffle and all minibatches in every epoch). Observations are encoded as uint8
-// values × `observation_scale` (1/255 by default; float spaces as is) followed by the one-hot task label.
+// values × `observation_scale` (1/255 by default; float spaces as is) followed by the one-hot task
+// label.
 #ifndef NEUROMOD_RL_PPO_PPO_H_
 #define NEUROMOD_RL_PPO_PPO_H_
 
@@ -189,8 +190,7 @@ class Ppo {
   std::unique_ptr<RolloutStorage> storage_;
   // One minibatch's loss; its gradient is added to the parameters' grads when finite. Uses the
   // network's manual backward when it has one, autograd otherwise.
-  PpoLossValues MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin,
-                                         int64_t length);
+  PpoLossValues MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin, int64_t length);
   // logits_ / values_ of `batch` encoded rows; returns the number of actions.
   int64_t InferenceForward(const float* encoded, int64_t batch);
 

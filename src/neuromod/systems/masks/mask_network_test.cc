@@ -94,11 +94,11 @@ TEST_P(ManualGradients, MatchAutograd) {
   for (int64_t i = 0; i < kBatch; ++i) {
     EXPECT_NEAR(values[static_cast<size_t>(i)], reference_values.data_ptr<float>()[i], 1e-5);
   }
-  const rl::PpoLossValues f = rl::PpoLossAndGradient(
-      logits.data(), values.data(), batch.actions.data_ptr<int64_t>(),
-      batch.old_log_probs.data_ptr<float>(), batch.returns.data_ptr<float>(),
-      batch.advantages.data_ptr<float>(), kBatch, kActions, options, dlogits.data(),
-      dvalues.data());
+  const rl::PpoLossValues f =
+      rl::PpoLossAndGradient(logits.data(), values.data(), batch.actions.data_ptr<int64_t>(),
+                             batch.old_log_probs.data_ptr<float>(), batch.returns.data_ptr<float>(),
+                             batch.advantages.data_ptr<float>(), kBatch, kActions, options,
+                             dlogits.data(), dvalues.data());
   EXPECT_NEAR(f.total, loss.total.item<double>(), 1e-5);
   net->ManualBackward(dlogits.data(), dvalues.data());
   const torch::Tensor manual = optimizer.flat_grad();
@@ -141,8 +141,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{nn::MaskCombination::kLinear, nn::MaskType::kBinary, false, 2},
                       Case{nn::MaskCombination::kBalancedLinear, nn::MaskType::kBinary, true, 2},
                       Case{nn::MaskCombination::kLinear, nn::MaskType::kContinuous, false, 1},
-                      Case{nn::MaskCombination::kBalancedLinear, nn::MaskType::kContinuous,
-                           false, 2}));
+                      Case{nn::MaskCombination::kBalancedLinear, nn::MaskType::kContinuous, false,
+                           2}));
 
 }  // namespace
 }  // namespace neuromod::systems::masks
