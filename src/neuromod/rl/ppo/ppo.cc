@@ -17,6 +17,15 @@ void Grow(std::vector<float>& v, int64_t n) {
   if (static_cast<int64_t>(v.size()) < n) v.resize(static_cast<size_t>(n));
 }
 
+// log Σ exp(x_k), computed in double around the maximum.
+double LogSumExp(const float* x, int64_t n) {
+  double top = x[0];
+  for (int64_t k = 1; k < n; ++k) top = std::max(top, static_cast<double>(x[k]));
+  double z = 0.0;
+  for (int64_t k = 0; k < n; ++k) z += std::exp(x[k] - top);
+  return top + std::log(z);
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -169,11 +178,7 @@ PpoLossValues PpoLossAndGradient(const float* logits, const float* values, const
   const double inv_b = 1.0 / static_cast<double>(batch);
   for (int64_t i = 0; i < batch; ++i) {
     const float* li = logits + i * num_actions;
-    double m = li[0];
-    for (int64_t k = 1; k < num_actions; ++k) m = std::max(m, static_cast<double>(li[k]));
-    double z = 0.0;
-    for (int64_t k = 0; k < num_actions; ++k) z += std::exp(li[k] - m);
-    const double lse = m + std::log(z);
+    const double lse = LogSumExp(li, num_actions);
     // log p_k = l_k − lse; p_k = exp(log p_k) is recomputed where needed (A is tiny).
     double h = 0.0;
     for (int64_t k = 0; k < num_actions; ++k) {
@@ -342,11 +347,7 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
     for (int w = 0; w < workers; ++w) {
       // log-softmax, then an inverse-CDF sample from the categorical distribution.
       const float* logits = logits_.data() + w * num_actions;
-      double top = logits[0];
-      for (int64_t a = 1; a < num_actions; ++a) top = std::max(top, static_cast<double>(logits[a]));
-      double z = 0.0;
-      for (int64_t a = 0; a < num_actions; ++a) z += std::exp(logits[a] - top);
-      const double lse = top + std::log(z);
+      const double lse = LogSumExp(logits, num_actions);
       double total = 0.0;
       for (int64_t a = 0; a < num_actions; ++a) total += std::exp(logits[a] - lse);
       const double target = static_cast<double>(up[w]) * total;
@@ -521,13 +522,11 @@ std::vector<float> Ppo::ActionProbabilities(std::span<const std::byte> observati
   Grow(eval_rows_, encoder_.encoded_dim());
   encoder_.Encode(observation, 1, label, eval_rows_.data());
   const int64_t num_actions = InferenceForward(eval_rows_.data(), 1);
-  double top = logits_[0];
-  for (int64_t a = 1; a < num_actions; ++a) top = std::max(top, static_cast<double>(logits_[a]));
-  double z = 0.0;
-  for (int64_t a = 0; a < num_actions; ++a) z += std::exp(logits_[a] - top);
+  const double lse = LogSumExp(logits_.data(), num_actions);
   std::vector<float> p(static_cast<size_t>(num_actions));
-  for (int64_t a = 0; a < num_actions; ++a)
-    p[static_cast<size_t>(a)] = static_cast<float>(std::exp(logits_[a] - top) / z);
+  for (int64_t a = 0; a < num_actions; ++a) {
+    p[static_cast<size_t>(a)] = static_cast<float>(std::exp(logits_[a] - lse));
+  }
   return p;
 }
 
