@@ -61,13 +61,13 @@ void FusedMaskedMlp::Refresh(Layer& l) {
   const int t = layer.task();
   const bool combination = layer.UsesCombination();
   const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
-  const void* previous_data = nullptr;
-  if (combination) previous_data = layer.PreviousScores().data_ptr();
+  // Rebuilt by the layer when an earlier task's scores change; its address is part of the key.
+  const float* previous = combination ? layer.PreviousScores().data_ptr<float>() : nullptr;
   const void* beta_data = combination ? layer.beta().data_ptr() : nullptr;
   const int64_t beta_version = combination ? layer.beta()._version() : -1;
   if (l.task == t && l.combination == combination && l.own_data == own.data_ptr() &&
       l.own_version == own._version() && l.beta_data == beta_data &&
-      l.beta_version == beta_version && l.previous_data == previous_data) {
+      l.beta_version == beta_version && l.previous == previous) {
     return;
   }
   const int64_t n = l.out * l.in;
@@ -76,25 +76,20 @@ void FusedMaskedMlp::Refresh(Layer& l) {
   if (combination) {
     // c = softmax(β[t, 0..t]) in double, used as float — as CombineScoresFunction.
     const float* beta_row = layer.beta().data_ptr<float>() + t * layer.beta().size(1);
-    l.coefficients.assign(static_cast<size_t>(t) + 1, 0.0);
     double top = beta_row[0];
     for (int j = 1; j <= t; ++j) top = std::max(top, static_cast<double>(beta_row[j]));
     double sum = 0.0;
+    for (int j = 0; j <= t; ++j) sum += std::exp(static_cast<double>(beta_row[j]) - top);
+    l.coefficients.resize(static_cast<size_t>(t) + 1);
     for (int j = 0; j <= t; ++j) {
-      l.coefficients[static_cast<size_t>(j)] = std::exp(static_cast<double>(beta_row[j]) - top);
-      sum += l.coefficients[static_cast<size_t>(j)];
+      l.coefficients[static_cast<size_t>(j)] =
+          static_cast<float>(std::exp(static_cast<double>(beta_row[j]) - top) / sum);
     }
-    l.coefficients_f.resize(static_cast<size_t>(t) + 1);
-    for (int j = 0; j <= t; ++j) {
-      l.coefficients_f[static_cast<size_t>(j)] =
-          static_cast<float>(l.coefficients[static_cast<size_t>(j)] / sum);
-    }
-    const float c_t = l.coefficients_f[static_cast<size_t>(t)];
+    const float c_t = l.coefficients[static_cast<size_t>(t)];
     float* s = l.scratch.data();
     vec::Scale(c_t, own_p, n, s);
     // S_eff += Pᵀ c[0..t−1] with P stacked [t, n].
-    blas::Gemv(/*trans=*/true, t, n, 1.0f, layer.PreviousScores().data_ptr<float>(),
-               l.coefficients_f.data(), 1.0f, s);
+    blas::Gemv(/*trans=*/true, t, n, 1.0f, previous, l.coefficients.data(), 1.0f, s);
     source = s;
   }
   // A NaN score gives a zero mask entry here (LibTorch's path gives NaN), but a NaN can only come
@@ -107,7 +102,7 @@ void FusedMaskedMlp::Refresh(Layer& l) {
   l.own_version = own._version();
   l.beta_data = beta_data;
   l.beta_version = beta_version;
-  l.previous_data = previous_data;
+  l.previous = previous;
 }
 
 void FusedMaskedMlp::Forward(const float* x, int64_t batch, std::span<float* const> head_outputs) {
@@ -149,20 +144,19 @@ void FusedMaskedMlp::AccumulateParameterGradients(Layer& l) {
     vec::StraightThroughAccumulate(d, weight, 1.0f, grad, n);
     return;
   }
-  vec::StraightThroughAccumulate(d, weight, l.coefficients_f[static_cast<size_t>(t)], grad, n);
+  vec::StraightThroughAccumulate(d, weight, l.coefficients[static_cast<size_t>(t)], grad, n);
   l.dots.resize(static_cast<size_t>(t) + 1);
-  blas::Gemv(/*trans=*/false, t, n, 1.0f, layer.PreviousScores().data_ptr<float>(), d, 0.0f,
-             l.dots.data());
+  blas::Gemv(/*trans=*/false, t, n, 1.0f, l.previous, d, 0.0f, l.dots.data());
   l.dots[static_cast<size_t>(t)] = blas::Dot(n, d, own.data_ptr<float>());
   double mean = 0.0;
   for (int j = 0; j <= t; ++j) {
-    mean += static_cast<double>(l.coefficients_f[static_cast<size_t>(j)]) *
+    mean += static_cast<double>(l.coefficients[static_cast<size_t>(j)]) *
             static_cast<double>(l.dots[static_cast<size_t>(j)]);
   }
   float* beta_grad = GradPointer(layer.beta(), "beta") + t * layer.beta().size(1);
   for (int j = 0; j <= t; ++j) {
     beta_grad[j] +=
-        static_cast<float>(static_cast<double>(l.coefficients_f[static_cast<size_t>(j)]) *
+        static_cast<float>(static_cast<double>(l.coefficients[static_cast<size_t>(j)]) *
                            (static_cast<double>(l.dots[static_cast<size_t>(j)]) - mean));
   }
 }

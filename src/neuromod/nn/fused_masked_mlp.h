@@ -41,9 +41,8 @@ class FusedMaskedMlp {
     int64_t out = 0, in = 0;
     std::vector<float> effective_weight;  // W ⊙ g(S_eff), [out, in]
     std::vector<float> scratch;           // S_eff, then ∂L/∂W_eff
-    std::vector<double> coefficients;     // softmax(β[t, 0..t]) when combining
-    std::vector<float> coefficients_f;
-    std::vector<float> dots;  // g_0 .. g_t
+    std::vector<float> coefficients;      // softmax(β[t, 0..t]) when combining
+    std::vector<float> dots;              // g_0 .. g_t
     bool combination = false;
     // Cache key of effective_weight.
     int task = -1;
@@ -51,7 +50,7 @@ class FusedMaskedMlp {
     int64_t own_version = -1;
     const void* beta_data = nullptr;
     int64_t beta_version = -1;
-    const void* previous_data = nullptr;
+    const float* previous = nullptr;  // the layer's stacked previous scores (combining only)
   };
 
   void Refresh(Layer& l);
