@@ -13,6 +13,17 @@
 namespace neuromod::lifelong {
 namespace fs = std::filesystem;
 
+namespace {
+// The metrics result with NaN for "no value".
+ForwardTransfer FromMetrics(const metrics::ForwardTransferResult& result) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ForwardTransfer ft;
+  for (const auto& v : result.per_task) ft.per_task.push_back(v ? *v : nan);
+  ft.mean = result.mean ? *result.mean : nan;
+  return ft;
+}
+}  // namespace
+
 ForwardTransfer ComputeForwardTransfer(const std::vector<EvalRow>& rows,
                                        const std::vector<EvalRow>& expert, size_t num_tasks) {
   // The metric itself lives in metrics/; here the protocol's rows become its inputs. Task i's
@@ -30,17 +41,11 @@ ForwardTransfer ComputeForwardTransfer(const std::vector<EvalRow>& rows,
     if (!curves[t]) curves[t].emplace();
     curves[t]->push_back(r.returns[t]);
   }
-  ForwardTransfer ft;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  ft.mean = nan;
   if (points == 0 || matrix.size() < static_cast<size_t>(points) * num_tasks) {
-    ft.per_task.assign(num_tasks, nan);
-    return ft;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, std::vector<double>(num_tasks, nan)};
   }
-  const auto result = metrics::ComputeForwardTransfer(matrix, points, curves);
-  for (const auto& v : result.per_task) ft.per_task.push_back(v ? *v : nan);
-  if (result.mean) ft.mean = *result.mean;
-  return ft;
+  return FromMetrics(metrics::ComputeForwardTransfer(matrix, points, curves));
 }
 
 ForwardTransfer ComputeTrainingForwardTransfer(const std::vector<TrainRow>& rows,
@@ -59,12 +64,7 @@ ForwardTransfer ComputeTrainingForwardTransfer(const std::vector<TrainRow>& rows
     if (!curve) curve.emplace();
     curve->push_back(r.mean_return);
   }
-  const auto result = metrics::ComputeTrainingForwardTransfer(curves, expert_curves);
-  ForwardTransfer ft;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& v : result.per_task) ft.per_task.push_back(v ? *v : nan);
-  ft.mean = result.mean ? *result.mean : nan;
-  return ft;
+  return FromMetrics(metrics::ComputeTrainingForwardTransfer(curves, expert_curves));
 }
 
 namespace {
