@@ -300,21 +300,20 @@ std::vector<int64_t> CrossingEnv::OptimalActions() const {
     const int s = queue[head];
     const int d = s % 4, x = (s / 4) % w, y = s / 4 / w;
     const auto [dx, dy] = kDirToVec[static_cast<size_t>(d)];
+    const Cell front = grid_.GetOrWall(x + dx, y + dy);
+    const bool can_advance = front.CanEnter() && front.type != ObjectType::kLava;
     const std::array<std::pair<int64_t, int>, 3> moves = {{
         {static_cast<int64_t>(Action::kLeft), index(x, y, (d + 3) % 4)},
         {static_cast<int64_t>(Action::kRight), index(x, y, (d + 1) % 4)},
         {static_cast<int64_t>(Action::kForward), index(x + dx, y + dy, d)},
     }};
     for (const auto& [action, next] : moves) {
-      if (action == static_cast<int64_t>(Action::kForward)) {
-        const Cell& front = grid_.GetOrWall(x + dx, y + dy);
-        if (!front.CanEnter() || front.type == ObjectType::kLava) continue;
-      }
+      const bool forward = action == static_cast<int64_t>(Action::kForward);
+      if (forward && !can_advance) continue;
       if (parent[static_cast<size_t>(next)] != -2) continue;
       parent[static_cast<size_t>(next)] = s;
       via[static_cast<size_t>(next)] = action;
-      if (grid_.Get(x + dx, y + dy).type == ObjectType::kGoal &&
-          action == static_cast<int64_t>(Action::kForward)) {
+      if (forward && front.type == ObjectType::kGoal) {
         goal_state = next;
         break;
       }
