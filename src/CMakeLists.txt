@@ -1,6 +1,6 @@
 # The library is built from two object libraries so that LibTorch's heavy headers (and their
 # precompiled header) are only seen by the folders that need them.
-set(NEUROMOD_TORCH_DIRS nn rl systems)
+set(NEUROMOD_TORCH_DIRS nn rl agents systems)
 
 file(GLOB_RECURSE _all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/*.cc)
 list(FILTER _all_sources EXCLUDE REGEX "_(test|benchmark)\\.cc$")

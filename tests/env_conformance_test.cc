@@ -4,9 +4,11 @@
 // on each environment's default config and on every config it ships under configs/envs/<name>/.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
@@ -63,8 +65,8 @@ void ExpectWithinSpace(const Space& space, std::span<const std::byte> obs) {
       v = f;
       ASSERT_TRUE(std::isfinite(v));
     }
-    ASSERT_GE(v, space.low) << "element " << i;
-    ASSERT_LE(v, space.high) << "element " << i;
+    ASSERT_GE(v, space.low_at(i)) << "element " << i;
+    ASSERT_LE(v, space.high_at(i)) << "element " << i;
   }
 }
 
@@ -76,16 +78,56 @@ struct Trajectory {
   bool operator==(const Trajectory&) const = default;
 };
 
+// Valid random actions from a fixed stream, for a discrete or a box action space: an index below
+// n, or a vector uniform inside the box (standard normal along unbounded axes). `Next()` returns
+// an Action valid until the next call; `Fill` writes a batch for VectorEnv.
+class RandomActions {
+ public:
+  RandomActions(const Space& space, uint64_t seed) : space_(space), rng_(seed) {
+    values_.resize(space.is_discrete() ? 0 : static_cast<size_t>(space.numel()));
+  }
+  Action Next() {
+    if (space_.is_discrete()) {
+      return Action::Discrete(static_cast<int64_t>(rng_.Below(static_cast<uint64_t>(space_.n))));
+    }
+    Draw(values_.data());
+    return Action::Continuous(values_);
+  }
+  ActionBatch Fill(int n, std::vector<int64_t>& discrete, std::vector<float>& continuous) {
+    if (space_.is_discrete()) {
+      discrete.resize(static_cast<size_t>(n));
+      for (auto& a : discrete) a = Next().index;
+      return {discrete, {}};
+    }
+    continuous.resize(static_cast<size_t>(n) * values_.size());
+    for (int i = 0; i < n; ++i) Draw(continuous.data() + static_cast<size_t>(i) * values_.size());
+    return {{}, continuous};
+  }
+
+ private:
+  void Draw(float* out) {
+    for (int64_t i = 0; i < space_.numel(); ++i) {
+      const double lo = space_.low_at(i), hi = space_.high_at(i);
+      out[i] = std::isfinite(lo) && std::isfinite(hi)
+                   ? static_cast<float>(lo + (hi - lo) * rng_.Uniform())
+                   : static_cast<float>(rng_.Normal());
+      out[i] = std::clamp(out[i], static_cast<float>(lo), static_cast<float>(hi));
+    }
+  }
+  Space space_;
+  Rng rng_;
+  std::vector<float> values_;
+};
+
 // Random actions from a fixed stream; resets after an episode ends.
 Trajectory Rollout(Environment& env, uint64_t seed, int steps, uint64_t action_seed) {
   Trajectory t;
   std::vector<std::byte> obs(env.observation_space().bytes());
   env.Reset(seed, obs);
   t.observations.push_back(obs);
-  Rng actions(action_seed);
+  RandomActions actions(env.action_space(), action_seed);
   for (int i = 0; i < steps; ++i) {
-    const auto a = static_cast<int64_t>(actions.Below(static_cast<uint64_t>(env.action_space().n)));
-    const StepResult r = env.Step(Action::Discrete(a), obs);
+    const StepResult r = env.Step(actions.Next(), obs);
     t.observations.push_back(obs);
     t.rewards.push_back(r.reward);
     t.flags.push_back(r.terminated * 2 + r.truncated);
@@ -103,7 +145,7 @@ TEST_P(EnvConformance, SpacesAreWellFormed) {
   EXPECT_FALSE(env->name().empty());
   const Space& obs = env->observation_space();
   EXPECT_GT(obs.numel(), 0);
-  EXPECT_LE(obs.low, obs.high);
+  EXPECT_LE(obs.min_low(), obs.max_high());
   const Space& act = env->action_space();
   const auto& type = EnvironmentRegistry::Global().Get(GetParam().env_name, "environment");
   if (type.action_kind == "discrete") {
@@ -117,16 +159,14 @@ TEST_P(EnvConformance, SpacesAreWellFormed) {
 
 TEST_P(EnvConformance, ResetAndStepRespectSpaces) {
   auto env = Make();
-  if (!env->action_space().is_discrete()) GTEST_SKIP() << "continuous actions: covered elsewhere";
   std::vector<std::byte> obs(env->observation_space().bytes());
   env->Reset(7, obs);
   ExpectWithinSpace(env->observation_space(), obs);
-  Rng rng(1);
+  RandomActions actions(env->action_space(), 1);
   int64_t episode_steps = 0;
   int episodes = 0;
   for (int i = 0; i < 3000; ++i) {
-    const auto a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(env->action_space().n)));
-    const StepResult r = env->Step(Action::Discrete(a), obs);
+    const StepResult r = env->Step(actions.Next(), obs);
     ++episode_steps;
     ExpectWithinSpace(env->observation_space(), obs);
     ASSERT_TRUE(std::isfinite(r.reward));
@@ -149,7 +189,6 @@ TEST_P(EnvConformance, ResetAndStepRespectSpaces) {
 TEST_P(EnvConformance, SameSeedGivesIdenticalTrajectory) {
   auto a = Make();
   auto b = Make();
-  if (!a->action_space().is_discrete()) GTEST_SKIP();
   EXPECT_TRUE(Rollout(*a, 11, 500, 3) == Rollout(*b, 11, 500, 3));
   // Re-seeding the same instance reproduces it too.
   auto first = Rollout(*a, 5, 300, 9);
@@ -159,9 +198,24 @@ TEST_P(EnvConformance, SameSeedGivesIdenticalTrajectory) {
 
 TEST_P(EnvConformance, BadActionsAreRejectedWithAClearError) {
   auto env = Make();
-  if (!env->action_space().is_discrete()) GTEST_SKIP();
   std::vector<std::byte> obs(env->observation_space().bytes());
   env->Reset(0, obs);
+  const Space& space = env->action_space();
+  if (!space.is_discrete()) {
+    // Box actions: a wrong number of values or a non-finite value is refused, naming the count.
+    std::vector<float> wrong(static_cast<size_t>(space.numel()) + 1, 0.0f);
+    try {
+      env->Step(Action::Continuous(wrong), obs);
+      FAIL() << "an action of " << wrong.size() << " values was accepted";
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::to_string(wrong.size())), std::string::npos)
+          << e.what();
+    }
+    std::vector<float> bad(static_cast<size_t>(space.numel()), 0.0f);
+    bad.back() = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_THROW(env->Step(Action::Continuous(bad), obs), UsageError);
+    return;
+  }
   for (int64_t bad : {int64_t{-1}, env->action_space().n, int64_t{1} << 40}) {
     try {
       env->Step(Action::Discrete(bad), obs);
@@ -176,8 +230,8 @@ TEST_P(EnvConformance, VectorFormAutoResetsAndMatchesSingleCopies) {
   constexpr int kCopies = 3;
   std::vector<std::unique_ptr<Environment>> envs;
   for (int i = 0; i < kCopies; ++i) envs.push_back(Make());
-  if (!envs[0]->action_space().is_discrete()) GTEST_SKIP();
-  const int64_t n = envs[0]->action_space().n;
+  const Space action_space = envs[0]->action_space();
+  const auto dim = static_cast<size_t>(action_space.numel());
   VectorEnv vec(std::move(envs));
   // Reference: independent single copies, reset with the seeds VectorEnv derives.
   std::vector<std::unique_ptr<Environment>> singles;
@@ -188,15 +242,20 @@ TEST_P(EnvConformance, VectorFormAutoResetsAndMatchesSingleCopies) {
     singles[i]->Reset(DeriveSeed(42, static_cast<uint64_t>(i)), obs[i]);
   }
   vec.Reset(42);
-  Rng rng(17);
-  std::vector<int64_t> actions(kCopies);
+  RandomActions random(action_space, 17);
+  std::vector<int64_t> discrete;
+  std::vector<float> continuous;
   int ended = 0;
   const size_t bytes = vec.observation_bytes();
   for (int step = 0; step < 2000; ++step) {
-    for (auto& a : actions) a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(n)));
-    vec.Step(actions);
+    const ActionBatch batch = random.Fill(kCopies, discrete, continuous);
+    vec.Step(batch);
     for (int i = 0; i < kCopies; ++i) {
-      const StepResult r = singles[i]->Step(Action::Discrete(actions[i]), obs[i]);
+      const Action action =
+          action_space.is_discrete()
+              ? Action::Discrete(discrete[static_cast<size_t>(i)])
+              : Action::Continuous(std::span<const float>(continuous).subspan(i * dim, dim));
+      const StepResult r = singles[i]->Step(action, obs[i]);
       ASSERT_EQ(vec.rewards()[i], r.reward);
       ASSERT_EQ(vec.terminated()[i] != 0, r.terminated);
       ASSERT_EQ(vec.truncated()[i] != 0, r.truncated);
@@ -216,17 +275,13 @@ TEST_P(EnvConformance, VectorFormAutoResetsAndMatchesSingleCopies) {
 
 TEST_P(EnvConformance, CheckpointRoundTripContinuesIdentically) {
   auto env = Make();
-  if (!env->action_space().is_discrete()) GTEST_SKIP();
   std::vector<std::byte> obs(env->observation_space().bytes());
   env->Reset(3, obs);
-  Rng rng(5);
-  const int64_t n = env->action_space().n;
-  auto run = [&](Environment& e, Rng actions, int steps) {
+  auto run = [&](Environment& e, RandomActions actions, int steps) {
     std::vector<std::byte> o(e.observation_space().bytes());
     Trajectory t;
     for (int i = 0; i < steps; ++i) {
-      const auto a = static_cast<int64_t>(actions.Below(static_cast<uint64_t>(n)));
-      const StepResult r = e.Step(Action::Discrete(a), o);
+      const StepResult r = e.Step(actions.Next(), o);
       t.observations.push_back(o);
       t.rewards.push_back(r.reward);
       t.flags.push_back(r.terminated * 2 + r.truncated);
@@ -235,14 +290,16 @@ TEST_P(EnvConformance, CheckpointRoundTripContinuesIdentically) {
     return t;
   };
   // Move into the middle of an episode first.
+  RandomActions warmup(env->action_space(), 4);
   for (int i = 0; i < 2; ++i) {
-    if (env->Step(Action::Discrete(0), obs).done()) env->Reset(obs);
+    if (env->Step(warmup.Next(), obs).done()) env->Reset(obs);
   }
   const Json state = env->GetState();
-  const Trajectory expected = run(*env, rng, 400);
+  const RandomActions actions(env->action_space(), 5);
+  const Trajectory expected = run(*env, actions, 400);
   auto restored = Make();
   restored->SetState(state);
-  EXPECT_TRUE(run(*restored, rng, 400) == expected);
+  EXPECT_TRUE(run(*restored, actions, 400) == expected);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllRegistered, EnvConformance, testing::ValuesIn(AllCases()), CaseName);

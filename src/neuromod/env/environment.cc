@@ -43,9 +43,11 @@ std::vector<RgbImage> Environment::RenderImages() const {
       img.width = static_cast<int>(count);
     }
     img.rgb.resize(count * 3);
-    const double scale = space.high > space.low ? 255.0 / (space.high - space.low) : 1.0;
+    const double lo = space.min_low(), hi = space.max_high();
+    const bool finite = std::isfinite(lo) && std::isfinite(hi) && hi > lo;
+    const double scale = finite ? 255.0 / (hi - lo) : 1.0;
     for (size_t i = 0; i < count; ++i) {
-      const double v = o.pixels.empty() ? (o.values[i] - space.low) * scale : o.pixels[i];
+      const double v = o.pixels.empty() ? (o.values[i] - (finite ? lo : 0.0)) * scale : o.pixels[i];
       const auto byte = static_cast<uint8_t>(std::clamp(v, 0.0, 255.0));
       img.rgb[3 * i] = img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = byte;
     }

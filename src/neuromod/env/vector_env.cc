@@ -73,6 +73,14 @@ void VectorEnv::StepContinuous(std::span<const float> actions) {
   }
 }
 
+void VectorEnv::Step(const ActionBatch& actions) {
+  if (single_action_space().is_discrete()) {
+    Step(std::span<const int64_t>(actions.discrete));
+  } else {
+    StepContinuous(actions.continuous);
+  }
+}
+
 nlohmann::json VectorEnv::GetState() const {
   nlohmann::json copies = nlohmann::json::array();
   for (const auto& e : envs_) copies.push_back(e->GetState());

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "neuromod/env/environment.h"
+#include "neuromod/env/policy.h"
 
 namespace neuromod::env {
 
@@ -35,6 +36,8 @@ class VectorEnv {
   void Step(std::span<const int64_t> actions);
   // num_envs × action_dim values, row-major (continuous action spaces).
   void StepContinuous(std::span<const float> actions);
+  // The batch a Policy wrote: discrete or continuous, as the action space is.
+  void Step(const ActionBatch& actions);
 
   std::span<const std::byte> observations() const { return obs_; }
   std::span<const std::byte> final_observations() const { return final_obs_; }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "neuromod/core/error.h"
+#include "neuromod/rl/advantages.h"
 
 namespace neuromod::rl {
 
@@ -109,29 +110,17 @@ ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
   const torch::Tensor r = rewards.contiguous(), m = masks.contiguous(), v = values.contiguous();
   torch::Tensor returns = torch::empty({steps, workers});
   torch::Tensor advantages = torch::empty({steps, workers});
-  const float* rp = r.data_ptr<float>();
-  const float* mp = m.data_ptr<float>();
-  const float* vp = v.data_ptr<float>();
-  float* ret = returns.data_ptr<float>();
-  float* adv = advantages.data_ptr<float>();
-  const float g = static_cast<float>(gamma);
-  const float gt = static_cast<float>(gamma * gae_tau);
-  for (int64_t w = 0; w < workers; ++w) {
-    float running_return = vp[steps * workers + w];
-    float running_adv = 0.0f;
-    for (int64_t t = steps - 1; t >= 0; --t) {
-      const int64_t i = t * workers + w;
-      running_return = rp[i] + g * mp[i] * running_return;
-      ret[i] = running_return;
-      if (use_gae) {
-        const float delta = rp[i] + g * mp[i] * vp[i + workers] - vp[i];
-        running_adv = running_adv * gt * mp[i] + delta;
-      } else {
-        running_adv = running_return - vp[i];
-      }
-      adv[i] = running_adv;
-    }
-  }
+  AdvantageInputs in;
+  in.steps = steps;
+  in.columns = workers;
+  in.rewards = r.data_ptr<float>();
+  in.continues = m.data_ptr<float>();
+  in.values = v.data_ptr<float>();
+  AdvantageOptions o;
+  o.gamma = gamma;
+  o.tau = gae_tau;
+  o.use_gae = use_gae;
+  rl::ComputeReturnsAndAdvantages(in, o, returns.data_ptr<float>(), advantages.data_ptr<float>());
   return {returns, advantages};
 }
 
