@@ -8,7 +8,7 @@
 #include "neuromod/core/files.h"
 #include "neuromod/lifelong/curriculum.h"
 #include "neuromod/lifelong/curriculum_run.h"
-#include "neuromod/systems/runtime/compute.h"
+#include "neuromod/nn/runtime.h"
 
 namespace neuromod::lifelong {
 namespace {
@@ -18,7 +18,7 @@ struct ShortCt8 {
   CurriculumOptions options;
   std::vector<TaskSpec> tasks;
   ShortCt8() {
-    runtime::SetTorchThreads(1);
+    nn::SetTorchThreads(1);
     Json c = LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/experiments/ct8.yaml");
     c["steps_per_task"] = 2048;  // 4 iterations of 4 workers x 128 steps
     c["eval_interval"] = 2;

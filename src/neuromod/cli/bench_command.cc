@@ -10,7 +10,7 @@
 #include "neuromod/env/registry.h"
 #include "neuromod/env/vector_env.h"
 #include "neuromod/lifelong/agent.h"
-#include "neuromod/systems/runtime/compute.h"
+#include "neuromod/nn/runtime.h"
 
 namespace neuromod::cli {
 namespace {
@@ -87,13 +87,13 @@ int BenchEnv(const std::string& only, double budget) {
 
 int BenchAgent(const std::string& method, const std::string& env_name, const Json& env_config,
                int iterations, int workers) {
-  runtime::SetTorchThreads(1);
+  nn::SetTorchThreads(1);
   std::vector<std::unique_ptr<env::Environment>> envs;
   for (int i = 0; i < workers; ++i) envs.push_back(env::MakeEnvironment(env_name, env_config));
   env::VectorEnv vec(std::move(envs));
   lifelong::AgentContext context;
   context.observation_space = vec.single_observation_space();
-  context.num_actions = vec.single_action_space().n;
+  context.action_space = vec.single_action_space();
   context.num_tasks = 8;
   context.label_dim = 8;
   const auto& type = lifelong::MethodRegistry::Global().Get(method, "method");

@@ -11,8 +11,8 @@
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/strings.h"
 #include "neuromod/lifelong/experiment.h"
+#include "neuromod/nn/runtime.h"
 #include "neuromod/report/report_command.h"
-#include "neuromod/systems/runtime/compute.h"
 
 namespace neuromod::cli {
 namespace fs = std::filesystem;
@@ -120,7 +120,7 @@ int RunCommand(const Args& args) {
   if (eval_only && !fs::exists(request.out_dir)) {
     throw UsageError("--eval-only: run directory '" + request.out_dir + "' does not exist");
   }
-  runtime::SetTorchThreads(1);  // one compute thread per run; runs go side by side
+  nn::SetTorchThreads(1);  // one compute thread per run; runs go side by side
   const int status = kind.run(to_run, request);
   if (!eval_only && fs::exists(request.out_dir + "/experiment.yaml")) {
     report::ReportOptions options;

@@ -3,9 +3,10 @@
 // A method (PPO, online EWC, Mask RI/LC/BLC, single-task expert) is an agent that learns tasks
 // one after another, told the task boundaries and labels by an oracle: BeginTask → repeated
 // TrainIteration on that task's vectorised environment → EndTask. Between iterations the
-// protocol evaluates every task of the curriculum greedily with `SelectTask` + `ActGreedy`.
-// Agents are built by name from the method registry. This header is torch-free so the protocol,
-// CLI and tests do not pay for LibTorch headers.
+// protocol evaluates every task of the curriculum greedily with `SelectTask` + `Act` (an agent is
+// an env::Policy acting for the selected task). Agents are built by name from the method
+// registry, whose entries carry the method's metadata (single-task expert, forward transfer).
+// This header is torch-free so the protocol, CLI and tests do not pay for LibTorch headers.
 #ifndef NEUROMOD_LIFELONG_AGENT_H_
 #define NEUROMOD_LIFELONG_AGENT_H_
 
@@ -18,6 +19,7 @@
 
 #include "neuromod/core/config.h"
 #include "neuromod/core/registry.h"
+#include "neuromod/env/policy.h"
 #include "neuromod/env/space.h"
 #include "neuromod/env/vector_env.h"
 
@@ -26,11 +28,13 @@ namespace neuromod::lifelong {
 // What an agent is built for.
 struct AgentContext {
   env::Space observation_space;  // one environment's observation space (all tasks share it)
-  int64_t num_actions = 0;       // discrete action count
+  env::Space action_space;       // ... and its action space
   int num_tasks = 0;             // tasks in the curriculum (masks/heads to allocate)
   int label_dim = 0;             // one-hot task label size appended to observations (0: none)
   uint64_t seed = 0;
   int threads = 1;
+  // Discrete action count (0 for a Box action space).
+  int64_t num_actions() const { return action_space.n; }
 };
 
 // Identifies a task: its position in the curriculum (internal index, order of first appearance)
@@ -44,20 +48,21 @@ struct TaskId {
 struct IterationStats {
   int64_t env_steps = 0;                // environment steps taken in this iteration
   std::vector<double> episode_returns;  // returns of training episodes that ended
-  double policy_loss = 0.0;
-  double value_loss = 0.0;
-  double entropy = 0.0;
-  double penalty = 0.0;    // e.g. EWC penalty
-  double grad_norm = 0.0;  // global norm before clipping
+  // The algorithm's own statistics (losses, norms, ...), in the order of the agent's
+  // StatisticNames(); they become train.csv's last columns.
+  std::vector<double> values;
   // Seconds spent in environment stepping, rollout inference and updates (for benchmarks).
   double seconds_env = 0.0;
   double seconds_inference = 0.0;
   double seconds_update = 0.0;
 };
 
-class Agent {
+class Agent : public env::Policy {
  public:
-  virtual ~Agent() = default;
+  ~Agent() override = default;
+
+  // Names of IterationStats::values (e.g. policy_loss, value_loss, entropy, penalty, grad_norm).
+  virtual std::vector<std::string> StatisticNames() const = 0;
 
   virtual void BeginTask(const TaskId& task) = 0;
   // Collects one rollout from `envs` (already reset for the task) and updates. Throws
@@ -70,9 +75,10 @@ class Agent {
   // Selects the task whose parameters (mask, head, label) evaluation uses. A task not yet seen is
   // evaluated as the reference does (documented by each method).
   virtual void SelectTask(const TaskId& task) = 0;
-  // Greedy (argmax) actions for a batch of `batch` raw observations laid out contiguously.
-  virtual void ActGreedy(std::span<const std::byte> observations, int batch,
-                         std::span<int64_t> actions) = 0;
+  // env::Policy::Act acts for the selected task. Greedy discrete actions, for convenience:
+  void ActGreedy(std::span<const std::byte> observations, int batch, std::span<int64_t> actions) {
+    Act(observations, batch, env::ActMode::kGreedy, {actions, {}});
+  }
   // Action probabilities for one observation under the selected task (analysis, Fig. 5.8).
   virtual std::vector<float> ActionProbabilities(std::span<const std::byte> observation) = 0;
 
@@ -94,6 +100,9 @@ struct MethodType {
   // A single-task expert: the protocol trains a fresh agent on each task alone (forward
   // transfer's reference). The `ste` method is one.
   bool single_task_expert = false;
+  // Whether the report shows forward transfer for the method (Mask RI learns each task from its
+  // own random init, so the thesis reports none for it; experts are the reference).
+  bool reports_forward_transfer = true;
 };
 
 using MethodRegistry = Registry<MethodType>;

@@ -33,14 +33,14 @@ class CurriculumRun {
     for (const auto& t : tasks_) task_names_.push_back(t.name);
     auto probe = env::MakeEnvironment(tasks_[0].env, tasks_[0].env_config);
     context_.observation_space = probe->observation_space();
-    context_.num_actions = probe->action_space().n;
+    context_.action_space = probe->action_space();
     context_.num_tasks = static_cast<int>(tasks_.size());
     context_.label_dim = o_.label_dim;
     context_.threads = 1;
     for (const auto& t : tasks_) {
       auto e = env::MakeEnvironment(t.env, t.env_config);
       if (e->observation_space().bytes() != context_.observation_space.bytes() ||
-          e->action_space().n != context_.num_actions) {
+          !(e->action_space() == context_.action_space)) {
         throw ConfigError("config key 'tasks': task '" + t.name +
                           "' has a different observation or action space from task '" +
                           tasks_[0].name + "'; a curriculum's tasks must share them");
@@ -69,6 +69,7 @@ class CurriculumRun {
       const TaskSpec& task = tasks_[static_cast<size_t>(task_)];
       if (!mid_task) {
         if (ste_ || agent_ == nullptr) agent_ = NewAgent();
+        statistic_names_ = agent_->StatisticNames();
         agent_->BeginTask(TrainingTaskId());
         if (task_ == o_.analysis_task && !ste_) RecordActionProbabilities(task);
         envs = MakeVector(task, o_.num_workers);
@@ -163,11 +164,7 @@ class CurriculumRun {
     for (double r : stats.episode_returns) sum += r;
     row.mean_return =
         row.episodes > 0 ? sum / row.episodes : std::numeric_limits<double>::quiet_NaN();
-    row.policy_loss = stats.policy_loss;
-    row.value_loss = stats.value_loss;
-    row.entropy = stats.entropy;
-    row.penalty = stats.penalty;
-    row.grad_norm = stats.grad_norm;
+    row.values = stats.values;
     train_rows_.push_back(row);
   }
 
@@ -231,7 +228,7 @@ class CurriculumRun {
 
   void FlushLogs() {
     WriteFileAtomic(spec_.dir + "/eval.csv", EvalCsv(eval_rows_, task_names_));
-    WriteFileAtomic(spec_.dir + "/train.csv", TrainCsv(train_rows_));
+    WriteFileAtomic(spec_.dir + "/train.csv", TrainCsv(train_rows_, statistic_names_));
   }
 
   void WriteRunConfig() {
@@ -268,7 +265,8 @@ class CurriculumRun {
                   {"wall_seconds", previous_wall_ + Since(start_)},
                   {"seconds", {seconds_env_, seconds_inference_, seconds_update_, seconds_eval_}},
                   {"eval_rows", eval},
-                  {"train_rows", train}};
+                  {"train_rows", train},
+                  {"statistic_names", statistic_names_}};
     if (envs) state["train_envs"] = envs->GetState();
     WriteFileAtomic(fresh + "/state.json", state.dump());
     // Swap in the new checkpoint; a crash at any point leaves a complete one on disk.
@@ -305,6 +303,7 @@ class CurriculumRun {
     seconds_eval_ = seconds[3];
     for (const auto& r : state.at("eval_rows")) eval_rows_.push_back(EvalRowFromJson(r));
     for (const auto& r : state.at("train_rows")) train_rows_.push_back(TrainRowFromJson(r));
+    statistic_names_ = state.at("statistic_names").get<std::vector<std::string>>();
     if (spec_.steps_done) spec_.steps_done->fetch_add(total_steps_);
     if (state.at("has_agent").get<bool>()) {
       agent_ = NewAgent();
@@ -402,6 +401,7 @@ class CurriculumRun {
   std::vector<std::unique_ptr<env::VectorEnv>> eval_envs_;
   std::vector<EvalRow> eval_rows_;
   std::vector<TrainRow> train_rows_;
+  std::vector<std::string> statistic_names_;
   int task_ = 0;
   int64_t iteration_in_task_ = 0;
   int64_t global_iteration_ = 0;
@@ -416,8 +416,7 @@ class CurriculumRun {
 
 bool IsSingleTaskExpert(const std::string& method) {
   const auto& registry = MethodRegistry::Global();
-  return method == "ste" ||
-         (registry.Contains(method) && registry.Get(method, "method").single_task_expert);
+  return registry.Contains(method) && registry.Get(method, "method").single_task_expert;
 }
 
 RunOutcome ExecuteRun(const RunSpec& spec) {

@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 // checkpoints, so resumed runs can be compared with uninterrupted ones.
 class ScriptedAgent : public Agent {
  public:
-  explicit ScriptedAgent(const AgentContext& c) : rng_(c.seed), num_tasks_(c.num_tasks) {
+  explicit ScriptedAgent(const AgentContext& c)
+      : rng_(c.seed), num_tasks_(c.num_tasks), context_(c) {
     learned_.assign(static_cast<size_t>(c.num_tasks), 0);
   }
   void BeginTask(const TaskId& task) override { training_ = task; }
@@ -38,13 +39,17 @@ class ScriptedAgent : public Agent {
       }
       s.env_steps += envs.num_envs();
     }
-    s.policy_loss = rng_.Uniform();
+    s.values = {rng_.Uniform()};
     learned_[static_cast<size_t>(training_.index)] += 1;
     return s;
   }
   void EndTask() override {}
   void SelectTask(const TaskId& task) override { selected_ = task; }
-  void ActGreedy(std::span<const std::byte>, int batch, std::span<int64_t> actions) override {
+  std::vector<std::string> StatisticNames() const override { return {"policy_loss"}; }
+  const env::Space& observation_space() const override { return context_.observation_space; }
+  const env::Space& action_space() const override { return context_.action_space; }
+  void Act(std::span<const std::byte>, int batch, env::ActMode, env::ActionBatch out) override {
+    std::span<int64_t> actions = out.discrete;
     // Optimal for goal `label` of a depth-3 CT-graph: 0, 0, b1, 0, b2, 0, b3, 0, 0, ...
     for (int i = 0; i < batch; ++i) {
       const int t = step_[static_cast<size_t>(i)]++;
@@ -76,6 +81,7 @@ class ScriptedAgent : public Agent {
  private:
   Rng rng_;
   int num_tasks_;
+  AgentContext context_;
   std::vector<int> learned_;
   TaskId training_, selected_;
   std::vector<int> step_ = std::vector<int>(64, 0);

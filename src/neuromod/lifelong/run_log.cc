@@ -6,7 +6,6 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
-#include "neuromod/core/strings.h"
 
 namespace neuromod::lifelong {
 namespace {
@@ -30,9 +29,41 @@ double ParseNumber(const std::string& cell, const std::string& path) {
   throw RuntimeFailure("malformed number '" + cell + "' in " + path);
 }
 
+// Splits one CSV line into cells, honouring RFC 4180 quotes ("a,b" and "" inside quotes).
 std::vector<std::string> SplitCsvLine(std::string_view line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF files
-  return Split(line, ',');
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cells.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+    } else {
+      cells.back() += c;
+    }
+  }
+  return cells;
+}
+
+std::string CsvCell(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
 }
 
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path, std::string* header) {
@@ -52,7 +83,7 @@ std::vector<std::vector<std::string>> ReadCsv(const std::string& path, std::stri
 std::string EvalCsv(const std::vector<EvalRow>& rows, const std::vector<std::string>& task_names) {
   std::ostringstream out;
   out << "iteration,env_steps,task";
-  for (const auto& n : task_names) out << "," << n;
+  for (const auto& n : task_names) out << "," << CsvCell(n);
   out << "\n";
   for (const auto& r : rows) {
     out << r.iteration << "," << r.env_steps << "," << r.task;
@@ -62,14 +93,19 @@ std::string EvalCsv(const std::vector<EvalRow>& rows, const std::vector<std::str
   return out.str();
 }
 
-std::string TrainCsv(const std::vector<TrainRow>& rows) {
+std::string TrainCsv(const std::vector<TrainRow>& rows,
+                     const std::vector<std::string>& statistic_names) {
   std::ostringstream out;
-  out << "task,iteration,env_steps,mean_return,episodes,policy_loss,value_loss,entropy,penalty,"
-         "grad_norm\n";
+  out << "task,iteration,env_steps,mean_return,episodes";
+  for (const auto& n : statistic_names) out << "," << CsvCell(n);
+  out << "\n";
   for (const auto& r : rows) {
+    NEUROMOD_CHECK(r.values.size() == statistic_names.size(), "train row with ", r.values.size(),
+                   " statistics for ", statistic_names.size(), " columns");
     out << r.task << "," << r.iteration << "," << r.env_steps << "," << Number(r.mean_return) << ","
-        << r.episodes << "," << Number(r.policy_loss) << "," << Number(r.value_loss) << ","
-        << Number(r.entropy) << "," << Number(r.penalty) << "," << Number(r.grad_norm) << "\n";
+        << r.episodes;
+    for (double v : r.values) out << "," << Number(v);
+    out << "\n";
   }
   return out.str();
 }
@@ -95,24 +131,27 @@ std::vector<EvalRow> ReadEvalCsv(const std::string& path, std::vector<std::strin
   return out;
 }
 
-std::vector<TrainRow> ReadTrainCsv(const std::string& path) {
+std::vector<TrainRow> ReadTrainCsv(const std::string& path,
+                                   std::vector<std::string>* statistic_names) {
   std::string header;
   const auto rows = ReadCsv(path, &header);
+  const auto columns = SplitCsvLine(header);
+  constexpr size_t kFixed = 5;
+  if (columns.size() < kFixed || columns[0] != "task" || columns[3] != "mean_return") {
+    throw RuntimeFailure("unexpected header in " + path);
+  }
+  if (statistic_names) statistic_names->assign(columns.begin() + kFixed, columns.end());
   std::vector<TrainRow> out;
   for (const auto& c : rows) {
-    if (c.size() != 10) throw RuntimeFailure("ragged row in " + path);
+    if (c.size() != columns.size()) throw RuntimeFailure("ragged row in " + path);
     TrainRow r;
     r.task = static_cast<int>(ParseNumber(c[0], path));
     r.iteration = static_cast<int64_t>(ParseNumber(c[1], path));
     r.env_steps = static_cast<int64_t>(ParseNumber(c[2], path));
     r.mean_return = ParseNumber(c[3], path);
     r.episodes = static_cast<int>(ParseNumber(c[4], path));
-    r.policy_loss = ParseNumber(c[5], path);
-    r.value_loss = ParseNumber(c[6], path);
-    r.entropy = ParseNumber(c[7], path);
-    r.penalty = ParseNumber(c[8], path);
-    r.grad_norm = ParseNumber(c[9], path);
-    out.push_back(r);
+    for (size_t i = kFixed; i < c.size(); ++i) r.values.push_back(ParseNumber(c[i], path));
+    out.push_back(std::move(r));
   }
   return out;
 }
@@ -143,9 +182,9 @@ EvalRow EvalRowFromJson(const Json& j) {
 }
 
 Json ToJson(const TrainRow& r) {
-  return Json::array({r.task, r.iteration, r.env_steps, NanToNull(r.mean_return), r.episodes,
-                      NanToNull(r.policy_loss), NanToNull(r.value_loss), NanToNull(r.entropy),
-                      NanToNull(r.penalty), NanToNull(r.grad_norm)});
+  Json out = Json::array({r.task, r.iteration, r.env_steps, NanToNull(r.mean_return), r.episodes});
+  for (double v : r.values) out.push_back(NanToNull(v));
+  return out;
 }
 
 TrainRow TrainRowFromJson(const Json& j) {
@@ -155,11 +194,7 @@ TrainRow TrainRowFromJson(const Json& j) {
   r.env_steps = j.at(2).get<int64_t>();
   r.mean_return = NullToNan(j.at(3));
   r.episodes = j.at(4).get<int>();
-  r.policy_loss = NullToNan(j.at(5));
-  r.value_loss = NullToNan(j.at(6));
-  r.entropy = NullToNan(j.at(7));
-  r.penalty = NullToNan(j.at(8));
-  r.grad_norm = NullToNan(j.at(9));
+  for (size_t i = 5; i < j.size(); ++i) r.values.push_back(NullToNan(j.at(i)));
   return r;
 }
 

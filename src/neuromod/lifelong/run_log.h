@@ -25,14 +25,19 @@ struct TrainRow {
   int64_t env_steps = 0;     // global environment steps after this iteration
   double mean_return = 0.0;  // mean return of training episodes that ended (NaN if none)
   int episodes = 0;
-  double policy_loss = 0, value_loss = 0, entropy = 0, penalty = 0, grad_norm = 0;
+  std::vector<double> values;  // the agent's named statistics (Agent::StatisticNames order)
 };
 
+// CSV cells of names (task names, statistic names) are quoted when they hold a comma, a quote
+// or a line break (RFC 4180); the readers undo it.
 std::string EvalCsv(const std::vector<EvalRow>& rows, const std::vector<std::string>& task_names);
-std::string TrainCsv(const std::vector<TrainRow>& rows);
-// Reads eval.csv back (throws RuntimeFailure on malformed files).
+// Columns: task, iteration, env_steps, mean_return, episodes, then one per statistic name.
+std::string TrainCsv(const std::vector<TrainRow>& rows,
+                     const std::vector<std::string>& statistic_names);
+// Read the files back (throw RuntimeFailure naming the file on malformed content).
 std::vector<EvalRow> ReadEvalCsv(const std::string& path, std::vector<std::string>* task_names);
-std::vector<TrainRow> ReadTrainCsv(const std::string& path);
+std::vector<TrainRow> ReadTrainCsv(const std::string& path,
+                                   std::vector<std::string>* statistic_names = nullptr);
 
 Json ToJson(const EvalRow& row);
 EvalRow EvalRowFromJson(const Json& j);

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
-#include "neuromod/core/vector_math.h"
 #include "neuromod/nn/blas.h"
+#include "neuromod/nn/kernels.h"
 #include "neuromod/nn/masked_layer.h"
 
 namespace neuromod::nn {
@@ -25,9 +25,10 @@ float* GradPointer(const torch::Tensor& param, const char* what) {
   return grad.data_ptr<float>();
 }
 
-vec::MaskFunction MaskFunctionOf(const MaskedLayerOptions& options) {
-  if (options.mask_type() == MaskType::kContinuous) return vec::MaskFunction::kContinuous;
-  return options.strict_threshold() ? vec::MaskFunction::kBinaryStrict : vec::MaskFunction::kBinary;
+nn::kernels::MaskFunction MaskFunctionOf(const MaskedLayerOptions& options) {
+  if (options.mask_type() == MaskType::kContinuous) return nn::kernels::MaskFunction::kContinuous;
+  return options.strict_threshold() ? nn::kernels::MaskFunction::kBinaryStrict
+                                    : nn::kernels::MaskFunction::kBinary;
 }
 
 }  // namespace
@@ -87,15 +88,15 @@ void FusedMaskedMlp::Refresh(Layer& l) {
     }
     const float c_t = l.coefficients[static_cast<size_t>(t)];
     float* s = l.scratch.data();
-    vec::Scale(c_t, own_p, n, s);
+    nn::kernels::Scale(c_t, own_p, n, s);
     // S_eff += Pᵀ c[0..t−1] with P stacked [t, n].
     blas::Gemv(/*trans=*/true, t, n, 1.0f, previous, l.coefficients.data(), 1.0f, s);
     source = s;
   }
   // A NaN score gives a zero mask entry here (LibTorch's path gives NaN), but a NaN can only come
   // from a non-finite gradient, which PPO's update stops at before it reaches the scores.
-  vec::MaskedProduct(source, layer.weight().data_ptr<float>(), n, MaskFunctionOf(layer.options()),
-                     l.effective_weight.data());
+  nn::kernels::MaskedProduct(source, layer.weight().data_ptr<float>(), n,
+                             MaskFunctionOf(layer.options()), l.effective_weight.data());
   l.task = t;
   l.combination = combination;
   l.own_data = own.data_ptr();
@@ -121,7 +122,7 @@ void FusedMaskedMlp::Forward(const float* x, int64_t batch, std::span<float* con
     Grow(y, batch * l.out);
     blas::Gemm(false, true, batch, l.out, l.in, 1.0f, h, l.in, l.effective_weight.data(), l.in,
                0.0f, y.data(), l.out);
-    vec::ReluInPlace(y.data(), batch * l.out);
+    nn::kernels::ReluInPlace(y.data(), batch * l.out);
     h = y.data();
   }
   for (size_t k = 0; k < heads_.size(); ++k) {
@@ -141,10 +142,11 @@ void FusedMaskedMlp::AccumulateParameterGradients(Layer& l) {
   const float* weight = layer.weight().data_ptr<float>();
   float* d = l.scratch.data();  // ∂L/∂W_eff on entry, d = ∂L/∂W_eff ⊙ W after
   if (!l.combination) {
-    vec::StraightThroughAccumulate(d, weight, 1.0f, grad, n);
+    nn::kernels::StraightThroughAccumulate(d, weight, 1.0f, grad, n);
     return;
   }
-  vec::StraightThroughAccumulate(d, weight, l.coefficients[static_cast<size_t>(t)], grad, n);
+  nn::kernels::StraightThroughAccumulate(d, weight, l.coefficients[static_cast<size_t>(t)], grad,
+                                         n);
   l.dots.resize(static_cast<size_t>(t) + 1);
   blas::Gemv(/*trans=*/false, t, n, 1.0f, l.previous, d, 0.0f, l.dots.data());
   l.dots[static_cast<size_t>(t)] = blas::Dot(n, d, own.data_ptr<float>());
@@ -182,7 +184,7 @@ void FusedMaskedMlp::Backward(std::span<const float* const> head_output_grads) {
     Layer& l = trunk_[i];
     const std::vector<float>& y = activations_[i];
     float* dz = grad_hidden_.data();
-    vec::ReluBackwardInPlace(y.data(), dz, batch * l.out);
+    nn::kernels::ReluBackwardInPlace(y.data(), dz, batch * l.out);
     const float* x = i == 0 ? input_.data() : activations_[i - 1].data();
     blas::Gemm(true, false, l.out, l.in, batch, 1.0f, dz, l.out, x, l.in, 0.0f, l.scratch.data(),
                l.in);

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
-#include "neuromod/core/vector_math.h"
+#include "neuromod/nn/kernels.h"
 
 namespace neuromod::rl {
 
@@ -43,7 +43,7 @@ bool FlatRmsprop::GradientsBound() const {
 }
 
 double FlatRmsprop::GradNorm() const {
-  return std::sqrt(vec::SumOfSquares(flat_grad_.data_ptr<float>(), flat_grad_.numel()));
+  return std::sqrt(nn::kernels::SumOfSquares(flat_grad_.data_ptr<float>(), flat_grad_.numel()));
 }
 
 double FlatRmsprop::ClipGradNorm(double max_norm) {
@@ -62,9 +62,9 @@ void FlatRmsprop::ClipGradNorm(double max_norm, double norm) {
 }
 
 void FlatRmsprop::Step() {
-  vec::RmspropStep(flat_grad_.data_ptr<float>(), static_cast<float>(options_.alpha()),
-                   static_cast<float>(options_.eps()), static_cast<float>(options_.lr()),
-                   square_avg_.data_ptr<float>(), flat_.data_ptr<float>(), flat_.numel());
+  nn::kernels::RmspropStep(flat_grad_.data_ptr<float>(), static_cast<float>(options_.alpha()),
+                           static_cast<float>(options_.eps()), static_cast<float>(options_.lr()),
+                           square_avg_.data_ptr<float>(), flat_.data_ptr<float>(), flat_.numel());
   MarkParamsModified();
 }
 

@@ -27,6 +27,25 @@ double LogSumExp(const float* x, int64_t n) {
   return top + std::log(z);
 }
 
+// An inverse-CDF draw from softmax(logits) with uniform u ∈ [0, 1); writes log π(chosen).
+int64_t SampleCategorical(const float* logits, int64_t num_actions, float u, double* log_prob) {
+  const double lse = LogSumExp(logits, num_actions);
+  double total = 0.0;
+  for (int64_t a = 0; a < num_actions; ++a) total += std::exp(logits[a] - lse);
+  const double target = static_cast<double>(u) * total;
+  double cumulative = 0.0;
+  int64_t chosen = num_actions - 1;
+  for (int64_t a = 0; a < num_actions; ++a) {
+    cumulative += std::exp(logits[a] - lse);
+    if (target < cumulative) {
+      chosen = a;
+      break;
+    }
+  }
+  *log_prob = logits[chosen] - lse;
+  return chosen;
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -126,6 +145,16 @@ ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
 
 torch::Tensor NormalizeAdvantages(const torch::Tensor& advantages) {
   return (advantages - advantages.mean()) / (advantages.std() + 1e-6);
+}
+
+const std::vector<std::string>& PpoIterationStats::Names() {
+  static const std::vector<std::string> names = {"policy_loss", "value_loss", "entropy", "penalty",
+                                                 "grad_norm"};
+  return names;
+}
+
+std::vector<double> PpoIterationStats::Values() const {
+  return {policy_loss, value_loss, entropy, penalty, grad_norm};
 }
 
 PpoSamples PpoSamples::IndexSelect(const torch::Tensor& index) const {
@@ -290,7 +319,8 @@ Ppo::Ppo(const PpoOptions& options, std::shared_ptr<ActorCriticImpl> network,
     : options_(options),
       network_(std::move(network)),
       generator_(std::move(generator)),
-      encoder_(encoder) {
+      encoder_(encoder),
+      act_rng_(DeriveSeed(generator_.current_seed(), 0xAC7)) {
   SetTrainable(std::move(trainable));
 }
 
@@ -303,7 +333,7 @@ void Ppo::SetTrainable(std::vector<torch::Tensor> trainable) {
   optimizer_ = std::move(next);
 }
 
-void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationStats& stats) {
+void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& stats) {
   const int64_t steps = options_.rollout_length;
   const int workers = envs.num_envs();
   if (!storage_ || storage_->states.size(1) != workers) {
@@ -334,24 +364,12 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
     const torch::Tensor u = torch::rand({workers}, generator_);
     const float* up = u.data_ptr<float>();
     for (int w = 0; w < workers; ++w) {
-      // log-softmax, then an inverse-CDF sample from the categorical distribution.
       const float* logits = logits_.data() + w * num_actions;
-      const double lse = LogSumExp(logits, num_actions);
-      double total = 0.0;
-      for (int64_t a = 0; a < num_actions; ++a) total += std::exp(logits[a] - lse);
-      const double target = static_cast<double>(up[w]) * total;
-      double cumulative = 0.0;
-      int64_t chosen = num_actions - 1;
-      for (int64_t a = 0; a < num_actions; ++a) {
-        cumulative += std::exp(logits[a] - lse);
-        if (target < cumulative) {
-          chosen = a;
-          break;
-        }
-      }
+      double log_prob = 0.0;
+      const int64_t chosen = SampleCategorical(logits, num_actions, up[w], &log_prob);
       action_buffer_[static_cast<size_t>(w)] = chosen;
       actions[t * workers + w] = chosen;
-      log_probs[t * workers + w] = static_cast<float>(logits[chosen] - lse);
+      log_probs[t * workers + w] = static_cast<float>(log_prob);
       values[t * workers + w] = values_[static_cast<size_t>(w)];
     }
     seconds_inference += Seconds(start);
@@ -431,8 +449,7 @@ int64_t Ppo::InferenceForward(const float* encoded, int64_t batch) {
   return num_actions;
 }
 
-void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
-                 lifelong::IterationStats& stats) {
+void Ppo::Update(const PpoSamples& samples, const Penalty& penalty, PpoIterationStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   PpoSamples data = samples;
   data.advantages = NormalizeAdvantages(samples.advantages);
@@ -504,6 +521,20 @@ void Ppo::ActGreedy(std::span<const std::byte> observations, int batch, int labe
       if (l[a] > l[best]) best = a;
     }
     actions[static_cast<size_t>(i)] = best;
+  }
+}
+
+void Ppo::ActSample(std::span<const std::byte> observations, int batch, int label,
+                    std::span<int64_t> actions) {
+  NEUROMOD_CHECK(static_cast<int>(actions.size()) >= batch, "action buffer too small");
+  Grow(eval_rows_, batch * encoder_.encoded_dim());
+  encoder_.Encode(observations, batch, label, eval_rows_.data());
+  const int64_t num_actions = InferenceForward(eval_rows_.data(), batch);
+  for (int i = 0; i < batch; ++i) {
+    double log_prob = 0.0;
+    actions[static_cast<size_t>(i)] =
+        SampleCategorical(logits_.data() + i * num_actions, num_actions,
+                          static_cast<float>(act_rng_.Uniform()), &log_prob);
   }
 }
 

@@ -23,12 +23,13 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "neuromod/core/config.h"
+#include "neuromod/core/rng.h"
 #include "neuromod/env/space.h"
 #include "neuromod/env/vector_env.h"
-#include "neuromod/lifelong/agent.h"
 #include "neuromod/rl/actor_critic.h"
 #include "neuromod/rl/flat_rmsprop.h"
 
@@ -60,6 +61,20 @@ struct PpoOptions {
 // learning_rate, rmsprop_alpha, rmsprop_eps, rollout_length, num_mini_batches,
 // optimization_epochs, reference_batcher, gradient_clip, hidden_sizes, observation_scale.
 const Schema<PpoOptions>& PpoSchema();
+
+// What one PPO iteration (rollout + update) measured; losses are means over the minibatch
+// updates, grad_norm the mean global norm before clipping.
+struct PpoIterationStats {
+  int64_t env_steps = 0;                // environment steps of the rollout
+  std::vector<double> episode_returns;  // returns of the training episodes that ended
+  double policy_loss = 0.0, value_loss = 0.0, entropy = 0.0, penalty = 0.0, grad_norm = 0.0;
+  // Seconds in environment stepping, rollout inference and the update.
+  double seconds_env = 0.0, seconds_inference = 0.0, seconds_update = 0.0;
+
+  // train.csv's statistic columns: policy_loss, value_loss, entropy, penalty, grad_norm.
+  static const std::vector<std::string>& Names();
+  std::vector<double> Values() const;  // in the order of Names()
+};
 
 // obs (uint8 × scale, or float32 as is) ++ one-hot(label, label_dim).
 class ObservationEncoder {
@@ -157,7 +172,7 @@ class Ppo {
       std::vector<torch::Tensor> trainable, at::Generator generator, ObservationEncoder encoder);
 
   // Steps `envs` rollout_length times, sampling actions from the network (label `label`).
-  void CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationStats& stats);
+  void CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& stats);
   // Returns, raw advantages and the flattened samples of the last rollout.
   PpoSamples ProcessRollout() const;
   // A regulariser added to every minibatch loss before clipping (EWC): given the optimiser's
@@ -165,12 +180,16 @@ class Ppo {
   using Penalty = std::function<double(const torch::Tensor& flat_params, torch::Tensor& flat_grad)>;
   // PPO update on `samples` (advantages are normalised here). Throws RuntimeFailure on a NaN/Inf
   // loss, restoring the parameters and optimiser state from before the update.
-  void Update(const PpoSamples& samples, const Penalty& penalty, lifelong::IterationStats& stats);
+  void Update(const PpoSamples& samples, const Penalty& penalty, PpoIterationStats& stats);
   // Rebinds the optimiser to another parameter set, keeping the running averages of shared ones.
   void SetTrainable(std::vector<torch::Tensor> trainable);
 
   // Greedy actions (argmax of logits) for raw observations.
   void ActGreedy(std::span<const std::byte> observations, int batch, int label,
+                 std::span<int64_t> actions);
+  // Actions drawn from the policy with a generator of their own (seeded from the training
+  // generator's initial seed), so acting outside training never shifts the training stream.
+  void ActSample(std::span<const std::byte> observations, int batch, int label,
                  std::span<int64_t> actions);
   std::vector<float> ActionProbabilities(std::span<const std::byte> observation, int label);
 
@@ -194,6 +213,7 @@ class Ppo {
   // logits_ / values_ of `batch` encoded rows; returns the number of actions.
   int64_t InferenceForward(const float* encoded, int64_t batch);
 
+  Rng act_rng_;
   std::vector<int64_t> action_buffer_;
   // Scratch reused across steps and minibatches (grown, never shrunk).
   std::vector<float> bootstrap_rows_, eval_rows_;

@@ -173,7 +173,7 @@ TEST(Ppo, UpdateCountsAndNaNRollback) {
     o.reference_batcher = reference;
     Fixture f(o);
     auto envs = testing::MakeBandits(1);
-    lifelong::IterationStats stats;
+    PpoIterationStats stats;
     f.ppo->CollectRollout(*envs, 0, stats);
     EXPECT_EQ(stats.env_steps, 512);
     EXPECT_EQ(stats.episode_returns.size(), 512u);
@@ -185,7 +185,7 @@ TEST(Ppo, UpdateCountsAndNaNRollback) {
   }
   Fixture f;
   auto envs = testing::MakeBandits(1);
-  lifelong::IterationStats stats;
+  PpoIterationStats stats;
   f.ppo->CollectRollout(*envs, 0, stats);
   const auto before = f.ppo->optimizer().flat_params().clone();
   int calls = 0;
@@ -201,7 +201,7 @@ TEST(Ppo, UpdateCountsAndNaNRollback) {
 TEST(Ppo, FlatOptimiserMatchesPerTensorRmsprop) {
   Fixture f;
   auto envs = testing::MakeBandits(1);
-  lifelong::IterationStats stats;
+  PpoIterationStats stats;
   f.ppo->CollectRollout(*envs, 0, stats);
   const PpoSamples samples = f.ppo->ProcessRollout();
   // One manual minibatch step with torch::optim::RMSprop on a copy of the network.
@@ -250,7 +250,7 @@ TEST(Ppo, LearnsTheBanditAndIsDeterministic) {
   auto envs2 = testing::MakeBandits(1);
   double last_mean = 0.0;
   for (int it = 0; it < 30; ++it) {
-    lifelong::IterationStats s, s2;
+    PpoIterationStats s, s2;
     f.ppo->CollectRollout(*envs, 0, s);
     f.ppo->Update(f.ppo->ProcessRollout(), {}, s);
     if (it < 3) {

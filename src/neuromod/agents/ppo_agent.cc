@@ -1,4 +1,4 @@
-#include "neuromod/systems/masks/agents.h"
+#include "neuromod/agents/ppo_agent.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
@@ -6,9 +6,9 @@
 #include <filesystem>
 
 #include "neuromod/core/error.h"
-#include "neuromod/rl/blas_threads.h"
+#include "neuromod/nn/runtime.h"
 
-namespace neuromod::systems::masks {
+namespace neuromod::agents {
 
 namespace {
 std::string CheckpointPath(const std::string& dir) { return dir + "/agent.pt"; }
@@ -19,10 +19,10 @@ PpoAgent::PpoAgent(const rl::PpoOptions& options, const lifelong::AgentContext& 
       context_(context),
       generator_(at::make_generator<at::CPUGeneratorImpl>(context.seed)),
       seen_(static_cast<size_t>(std::max(context.num_tasks, 1)), 0) {
-  NEUROMOD_CHECK(context.num_actions > 0, "the agent needs a discrete action space");
+  NEUROMOD_CHECK(context.num_actions() > 0, "the agent needs a discrete action space");
   if (context.threads > 0) {
     torch::set_num_threads(context.threads);
-    rl::SetBlasThreads(context.threads);
+    nn::SetBlasThreads(context.threads);
   }
 }
 
@@ -48,14 +48,23 @@ void PpoAgent::SelectTraining() { network_->SetTask(current_.index, false); }
 
 lifelong::IterationStats PpoAgent::TrainIteration(env::VectorEnv& envs) {
   NEUROMOD_CHECK(in_task_, "TrainIteration outside BeginTask/EndTask");
-  lifelong::IterationStats stats;
+  rl::PpoIterationStats ppo_stats;
   SelectTraining();
-  ppo_->CollectRollout(envs, current_.label, stats);
+  ppo_->CollectRollout(envs, current_.label, ppo_stats);
   const rl::PpoSamples samples = ppo_->ProcessRollout();
-  ppo_->Update(samples, MakePenalty(), stats);
+  ppo_->Update(samples, MakePenalty(), ppo_stats);
   AfterUpdate(samples);
+  lifelong::IterationStats stats;
+  stats.env_steps = ppo_stats.env_steps;
+  stats.episode_returns = std::move(ppo_stats.episode_returns);
+  stats.values = ppo_stats.Values();
+  stats.seconds_env = ppo_stats.seconds_env;
+  stats.seconds_inference = ppo_stats.seconds_inference;
+  stats.seconds_update = ppo_stats.seconds_update;
   return stats;
 }
+
+std::vector<std::string> PpoAgent::StatisticNames() const { return rl::PpoIterationStats::Names(); }
 
 void PpoAgent::EndTask() {
   NEUROMOD_CHECK(in_task_, "EndTask without BeginTask");
@@ -70,9 +79,13 @@ void PpoAgent::SelectTask(const lifelong::TaskId& task) {
   network_->SetTask(EvalNetworkTask(task), false);
 }
 
-void PpoAgent::ActGreedy(std::span<const std::byte> observations, int batch,
-                         std::span<int64_t> actions) {
-  ppo_->ActGreedy(observations, batch, eval_.label, actions);
+void PpoAgent::Act(std::span<const std::byte> observations, int batch, env::ActMode mode,
+                   env::ActionBatch actions) {
+  if (mode == env::ActMode::kGreedy) {
+    ppo_->ActGreedy(observations, batch, eval_.label, actions.discrete);
+  } else {
+    ppo_->ActSample(observations, batch, eval_.label, actions.discrete);
+  }
 }
 
 std::vector<float> PpoAgent::ActionProbabilities(std::span<const std::byte> observation) {
@@ -141,82 +154,9 @@ PlainPpoAgent::PlainPpoAgent(const rl::PpoOptions& options, const lifelong::Agen
     : PpoAgent(options, context) {
   const rl::ObservationEncoder encoder(context.observation_space, context.label_dim);
   Init(std::make_shared<rl::CategoricalActorCriticNetImpl>(
-      rl::ActorCriticNetOptions(encoder.encoded_dim(), context.num_actions)
+      rl::ActorCriticNetOptions(encoder.encoded_dim(), context.num_actions())
           .hidden_sizes(options.hidden_sizes),
       generator()));
 }
 
-// ---------------------------------------------------------------------------------------------
-
-MaskAgent::MaskAgent(const MaskMethodOptions& options, nn::MaskCombination combination,
-                     const lifelong::AgentContext& context)
-    : PpoAgent(options.ppo, context) {
-  const rl::ObservationEncoder encoder(context.observation_space, context.label_dim);
-  mask_net_ = std::make_shared<MaskActorCriticNetImpl>(
-      MaskNetOptions(encoder.encoded_dim(), context.num_actions)
-          .hidden_sizes(options.ppo.hidden_sizes)
-          .mask(nn::MaskedLayerOptions()
-                    .num_tasks(std::max(context.num_tasks, 1))
-                    .combination(combination)
-                    .mask_type(nn::ParseMaskType(options.mask_type))
-                    .strict_threshold(options.strict_threshold)),
-      generator());
-  Init(mask_net_);
-}
-
-void MaskAgent::BeginTask(const lifelong::TaskId& task) {
-  PpoAgent::BeginTask(task);
-  // Only the task's own scores and β train; the optimiser keeps β's running averages.
-  ppo().SetTrainable(mask_net_->TrainableParameters());
-}
-
-int MaskAgent::EvalNetworkTask(const lifelong::TaskId& task) const {
-  if (task.index >= 0 && task.index < static_cast<int>(context().num_tasks) && seen(task.index)) {
-    return task.index;
-  }
-  return 0;  // reference `task_eval_start`: a task not yet seen uses task 0's mask
-}
-
-Json MaskAgent::Analysis() const {
-  Json out = Json::object();
-  const auto& layers = mask_net_->layers();
-  std::vector<int> tasks;
-  for (int t = 0; t < context().num_tasks; ++t) {
-    if (seen(t)) tasks.push_back(t);
-  }
-  out["tasks"] = tasks;
-  out["tasks_learned"] = mask_net_->num_tasks_learned();
-  out["mask_bytes_per_task"] = mask_net_->mask_bytes_per_task();
-  out["combination"] = nn::MaskCombinationName(layers.front().second->options().combination());
-  out["mask_type"] = layers.front().second->options().mask_type() == nn::MaskType::kBinary
-                         ? "binary"
-                         : "continuous";
-  Json layer_list = Json::array();
-  for (const auto& [name, layer] : layers) {
-    Json l = Json::object();
-    l["name"] = name;
-    l["shape"] = layer->weight().sizes().vec();
-    l["bytes_per_task"] = layer->mask_bytes_per_task();
-    Json coeff = Json::array(), ones = Json::array(), hamming = Json::array();
-    std::vector<torch::Tensor> masks;
-    for (int t : tasks) {
-      coeff.push_back(layer->Coefficients(t));
-      masks.push_back(layer->Mask(t));
-      ones.push_back(masks.back().ne(0).to(torch::kDouble).mean().item<double>());
-    }
-    for (size_t a = 0; a < masks.size(); ++a) {
-      Json row = Json::array();
-      for (size_t b = 0; b < masks.size(); ++b)
-        row.push_back(nn::HammingDistance(masks[a], masks[b]));
-      hamming.push_back(row);
-    }
-    l["coefficients"] = coeff;
-    l["fraction_ones"] = ones;
-    l["hamming"] = hamming;
-    layer_list.push_back(l);
-  }
-  out["layers"] = layer_list;
-  return out;
-}
-
-}  // namespace neuromod::systems::masks
+}  // namespace neuromod::agents

@@ -1,4 +1,4 @@
-#include "neuromod/core/vector_math.h"
+#include "neuromod/nn/kernels.h"
 
 #include <cmath>
 
@@ -9,7 +9,7 @@
 #define NEUROMOD_CLONES
 #endif
 
-namespace neuromod::vec {
+namespace neuromod::nn::kernels {
 
 // The loops are written branch-free (products with 0/1) so that they vectorise: score signs are
 // random, and a branch would mispredict half the time.
@@ -79,4 +79,4 @@ NEUROMOD_CLONES void RmspropStep(const float* g, float alpha, float eps, float l
   }
 }
 
-}  // namespace neuromod::vec
+}  // namespace neuromod::nn::kernels

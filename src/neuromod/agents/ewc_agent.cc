@@ -1,18 +1,19 @@
+#include "neuromod/agents/ewc_agent.h"
+
 #include <torch/torch.h>
 
 #include <string>
 
 #include "neuromod/core/error.h"
-#include "neuromod/systems/masks/agents.h"
 
-namespace neuromod::systems::masks {
+namespace neuromod::agents {
 
 EwcAgent::EwcAgent(const EwcMethodOptions& options, bool multi_head,
                    const lifelong::AgentContext& context)
     : PpoAgent(options.ppo, context), options_(options) {
   const rl::ObservationEncoder encoder(context.observation_space, context.label_dim);
   Init(std::make_shared<rl::CategoricalActorCriticNetImpl>(
-      rl::ActorCriticNetOptions(encoder.encoded_dim(), context.num_actions)
+      rl::ActorCriticNetOptions(encoder.encoded_dim(), context.num_actions())
           .hidden_sizes(options.ppo.hidden_sizes)
           .num_heads(multi_head ? std::max(context.num_tasks, 1) : 1),
       generator()));
@@ -120,4 +121,4 @@ void EwcAgent::LoadExtra(torch::serialize::InputArchive& archive) {
   }
 }
 
-}  // namespace neuromod::systems::masks
+}  // namespace neuromod::agents

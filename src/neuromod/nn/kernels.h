@@ -4,12 +4,12 @@
 // Every variant performs the same IEEE operations per element (no contraction into FMA: the
 // project builds with -ffp-contract=off) and the one reduction has a fixed lane structure, so the
 // results do not depend on which variant runs.
-#ifndef NEUROMOD_CORE_VECTOR_MATH_H_
-#define NEUROMOD_CORE_VECTOR_MATH_H_
+#ifndef NEUROMOD_NN_KERNELS_H_
+#define NEUROMOD_NN_KERNELS_H_
 
 #include <cstdint>
 
-namespace neuromod::vec {
+namespace neuromod::nn::kernels {
 
 // out = weight ⊙ 1[scores ≥ 0] (binary), weight ⊙ 1[scores > 0] (binary, strict) or
 // weight ⊙ max(scores, 0) (continuous).
@@ -29,6 +29,6 @@ double SumOfSquares(const float* x, int64_t n);
 void RmspropStep(const float* g, float alpha, float eps, float lr, float* v, float* theta,
                  int64_t n);
 
-}  // namespace neuromod::vec
+}  // namespace neuromod::nn::kernels
 
-#endif  // NEUROMOD_CORE_VECTOR_MATH_H_
+#endif  // NEUROMOD_NN_KERNELS_H_

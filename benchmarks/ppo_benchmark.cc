@@ -12,11 +12,11 @@
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
-#include "neuromod/rl/blas_threads.h"
+#include "neuromod/agents/ppo_agent.h"
+#include "neuromod/nn/runtime.h"
 #include "neuromod/rl/networks.h"
 #include "neuromod/rl/ppo/bandit_test_env.h"
 #include "neuromod/rl/ppo/ppo.h"
-#include "neuromod/systems/masks/agents.h"
 #include "neuromod/systems/masks/mask_network.h"
 
 namespace neuromod::rl {
@@ -24,7 +24,7 @@ namespace {
 
 const bool kSingleThread = [] {
   torch::set_num_threads(1);
-  SetBlasThreads(1);  // OpenBLAS's pool is not covered by torch::set_num_threads
+  nn::SetBlasThreads(1);  // OpenBLAS's pool is not covered by torch::set_num_threads
   return true;
 }();
 
@@ -63,7 +63,7 @@ void BM_PpoUpdate(benchmark::State& state) {
           ObservationEncoder(env::Space::Box({144}, env::DType::kUInt8, 0, 255), 8));
   const PpoSamples samples = FakeSamples(gen);
   for (auto _ : state) {
-    lifelong::IterationStats stats;
+    PpoIterationStats stats;
     ppo.Update(samples, {}, stats);
     benchmark::DoNotOptimize(stats.policy_loss);
   }
@@ -138,7 +138,7 @@ BENCHMARK(BM_MatmulFloorInference)->Unit(benchmark::kMillisecond);
 void BM_TrainIterationMaskBlc(benchmark::State& state) {
   lifelong::AgentContext c;
   c.observation_space = env::Space::Box({144}, env::DType::kUInt8, 0, 255);
-  c.num_actions = kActions;
+  c.action_space = env::Space::Discrete(kActions);
   c.num_tasks = 8;
   c.label_dim = 8;
   c.seed = 1;

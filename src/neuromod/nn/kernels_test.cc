@@ -1,11 +1,11 @@
-#include "neuromod/core/vector_math.h"
+#include "neuromod/nn/kernels.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-namespace neuromod::vec {
+namespace neuromod::nn::kernels {
 namespace {
 
 TEST(VectorMath, MaskedProductThresholdsAtZeroAsTheReference) {
@@ -63,4 +63,4 @@ TEST(VectorMath, RmspropStepMatchesHandComputedValues) {
 }
 
 }  // namespace
-}  // namespace neuromod::vec
+}  // namespace neuromod::nn::kernels
