@@ -10,9 +10,9 @@ find_package(Threads REQUIRED)
 find_library(NEUROMOD_BLAS_LIBRARY NAMES blas REQUIRED)
 find_package(PkgConfig REQUIRED)        # pkg-config
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev (PNG figures)
+find_package(OpenSSL REQUIRED)          # libssl-dev (SHA-256 of checkpoint files and datasets)
 if(NEUROMOD_BUILD_TESTS)
   find_package(GTest REQUIRED)          # libgtest-dev, libgmock-dev
-  find_package(OpenSSL REQUIRED)        # libssl-dev (SHA-256 of reference datasets in tests)
 endif()
 if(NEUROMOD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)      # libbenchmark-dev

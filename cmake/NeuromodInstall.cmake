@@ -1,5 +1,5 @@
 include(CMakePackageConfigHelpers)
-install(TARGETS neuromod neuromod_cli EXPORT neuromodTargets
+install(TARGETS neuromod_core neuromod neuromod_cli EXPORT neuromodTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

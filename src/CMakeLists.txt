@@ -1,5 +1,5 @@
-# The library is built from two object libraries so that LibTorch's heavy headers (and their
-# precompiled header) are only seen by the folders that need them.
+# Two libraries, so that LibTorch's heavy headers (and their precompiled header) are only seen
+# by the folders that need them, and torch-free users can link neuromod_core alone.
 set(NEUROMOD_TORCH_DIRS nn rl agents systems)
 
 file(GLOB_RECURSE _all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/*.cc)
@@ -28,27 +28,34 @@ foreach(src IN LISTS _all_sources)
 endforeach()
 
 set(_public_deps nlohmann_json::nlohmann_json Threads::Threads)
-set(_private_deps yaml-cpp PNG::PNG PkgConfig::CAIRO ${NEUROMOD_BLAS_LIBRARY})
+set(_core_private_deps yaml-cpp PNG::PNG PkgConfig::CAIRO OpenSSL::Crypto)
 
-add_library(neuromod_plain OBJECT ${_plain_sources})
-target_include_directories(neuromod_plain PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(neuromod_plain PUBLIC ${_public_deps} PRIVATE ${_private_deps})
-neuromod_target_options(neuromod_plain)
+# neuromod_core: the torch-free layer (core, env, envs, metrics, report, lifelong protocol,
+# experiment layer, evolution) — what a user needs for the environments, the protocol and the
+# reports without LibTorch.
+add_library(neuromod_core SHARED ${_plain_sources})
+add_library(neuromod::core ALIAS neuromod_core)
+target_include_directories(neuromod_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(neuromod_core PUBLIC ${_public_deps} PRIVATE ${_core_private_deps})
+target_compile_definitions(neuromod_core PUBLIC NEUROMOD_VERSION="${PROJECT_VERSION}")
+set_target_properties(neuromod_core PROPERTIES VERSION ${PROJECT_VERSION}
+                                               SOVERSION ${PROJECT_VERSION_MAJOR}
+                                               EXPORT_NAME core)
+neuromod_target_options(neuromod_core)
 
-add_library(neuromod_torch OBJECT ${_torch_sources})
-target_include_directories(neuromod_torch PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(neuromod_torch PUBLIC ${_public_deps} ${TORCH_LIBRARIES} PRIVATE ${_private_deps})
-target_precompile_headers(neuromod_torch PRIVATE <torch/torch.h>)
-neuromod_target_options(neuromod_torch)
-
-add_library(neuromod SHARED)
+# neuromod: the LibTorch layer (nn, rl, agents, systems) over neuromod_core. `neuromod::neuromod`
+# is everything.
+add_library(neuromod SHARED ${_torch_sources})
 add_library(neuromod::neuromod ALIAS neuromod)
-target_link_libraries(neuromod PRIVATE neuromod_plain neuromod_torch ${_private_deps}
-                      PUBLIC ${_public_deps} ${TORCH_LIBRARIES})
 target_include_directories(neuromod PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_definitions(neuromod PUBLIC NEUROMOD_VERSION="${PROJECT_VERSION}")
-set_target_properties(neuromod PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(neuromod PUBLIC neuromod_core ${TORCH_LIBRARIES}
+                               PRIVATE ${NEUROMOD_BLAS_LIBRARY})
+target_precompile_headers(neuromod PRIVATE <torch/torch.h>)
+set_target_properties(neuromod PROPERTIES VERSION ${PROJECT_VERSION}
+                                          SOVERSION ${PROJECT_VERSION_MAJOR})
+neuromod_target_options(neuromod)
 
 file(GLOB_RECURSE _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/*.cc)
 list(FILTER _cli_sources EXCLUDE REGEX "_(test|benchmark)\\.cc$")

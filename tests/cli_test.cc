@@ -1,5 +1,7 @@
-// End-to-end tests of the `neuromod` command line against the contract (shared CONTRACT.md):
+// End-to-end tests of the `neuromod` command line against the contract (docs/cli.md):
 // exit statuses, JSON outputs, and the clear error for every kind of bad input.
+#include "testing/cli.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -13,52 +15,10 @@
 namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs the CLI with `args` (a shell-quoted string), capturing stdout and stderr.
-Result Cli(const std::string& args) {
-  static int counter = 0;
-  const fs::path err_path =
-      fs::temp_directory_path() / ("neuromod_cli_test_" + std::to_string(::getpid()) + "_" +
-                                   std::to_string(counter++) + ".err");
-  const std::string cmd = std::string(NEUROMOD_CLI_PATH) + " " + args + " 2>" + err_path.string();
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    r.out.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(err_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  fs::remove(err_path);
-  return r;
-}
-
-std::vector<Json> JsonLines(const std::string& text) {
-  std::vector<Json> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty()) out.push_back(Json::parse(line));
-  }
-  return out;
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("neuromod_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+using neuromod::testing::Cli;
+using neuromod::testing::JsonLines;
+using neuromod::testing::Result;
+using neuromod::testing::TempDir;
 
 TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(Cli("--version").status, 0);

@@ -13,6 +13,7 @@
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/env/random_actions.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/env/vector_env.h"
 
@@ -76,47 +77,6 @@ struct Trajectory {
   std::vector<int> flags;
   std::vector<std::string> states;
   bool operator==(const Trajectory&) const = default;
-};
-
-// Valid random actions from a fixed stream, for a discrete or a box action space: an index below
-// n, or a vector uniform inside the box (standard normal along unbounded axes). `Next()` returns
-// an Action valid until the next call; `Fill` writes a batch for VectorEnv.
-class RandomActions {
- public:
-  RandomActions(const Space& space, uint64_t seed) : space_(space), rng_(seed) {
-    values_.resize(space.is_discrete() ? 0 : static_cast<size_t>(space.numel()));
-  }
-  Action Next() {
-    if (space_.is_discrete()) {
-      return Action::Discrete(static_cast<int64_t>(rng_.Below(static_cast<uint64_t>(space_.n))));
-    }
-    Draw(values_.data());
-    return Action::Continuous(values_);
-  }
-  ActionBatch Fill(int n, std::vector<int64_t>& discrete, std::vector<float>& continuous) {
-    if (space_.is_discrete()) {
-      discrete.resize(static_cast<size_t>(n));
-      for (auto& a : discrete) a = Next().index;
-      return {discrete, {}};
-    }
-    continuous.resize(static_cast<size_t>(n) * values_.size());
-    for (int i = 0; i < n; ++i) Draw(continuous.data() + static_cast<size_t>(i) * values_.size());
-    return {{}, continuous};
-  }
-
- private:
-  void Draw(float* out) {
-    for (int64_t i = 0; i < space_.numel(); ++i) {
-      const double lo = space_.low_at(i), hi = space_.high_at(i);
-      out[i] = std::isfinite(lo) && std::isfinite(hi)
-                   ? static_cast<float>(lo + (hi - lo) * rng_.Uniform())
-                   : static_cast<float>(rng_.Normal());
-      out[i] = std::clamp(out[i], static_cast<float>(lo), static_cast<float>(hi));
-    }
-  }
-  Space space_;
-  Rng rng_;
-  std::vector<float> values_;
 };
 
 // Random actions from a fixed stream; resets after an episode ends.

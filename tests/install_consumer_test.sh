@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the build into a scratch prefix and builds + runs examples/consumer against it with
-# find_package(neuromod): the install rules and the CMake package config work for users.
+# find_package(neuromod): the install rules and the CMake package config work for users, with
+# neuromod::neuromod and with the torch-free neuromod::core alone.
 set -euo pipefail
 build_dir=$1
 source_dir=$2
@@ -11,3 +12,9 @@ cmake -S "$source_dir/examples/consumer" -B "$scratch/build" -G Ninja \
   -DCMAKE_PREFIX_PATH="$scratch/prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$scratch/build" > /dev/null
 LD_LIBRARY_PATH="$scratch/prefix/lib:${LD_LIBRARY_PATH:-}" "$scratch/build/consumer"
+# The torch-free consumer must not pull in LibTorch.
+if ldd "$scratch/build/consumer_core" | grep -q libtorch; then
+  echo "consumer_core links LibTorch; neuromod::core must be torch-free" >&2
+  exit 1
+fi
+LD_LIBRARY_PATH="$scratch/prefix/lib:${LD_LIBRARY_PATH:-}" "$scratch/build/consumer_core"

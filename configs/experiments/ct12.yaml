@@ -13,6 +13,16 @@ eval_interval: 10           # iterations between lifelong evaluations of every t
 eval_episodes: 10           # greedy episodes per task per evaluation
 eval_max_episode_steps: 1000
 checkpoint_interval: 50
+# The thesis's figures for this table, printed beside the measured ones by `neuromod report`
+# as [mean, 95% CI half-width] (✓ marks a measured mean inside the thesis's interval).
+reference:
+  source: "thesis Table 5.2 (CT12), mean ± 95% CI over 3 seeds"
+  methods:
+    ppo: {total_eval: [374.00, 39.04], forward_transfer: [-0.10, 0.23]}
+    ewc-mh: {total_eval: [1531.33, 45.56], forward_transfer: [-0.14, 0.21]}
+    mask-ri: {total_eval: [1533.67, 26.33]}
+    mask-lc: {total_eval: [1542.67, 3.79], forward_transfer: [0.49, 0.11]}
+    mask-blc: {total_eval: [1557.33, 7.59], forward_transfer: [0.63, 0.07]}
 tasks:
   - {name: "d2:00", env: ctgraph, config: ctgraph/d2_imgseed1_pomdp_wait.yaml, set: {goal: 0}, label: 0}
   - {name: "d3:000", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 0}, label: 1}

@@ -14,6 +14,16 @@ eval_interval: 10           # iterations between lifelong evaluations of every t
 eval_episodes: 10           # greedy episodes per task per evaluation
 eval_max_episode_steps: 1000
 checkpoint_interval: 50
+# The thesis's figures for this table, printed beside the measured ones by `neuromod report`
+# as [mean, 95% CI half-width] (✓ marks a measured mean inside the thesis's interval).
+reference:
+  source: "thesis Table 5.6 (CT8 multi-depth), mean ± 95% CI over 3 seeds"
+  methods:
+    ppo: {total_eval: [238.67, 283.86], forward_transfer: [0.10, 0.14]}
+    ewc-mh: {total_eval: [530.33, 43.48], forward_transfer: [0.11, 0.12]}
+    mask-ri: {total_eval: [520.00, 2.48]}
+    mask-lc: {total_eval: [719.33, 1.43], forward_transfer: [0.77, 0.08]}
+    mask-blc: {total_eval: [624.67, 63.83], forward_transfer: [0.44, 0.15]}
 tasks:
   - {name: "d2:00", env: ctgraph, config: ctgraph/d2_imgseed1_pomdp_wait.yaml, set: {goal: 0}, label: 0}
   - {name: "d2:01", env: ctgraph, config: ctgraph/d2_imgseed1_pomdp_wait.yaml, set: {goal: 1}, label: 1}

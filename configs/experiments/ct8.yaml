@@ -14,6 +14,16 @@ eval_interval: 10           # iterations between lifelong evaluations of every t
 eval_episodes: 10           # greedy episodes per task per evaluation
 eval_max_episode_steps: 1000
 checkpoint_interval: 50
+# The thesis's figures for this table, printed beside the measured ones by `neuromod report`
+# as [mean, 95% CI half-width] (✓ marks a measured mean inside the thesis's interval).
+reference:
+  source: "thesis Table 5.1 (CT8), mean ± 95% CI over 3 seeds"
+  methods:
+    ppo: {total_eval: [151.00, 8.61], forward_transfer: [0.19, 0.20]}
+    ewc-mh: {total_eval: [646.33, 166.67], forward_transfer: [-0.15, 0.22]}
+    mask-ri: {total_eval: [699.33, 12.75]}
+    mask-lc: {total_eval: [699.33, 9.40], forward_transfer: [0.40, 0.19]}
+    mask-blc: {total_eval: [717.33, 2.87], forward_transfer: [0.68, 0.07]}
 tasks:
   - {name: "d3:000", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 0}, label: 0}
   - {name: "d3:001", env: ctgraph, config: ctgraph/d3_imgseed1_pomdp_wait.yaml, set: {goal: 1}, label: 1}

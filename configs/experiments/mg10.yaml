@@ -20,6 +20,16 @@ checkpoint_interval: 100
 # Fig. 5.8: the policy task 7 (the first lava world) starts from, along its shortest path.
 analysis_task: 6
 agent: {ppo: {observation_scale: 1.0}}
+# The thesis's figures for this table, printed beside the measured ones by `neuromod report`
+# as [mean, 95% CI half-width] (✓ marks a measured mean inside the thesis's interval).
+reference:
+  source: "thesis Table 5.3 (MG10), mean ± 95% CI over 3 seeds"
+  methods:
+    ppo: {total_eval: [296.85, 52.09], forward_transfer: [-0.40, 0.41]}
+    ewc-mh: {total_eval: [933.56, 332.87], forward_transfer: [-1.09, 0.45]}
+    mask-ri: {total_eval: [1362.15, 119.14]}
+    mask-lc: {total_eval: [1360.80, 151.81], forward_transfer: [-0.19, 0.32]}
+    mask-blc: {total_eval: [1388.09, 156.18], forward_transfer: [0.22, 0.22]}
 tasks:
   - {name: "SimpleCrossingS9N1-860", env: minigrid, config: {name: SimpleCrossingS9N1, num_actions: 3, fixed_layout_seed: 860}, label: 0}
   - {name: "SimpleCrossingS9N1-861", env: minigrid, config: {name: SimpleCrossingS9N1, num_actions: 3, fixed_layout_seed: 861}, label: 1}

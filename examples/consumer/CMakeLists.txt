@@ -6,3 +6,6 @@ set(CMAKE_CXX_STANDARD 20)
 find_package(neuromod REQUIRED)
 add_executable(consumer main.cc)
 target_link_libraries(consumer PRIVATE neuromod::neuromod)
+# The torch-free layer alone is enough for the environments and the protocol.
+add_executable(consumer_core main.cc)
+target_link_libraries(consumer_core PRIVATE neuromod::core)

@@ -68,6 +68,9 @@ torch::Tensor EwcAgent::EstimateFisher() {
 void EwcAgent::BeforeEndTask() {
   const torch::Tensor fisher_task = EstimateFisher();
   torch::NoGradGuard no_grad;
+  if (!fisher_task.isfinite().all().item<bool>()) {
+    throw RuntimeFailure("EWC Fisher information of the task is not finite");
+  }
   fisher_ = OnlineFisher(fisher_, fisher_task, options_.ewc_alpha);
   anchor_ = ppo().optimizer().flat_params().clone();
   rollouts_.clear();

@@ -50,20 +50,36 @@ lifelong::MethodType PlainMethod(const std::string& name, const std::string& sum
       }};
   type.single_task_expert = single_task_expert;
   type.reports_forward_transfer = !single_task_expert;  // the experts are FT's reference
+  type.validate = [](const Json& config, const std::string& prefix) {
+    PpoMethodSchema().Parse(config, PpoMethodOptionsDefaults(), prefix);
+  };
+  type.rollout_length = [](const Json& config) {
+    return static_cast<int64_t>(
+        PpoMethodSchema().Parse(config, PpoMethodOptionsDefaults()).ppo.rollout_length);
+  };
   return type;
 }
 
 lifelong::MethodType EwcMethod(const std::string& name, bool multi_head,
                                const std::string& summary) {
-  return {name, summary,
-          [] {
-            const EwcMethodOptions defaults;
-            return EwcMethodSchema().ToJson(defaults);
-          },
-          [multi_head](const Json& config, const lifelong::AgentContext& context) {
-            return std::unique_ptr<lifelong::Agent>(new EwcAgent(
-                EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults()), multi_head, context));
-          }};
+  lifelong::MethodType type{
+      name, summary,
+      [] {
+        const EwcMethodOptions defaults;
+        return EwcMethodSchema().ToJson(defaults);
+      },
+      [multi_head](const Json& config, const lifelong::AgentContext& context) {
+        return std::unique_ptr<lifelong::Agent>(new EwcAgent(
+            EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults()), multi_head, context));
+      }};
+  type.validate = [](const Json& config, const std::string& prefix) {
+    EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults(), prefix);
+  };
+  type.rollout_length = [](const Json& config) {
+    return static_cast<int64_t>(
+        EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults()).ppo.rollout_length);
+  };
+  return type;
 }
 
 }  // namespace

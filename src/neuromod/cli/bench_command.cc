@@ -7,6 +7,7 @@
 #include "neuromod/cli/commands.h"
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/env/random_actions.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/env/vector_env.h"
 #include "neuromod/lifelong/agent.h"
@@ -20,22 +21,29 @@ double Seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Steps a single copy with random actions (drawn beforehand) for about `budget` seconds.
+// Steps a single copy with random actions (4096 drawn beforehand, discrete or continuous) for
+// about `budget` seconds.
 double SingleStepsPerSecond(env::Environment& e, double budget) {
   std::vector<std::byte> obs(e.observation_space().bytes());
-  std::vector<int64_t> actions(4096);
-  Rng rng(1);
-  for (auto& a : actions)
-    a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(e.action_space().n)));
+  std::vector<int64_t> discrete;
+  std::vector<float> continuous;
+  env::RandomActions random(e.action_space(), 1);
+  random.Fill(4096, discrete, continuous);
+  const size_t dim =
+      e.action_space().is_discrete() ? 0 : static_cast<size_t>(e.action_space().numel());
+  auto action = [&](int64_t k) {
+    const size_t i = static_cast<size_t>(k & 4095);
+    return dim == 0
+               ? env::Action::Discrete(discrete[i])
+               : env::Action::Continuous(std::span<const float>(continuous).subspan(i * dim, dim));
+  };
   e.Reset(0, obs);
   int64_t steps = 0;
   const auto t0 = Clock::now();
   double elapsed = 0;
   while (elapsed < budget) {
-    for (int i = 0; i < 100000; ++i) {
-      if (e.Step(env::Action::Discrete(actions[static_cast<size_t>(steps & 4095)]), obs).done()) {
-        e.Reset(obs);
-      }
+    for (int i = 0; i < 10000; ++i) {
+      if (e.Step(action(steps), obs).done()) e.Reset(obs);
       ++steps;
     }
     elapsed = Seconds(t0);
@@ -49,16 +57,15 @@ double VectorStepsPerSecond(const std::string& name, const Json& config, int cop
   for (int i = 0; i < copies; ++i) envs.push_back(env::MakeEnvironment(name, config));
   env::VectorEnv vec(std::move(envs));
   vec.Reset(0);
-  const int64_t n = vec.single_action_space().n;
-  std::vector<int64_t> actions(static_cast<size_t>(copies));
-  Rng rng(2);
+  env::RandomActions random(vec.single_action_space(), 2);
+  std::vector<int64_t> discrete;
+  std::vector<float> continuous;
   int64_t steps = 0;
   const auto t0 = Clock::now();
   double elapsed = 0;
   while (elapsed < budget) {
-    for (int i = 0; i < 1000; ++i) {
-      for (auto& a : actions) a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(n)));
-      vec.Step(actions);
+    for (int i = 0; i < 100; ++i) {
+      vec.Step(random.Fill(copies, discrete, continuous));
       steps += copies;
     }
     elapsed = Seconds(t0);

@@ -1,4 +1,4 @@
-// The `neuromod` command-line tool: one function per command (see shared CONTRACT.md).
+// The `neuromod` command-line tool: one function per command (the contract is docs/cli.md).
 // Each returns the process exit status; usage/config errors are thrown as UsageError/ConfigError
 // and mapped to exit status 2 by main().
 #ifndef NEUROMOD_CLI_COMMANDS_H_

@@ -14,22 +14,98 @@
 namespace neuromod::cli {
 namespace {
 
-std::vector<int64_t> ParseActionList(const std::string& text) {
-  std::vector<int64_t> actions;
+// One action per list entry: an index for a discrete space, a vector for a Box.
+struct ParsedAction {
+  int64_t index = 0;
+  std::vector<float> values;
+  Json ToJson(bool discrete) const { return discrete ? Json(index) : Json(values); }
+};
+
+[[noreturn]] void BadActions(const std::string& item, const std::string& what) {
+  throw UsageError("--actions: '" + item + "' " + what);
+}
+
+float ParseFloat(const std::string& item, const std::string& whole) {
+  size_t used = 0;
+  float v = 0;
+  try {
+    v = std::stof(item, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (item.empty() || used != item.size()) {
+    BadActions(whole,
+               "is not a number list; write a continuous action as x;y (components "
+               "separated by ';', actions by ',') or as JSON [[x, y], ...]");
+  }
+  return v;
+}
+
+// "0,1,2" (discrete), "0.1;0.2,0;-0.1" (Box: ';' between components) or JSON
+// [0, 1] / [[0.1, 0.2], [0, -0.1]]. Every action is checked against the action space.
+std::vector<ParsedAction> ParseActionList(const std::string& text, const env::Space& space,
+                                          const std::string& env_name) {
+  std::vector<ParsedAction> actions;
   if (text.empty()) return actions;
-  for (const auto& item : Split(text, ',')) {
-    size_t used = 0;
-    long long value = 0;
+  const bool discrete = space.is_discrete();
+  if (text.front() == '[') {
+    Json list;
     try {
-      value = std::stoll(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
+      list = Json::parse(text);
+    } catch (const Json::exception&) {
+      BadActions(text, "is not valid JSON");
     }
-    if (item.empty() || used != item.size()) {
-      throw UsageError("--actions: '" + item + "' is not an integer; expected a comma-separated " +
-                       "list of action indices such as 0,1,2");
+    if (!list.is_array()) BadActions(text, "must be a JSON list of actions");
+    for (const auto& a : list) {
+      ParsedAction p;
+      if (discrete) {
+        if (!a.is_number_integer()) BadActions(a.dump(), "is not an action index");
+        p.index = a.get<int64_t>();
+      } else {
+        if (!a.is_array()) BadActions(a.dump(), "is not a list of numbers");
+        for (const auto& v : a) {
+          if (!v.is_number()) BadActions(a.dump(), "is not a list of numbers");
+          p.values.push_back(v.get<float>());
+        }
+      }
+      actions.push_back(std::move(p));
     }
-    actions.push_back(value);
+  } else {
+    for (const auto& item : Split(text, ',')) {
+      ParsedAction p;
+      if (discrete) {
+        size_t used = 0;
+        long long value = 0;
+        try {
+          value = std::stoll(item, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (item.empty() || used != item.size()) {
+          BadActions(item,
+                     "is not an integer; expected a comma-separated list of action indices "
+                     "such as 0,1,2");
+        }
+        p.index = value;
+      } else {
+        for (const auto& component : Split(item, ';'))
+          p.values.push_back(ParseFloat(component, item));
+      }
+      actions.push_back(std::move(p));
+    }
+  }
+  for (size_t k = 0; k < actions.size(); ++k) {
+    const auto& a = actions[k];
+    if (discrete && (a.index < 0 || a.index >= space.n)) {
+      throw UsageError("--actions: action " + std::to_string(a.index) + " is out of range for '" +
+                       env_name + "'; valid actions are 0.." + std::to_string(space.n - 1));
+    }
+    if (!discrete) {
+      if (const std::string why = space.Explain(a.values); !why.empty()) {
+        throw UsageError("--actions: action " + std::to_string(k) + " of '" + env_name +
+                         "': " + why + " (the action space is " + space.ToJson().dump() + ")");
+      }
+    }
   }
   return actions;
 }
@@ -71,14 +147,14 @@ int EnvCommand(const Args& args) {
   const env::EnvironmentType& type = env::EnvironmentRegistry::Global().Get(name, "environment");
 
   CLI::App app("Inspect, step, render or dump the '" + name + "' environment.", "env " + name);
-  bool info = false, jsonl = false, with_obs = false, quiet = false;
-  std::string actions_text, render_path, dump_path, config_path;
+  bool info = false, jsonl = false, with_obs = false;
+  std::string actions_text, render_path, dump_path, config_path, seed_text;
   std::vector<std::string> sets;
-  uint64_t seed = 0;
   bool actions_given = false;
   app.add_flag("--info", info, "print one JSON object describing the instance");
-  auto* actions_opt = app.add_option("--actions", actions_text,
-                                     "comma-separated actions to apply after reset (JSONL out)");
+  auto* actions_opt = app.add_option(
+      "--actions", actions_text,
+      "actions to apply after reset (JSONL out): 0,1,2; continuous x;y,x;y; or JSON");
   app.add_flag("--jsonl", jsonl, "print one JSON object per step (with --actions)");
   app.add_flag("--with-obs", with_obs, "include each step's observation in the JSONL records");
   app.add_option("--render", render_path, "write a PNG of the distinct observations");
@@ -86,8 +162,7 @@ int EnvCommand(const Args& args) {
                  "write every observation tensor the environment can emit as JSON");
   app.add_option("--config", config_path, "YAML config file for the environment");
   app.add_option("--set", sets, "override a config key: key.path=value (repeatable)");
-  app.add_option("--seed", seed, "reset seed (default 0)");
-  app.add_flag("--quiet", quiet, "no progress output");
+  app.add_option("--seed", seed_text, "reset seed in [0, 2^64-1] (default 0)");
   std::vector<std::string> alias_values(type.cli_options.size());
   std::vector<CLI::Option*> alias_opts;
   for (size_t i = 0; i < type.cli_options.size(); ++i) {
@@ -109,6 +184,7 @@ int EnvCommand(const Args& args) {
                      ParseYaml(alias_values[i], type.cli_options[i].flag));
   }
   ApplyOverrides(config, sets);
+  const uint64_t seed = seed_text.empty() ? 0 : ParseSeedOption(seed_text, "--seed");
   std::unique_ptr<env::Environment> instance = type.factory(config);
   const env::Space& obs_space = instance->observation_space();
   const env::Space& act_space = instance->action_space();
@@ -130,6 +206,7 @@ int EnvCommand(const Args& args) {
       out["num_actions"] = act_space.n;
     } else {
       out["action_dim"] = act_space.numel();
+      out["action_space"] = act_space.ToJson();
     }
     const auto max_steps = instance->max_episode_steps();
     out["max_episode_steps"] = max_steps ? Json(*max_steps) : Json(nullptr);
@@ -140,23 +217,19 @@ int EnvCommand(const Args& args) {
   }
 
   if (actions_given) {
-    const std::vector<int64_t> actions = ParseActionList(actions_text);
-    for (int64_t a : actions) {
-      if (act_space.is_discrete() && (a < 0 || a >= act_space.n)) {
-        throw UsageError("--actions: action " + std::to_string(a) + " is out of range for '" +
-                         name + "'; valid actions are 0.." + std::to_string(act_space.n - 1));
-      }
-    }
+    const auto actions = ParseActionList(actions_text, act_space, name);
+    const bool discrete = act_space.is_discrete();
     int64_t t = 0;
     bool episode_over = false;
-    for (int64_t a : actions) {
+    for (const auto& a : actions) {
       if (episode_over) {
         instance->Reset(obs);  // auto-reset, continuing the environment's random stream
         t = 0;
       }
-      const env::StepResult r = instance->Step(env::Action::Discrete(a), obs);
+      const env::StepResult r = instance->Step(
+          discrete ? env::Action::Discrete(a.index) : env::Action::Continuous(a.values), obs);
       Json rec = {{"t", t},
-                  {"action", a},
+                  {"action", a.ToJson(discrete)},
                   {"reward", r.reward},
                   {"terminated", r.terminated},
                   {"truncated", r.truncated},

@@ -3,8 +3,8 @@
 #include "neuromod/cli/cli_util.h"
 #include "neuromod/cli/commands.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/experiment/experiment.h"
 #include "neuromod/lifelong/agent.h"
-#include "neuromod/lifelong/experiment.h"
 
 namespace neuromod::cli {
 
@@ -20,7 +20,13 @@ int ListCommand(const Args& args) {
   for (const auto& [name, type] : lifelong::MethodRegistry::Global().entries()) {
     std::cout << "method " << name << " — " << type.summary << "\n";
   }
-  for (const auto& [name, type] : lifelong::ExperimentRegistry::Global().entries()) {
+  for (const auto& [name, kind] : experiment::ExperimentKindRegistry::Global().entries()) {
+    if (!kind.catalog) continue;
+    for (const auto& entry : kind.catalog()) {
+      std::cout << entry.label << " " << entry.name << " — " << entry.summary << "\n";
+    }
+  }
+  for (const auto& [name, type] : experiment::ExperimentRegistry::Global().entries()) {
     std::cout << "experiment " << name << " — " << type.summary << "\n";
   }
   return 0;

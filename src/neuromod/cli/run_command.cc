@@ -1,18 +1,31 @@
-// `neuromod run <experiment|file.yaml>`: resolves and validates the experiment config at the
-// boundary (exit 2 on any bad key or value, before anything runs), then hands it to the runner
-// of its kind, and ends by printing the report table.
+// `neuromod run <experiment|file.yaml>`: the one run flow every experiment kind goes through.
+//
+// 1. Parse the options strictly (numbers in range, no empty or duplicate method names) and load
+//    the config (duplicate YAML keys refused); shortcuts the experiment's kind does not define
+//    are refused by name.
+// 2. Resolve and validate the whole config through the kind (exit 2 on any bad key or value)
+//    before anything is written.
+// 3. Prepare the run directory: refused if non-empty without --resume/--force; --force deletes
+//    only a neuromod run directory; --resume requires the resolved config to equal the one the
+//    run was started with (experiment.yaml), unless --allow-config-change.
+// 4. Run through the kind with Ctrl-C/SIGTERM handled (the runs checkpoint and stop), record
+//    each run's status (DIR/<method>/seed<k>/status.json for runs that did not finish), report
+//    through the kind, and exit 0 (all finished), 1 (some failed), 130/143 (stopped).
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <set>
 #include <sstream>
-#include <thread>
 
 #include "neuromod/cli/cli_util.h"
 #include "neuromod/cli/commands.h"
 #include "neuromod/core/config_io.h"
+#include "neuromod/core/files.h"
+#include "neuromod/core/parallel.h"
 #include "neuromod/core/strings.h"
-#include "neuromod/lifelong/experiment.h"
+#include "neuromod/experiment/experiment.h"
+#include "neuromod/experiment/interrupt.h"
 #include "neuromod/nn/runtime.h"
-#include "neuromod/report/report_command.h"
 
 namespace neuromod::cli {
 namespace fs = std::filesystem;
@@ -25,109 +38,232 @@ std::string ConfigRoot() {
 
 namespace {
 
-std::vector<std::string> SplitList(const std::string& text) {
+// "a,b" → {a, b}; empty items, an empty list and duplicates are usage errors.
+std::vector<std::string> ParseMethodList(const std::string& text) {
   std::vector<std::string> out;
   for (auto& item : Split(text, ',')) {
-    if (!item.empty()) out.push_back(std::move(item));
+    if (item.empty()) {
+      throw UsageError("--method: '" + text +
+                       "' has an empty method name; expected a comma-separated list such as "
+                       "mask-blc,ppo");
+    }
+    if (std::find(out.begin(), out.end(), item) != out.end()) {
+      throw UsageError("--method: '" + item + "' is listed twice");
+    }
+    out.push_back(std::move(item));
   }
   return out;
+}
+
+std::string Joined(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : separator) + i;
+  return out;
+}
+
+const char* StatusName(experiment::RunStatus s) {
+  switch (s) {
+    case experiment::RunStatus::kCompleted:
+      return "completed";
+    case experiment::RunStatus::kFailed:
+      return "failed";
+    case experiment::RunStatus::kInterrupted:
+      return "interrupted";
+  }
+  return "unknown";
+}
+
+// What the resolved config of a resumed run is compared on: everything but the bookkeeping the
+// CLI adds (the method list may grow: new methods are new runs).
+const std::vector<std::string> kNotCompared = {"methods", "resolved_methods", "_config_root"};
+
+void CheckResumedConfig(const std::string& out_dir, const Json& resolved, bool allow_change,
+                        Json& written) {
+  const std::string path = out_dir + "/experiment.yaml";
+  if (!fs::exists(path)) return;  // started but never got this far: nothing to compare
+  const Json stored = LoadYamlFile(path);
+  auto differences = experiment::ConfigDifferences(stored, resolved, kNotCompared);
+  // Methods run before must keep their resolved configs.
+  if (stored.contains("resolved_methods") && stored["resolved_methods"].is_object()) {
+    for (const auto& [m, config] : stored["resolved_methods"].items()) {
+      if (!resolved.contains("resolved_methods") || !resolved["resolved_methods"].contains(m)) {
+        continue;
+      }
+      for (const auto& d : experiment::ConfigDifferences(config, resolved["resolved_methods"][m])) {
+        differences.push_back("resolved_methods." + m + "." + d);
+      }
+    }
+  }
+  if (!differences.empty() && !allow_change) {
+    throw UsageError("--resume: the configuration differs from the one " + out_dir +
+                     " was started with (" + path + ") at: " + Joined(differences, ", ") +
+                     "; rerun with the original options, or pass --allow-config-change to "
+                     "continue with the new values");
+  }
+  // Keep the union of methods in experiment.yaml.
+  std::vector<std::string> methods;
+  if (stored.contains("methods")) methods = stored["methods"].get<std::vector<std::string>>();
+  for (const auto& m : written["methods"].get<std::vector<std::string>>()) {
+    if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+  }
+  written["methods"] = methods;
+  if (stored.contains("resolved_methods")) {
+    Json merged = stored["resolved_methods"];
+    MergeInto(merged, written["resolved_methods"]);
+    written["resolved_methods"] = merged;
+  }
+}
+
+void RecordStatuses(const std::string& out_dir, const experiment::RunResults& results) {
+  for (const auto& r : results.runs) {
+    const std::string dir = out_dir + "/" + r.method + "/seed" + std::to_string(r.seed);
+    const std::string status = dir + "/status.json";
+    if (r.status == experiment::RunStatus::kCompleted) {
+      if (fs::exists(status)) fs::remove(status);
+      continue;
+    }
+    WriteFileAtomic(
+        status, Json({{"status", StatusName(r.status)}, {"message", r.message}}).dump(2) + "\n");
+  }
 }
 
 }  // namespace
 
 int RunCommand(const Args& args) {
   CLI::App app("Runs an experiment: a built-in name (see `neuromod list`) or a YAML file.", "run");
-  std::string target, out_dir, methods_text;
+  std::string target, out_dir, methods_text, seeds_text, seed_text, threads_text;
   std::vector<std::string> sets;
-  int seeds = 0;
-  int64_t seed = -1;
-  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool quiet = false, resume = false, force = false, eval_only = false;
-  int64_t steps_per_task = 0, iterations = 0, generations = 0, population = 0;
+  bool quiet = false, resume = false, force = false, eval_only = false, allow_change = false;
+  std::string steps_per_task, iterations, generations, population;
   app.add_option("experiment", target, "experiment name or YAML file")->required();
-  app.add_option("--method,--policy", methods_text,
-                 "comma-separated methods (default: the "
-                 "experiment's list)");
-  app.add_option("--seeds", seeds, "run seeds 0..N-1")->check(CLI::Range(1, 1000));
-  app.add_option("--seed", seed, "run this one seed")->check(CLI::NonNegativeNumber);
+  auto* method_opt = app.add_option("--method,--policy", methods_text,
+                                    "comma-separated methods (default: the experiment's list)");
+  app.add_option("--seeds", seeds_text, "run seeds 0..N-1 (N in [1, 1000])");
+  app.add_option("--seed", seed_text, "run this one seed");
   app.add_option("--out", out_dir, "run directory (default runs/<experiment>)");
   app.add_option("--set", sets, "override a config key: key.path=value (repeatable)");
-  app.add_option("--threads", threads,
-                 "runs executed side by side, each on one compute thread (default: cores)")
-      ->check(CLI::Range(1, 256));
+  app.add_option("--threads", threads_text,
+                 "runs executed side by side, each on one compute thread (default: cores)");
   app.add_flag("--quiet", quiet, "no progress output");
   app.add_flag("--resume", resume, "continue an existing run directory from its checkpoints");
-  app.add_flag("--force", force, "replace an existing run directory");
+  app.add_flag("--allow-config-change", allow_change,
+               "with --resume: continue even though the configuration differs");
+  app.add_flag("--force", force, "replace an existing run directory (neuromod runs only)");
   app.add_flag("--eval-only", eval_only,
                "reload the trained checkpoints in --out and evaluate every task once");
-  app.add_option("--steps-per-task", steps_per_task, "curricula: environment steps per task")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--iterations", iterations, "meta-RL: outer iterations")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--generations", generations, "evolution: generations")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--population", population, "evolution: population size")
-      ->check(CLI::PositiveNumber);
+  struct ShortcutOption {
+    const char* flag;
+    std::string* text;
+    const char* help;
+  };
+  const std::vector<ShortcutOption> shortcut_options = {
+      {"--steps-per-task", &steps_per_task, "curricula: environment steps per task"},
+      {"--iterations", &iterations, "meta-RL: outer iterations"},
+      {"--generations", &generations, "evolution: generations"},
+      {"--population", &population, "evolution: population size"}};
+  for (const auto& s : shortcut_options) app.add_option(s.flag, *s.text, s.help);
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
   if (resume && force) throw UsageError("--resume and --force exclude each other");
-  if (seeds > 0 && seed >= 0) throw UsageError("--seeds and --seed exclude each other");
+  if (!seeds_text.empty() && !seed_text.empty()) {
+    throw UsageError("--seeds and --seed exclude each other");
+  }
+  if (allow_change && !resume) throw UsageError("--allow-config-change needs --resume");
 
-  // Locate the config.
+  // Locate and load the config.
   const std::string root = ConfigRoot();
   std::string path = target;
   const bool is_file = target.ends_with(".yaml") || target.ends_with(".yml") || fs::exists(target);
-  std::string name = target;
   if (!is_file) {
-    const auto& type = lifelong::ExperimentRegistry::Global().Get(target, "experiment");
+    const auto& type = experiment::ExperimentRegistry::Global().Get(target, "experiment");
     path = root + "/" + type.config_file;
-  } else {
-    name = fs::path(target).stem().string();
   }
   Json tree = LoadYamlFile(path);
   if (!tree.is_object()) throw ConfigError("experiment config '" + path + "' must be a mapping");
-  if (steps_per_task > 0) tree["steps_per_task"] = steps_per_task;
-  if (iterations > 0) tree["iterations"] = iterations;
-  if (generations > 0) tree["generations"] = generations;
-  if (population > 0) tree["population"] = population;
-  ApplyOverrides(tree, sets);
   if (!tree.contains("kind") || !tree["kind"].is_string()) {
     throw ConfigError("experiment config '" + path + "': missing key 'kind'");
   }
   const auto& kind =
-      lifelong::ExperimentKindRegistry::Global().Get(tree["kind"].get<std::string>(), "kind");
+      experiment::ExperimentKindRegistry::Global().Get(tree["kind"].get<std::string>(), "kind");
+  for (const auto& s : shortcut_options) {
+    if (s.text->empty()) continue;
+    const auto it = std::find_if(kind.shortcuts.begin(), kind.shortcuts.end(),
+                                 [&](const experiment::Shortcut& k) { return k.flag == s.flag; });
+    if (it == kind.shortcuts.end()) {
+      std::vector<std::string> valid;
+      for (const auto& k : kind.shortcuts) valid.push_back(k.flag);
+      throw UsageError(std::string(s.flag) + " does not apply to '" + target + "', a " + kind.name +
+                       " experiment; its shortcuts: " +
+                       (valid.empty() ? "none" : Joined(valid, ", ")) + " (or --set key=value)");
+    }
+    tree[it->key] = ParseIntegerOption(*s.text, s.flag, 1, int64_t{1} << 40);
+  }
+  ApplyOverrides(tree, sets);
+  experiment::RunRequest request;
+  if (method_opt->count() > 0) {
+    request.methods = ParseMethodList(methods_text);
+    tree["methods"] = request.methods;
+  }
   tree["_config_root"] = root;
-  lifelong::RunRequest request;
-  request.methods = SplitList(methods_text);
-  if (!request.methods.empty()) tree["methods"] = request.methods;
-  const Json resolved = kind.resolve(tree);  // throws ConfigError: exit 2 before anything runs
+  Json resolved = kind.resolve(tree);  // throws ConfigError: exit 2 before anything is written
+  resolved.erase("_config_root");
   Json to_run = resolved;
   to_run["_config_root"] = root;
+  if (request.methods.empty()) request.methods = kind.methods(resolved);
 
-  const std::string experiment_name =
-      resolved.contains("experiment") ? resolved["experiment"].get<std::string>() : name;
-  request.out_dir = out_dir.empty() ? "runs/" + experiment_name : out_dir;
-  if (seed >= 0) {
-    request.seeds = {static_cast<uint64_t>(seed)};
+  const std::string name = resolved.contains("experiment") && resolved["experiment"].is_string()
+                               ? resolved["experiment"].get<std::string>()
+                               : fs::path(target).stem().string();
+  request.out_dir = out_dir.empty() ? "runs/" + name : out_dir;
+  if (!seed_text.empty()) {
+    request.seeds = {ParseSeedOption(seed_text, "--seed")};
   } else {
-    for (int s = 0; s < std::max(seeds, 1); ++s) request.seeds.push_back(static_cast<uint64_t>(s));
+    const int64_t n = seeds_text.empty() ? 1 : ParseIntegerOption(seeds_text, "--seeds", 1, 1000);
+    for (int64_t s = 0; s < n; ++s) request.seeds.push_back(static_cast<uint64_t>(s));
   }
-  request.threads = threads;
+  request.threads = threads_text.empty()
+                        ? ThreadPool::HardwareThreads()
+                        : static_cast<int>(ParseIntegerOption(threads_text, "--threads", 1, 256));
   request.quiet = quiet;
   request.eval_only = eval_only;
-  request.existing = resume || eval_only ? ExistingDirectory::kResume
-                     : force             ? ExistingDirectory::kReplace
-                                         : ExistingDirectory::kRefuse;
-  if (eval_only && !fs::exists(request.out_dir)) {
-    throw UsageError("--eval-only: run directory '" + request.out_dir + "' does not exist");
+  request.existing = resume || eval_only ? experiment::ExistingDirectory::kResume
+                     : force             ? experiment::ExistingDirectory::kReplace
+                                         : experiment::ExistingDirectory::kRefuse;
+  if ((eval_only || resume) && !fs::is_directory(request.out_dir)) {
+    throw UsageError(std::string(eval_only ? "--eval-only" : "--resume") + ": run directory '" +
+                     request.out_dir + "' does not exist");
   }
+  Json written = resolved;
+  written["methods"] = request.methods;
+  if (resume || eval_only) {
+    CheckResumedConfig(request.out_dir, resolved, allow_change || eval_only, written);
+  }
+  experiment::PrepareRunDirectory(request.out_dir, request.existing);
+  if (!eval_only) WriteFileAtomic(request.out_dir + "/experiment.yaml", ToYaml(written));
+
   nn::SetTorchThreads(1);  // one compute thread per run; runs go side by side
-  const int status = kind.run(to_run, request);
-  if (!eval_only && fs::exists(request.out_dir + "/experiment.yaml")) {
-    report::ReportOptions options;
-    options.against = resolved.value("against", std::string());
-    std::cout << report::BuildRunReport({request.out_dir}, options).markdown;
+  experiment::InstallStopHandlers();
+  const experiment::RunResults results = kind.run(to_run, request);
+  if (!eval_only) RecordStatuses(request.out_dir, results);
+  for (const auto& r : results.runs) {
+    if (r.status == experiment::RunStatus::kCompleted) continue;
+    std::cerr << "run " << StatusName(r.status) << ": " << r.method << " seed " << r.seed << ": "
+              << r.message << "\n";
   }
-  return status;
+  if (!eval_only) {
+    try {
+      experiment::ReportRequest report_request;
+      report_request.against = resolved.value("against", std::string());
+      std::cout << kind.report({request.out_dir}, report_request).markdown;
+    } catch (const UsageError& e) {
+      std::cerr << "no report: " << e.what() << "\n";  // no run finished
+    }
+  }
+  if (results.any_interrupted() || experiment::StopRequested()) {
+    std::cerr << "stopped; continue with: neuromod run " << target << " --out " << request.out_dir
+              << " --resume (plus the same options)\n";
+    return experiment::StopExitStatus();
+  }
+  return results.all_completed() ? 0 : 1;
 }
 
 }  // namespace neuromod::cli

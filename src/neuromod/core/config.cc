@@ -1,6 +1,7 @@
 #include "neuromod/core/config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "neuromod/core/strings.h"
@@ -45,6 +46,14 @@ void Assign(Json& tree, const std::vector<std::string>& parts, Json value) {
   }
   if (!node->is_object()) *node = Json::object();
   (*node)[parts.back()] = std::move(value);
+}
+
+std::string ValueText(const Json& value) {
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) {
+    const double d = value.get<double>();
+    return std::isnan(d) ? "nan" : (d > 0 ? "inf" : "-inf");
+  }
+  return value.dump();
 }
 
 std::string TypeName(const Json& value) {

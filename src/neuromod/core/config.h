@@ -18,7 +18,9 @@
 #ifndef NEUROMOD_CORE_CONFIG_H_
 #define NEUROMOD_CORE_CONFIG_H_
 
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -73,56 +75,68 @@ std::string TypeName(const Json& value);
 void RejectUnknownKeys(const Json& tree, const std::vector<std::string>& known_paths,
                        const std::string& prefix);
 
-template <class F>
-constexpr const char* ExpectedType() {
-  if constexpr (std::is_same_v<F, Json>)
-    return "any value";
-  else if constexpr (std::is_same_v<F, bool>)
-    return "a boolean";
-  else if constexpr (std::is_integral_v<F>)
-    return "an integer";
-  else if constexpr (std::is_floating_point_v<F>)
-    return "a number";
-  else if constexpr (std::is_same_v<F, std::string>)
-    return "a string";
-  else
-    return "a list";
-}
+// Text of a value for messages: like dump(), but non-finite numbers as inf/-inf/nan.
+std::string ValueText(const Json& value);
 
+// Converts `j` to F. Returns std::nullopt on success, else what was expected instead (used in
+// the message "config key 'k': value V is <type>; expected <this>"). Integers must fit F (no
+// silent wrap-around); floating-point values must be finite.
 template <class F>
-bool Convert(const Json& j, F& out) {
+std::optional<std::string> Convert(const Json& j, F& out) {
   if constexpr (std::is_same_v<F, Json>) {
     out = j;  // free-form subtree, validated by whoever consumes it
   } else if constexpr (std::is_same_v<F, bool>) {
-    if (!j.is_boolean()) return false;
+    if (!j.is_boolean()) return "a boolean";
     out = j.get<bool>();
   } else if constexpr (std::is_integral_v<F>) {
-    if (j.is_number_integer() || j.is_number_unsigned()) {
-      out = j.get<F>();
+    const std::string expected = Concat("an integer in [", std::numeric_limits<F>::min(), ", ",
+                                        std::numeric_limits<F>::max(), "]");
+    if (j.is_number_unsigned()) {
+      const auto v = j.get<uint64_t>();
+      if (v > static_cast<uint64_t>(std::numeric_limits<F>::max())) return expected;
+      out = static_cast<F>(v);
+    } else if (j.is_number_integer()) {
+      const auto v = j.get<int64_t>();
+      if constexpr (std::is_signed_v<F>) {
+        if (v < static_cast<int64_t>(std::numeric_limits<F>::min()) ||
+            v > static_cast<int64_t>(std::numeric_limits<F>::max())) {
+          return expected;
+        }
+      } else {
+        if (v < 0 || static_cast<uint64_t>(v) > std::numeric_limits<F>::max()) return expected;
+      }
+      out = static_cast<F>(v);
     } else if (j.is_number_float()) {
       const double d = j.get<double>();
-      if (d != static_cast<double>(static_cast<long long>(d))) return false;
+      // Whole numbers written as 1e6 are integers; the range check happens in double.
+      if (!std::isfinite(d) || d != std::floor(d) ||
+          d < static_cast<double>(std::numeric_limits<F>::min()) ||
+          d >= 2.0 * static_cast<double>(std::numeric_limits<F>::max() / 2 + 1)) {
+        return expected;
+      }
       out = static_cast<F>(d);
     } else {
-      return false;
+      return expected;
     }
   } else if constexpr (std::is_floating_point_v<F>) {
-    if (!j.is_number()) return false;
-    out = j.get<F>();
+    if (!j.is_number()) return "a number";
+    const double d = j.get<double>();
+    if (!std::isfinite(d)) return "a finite number";
+    out = static_cast<F>(d);
   } else if constexpr (std::is_same_v<F, std::string>) {
-    if (!j.is_string()) return false;
+    if (!j.is_string()) return "a string";
     out = j.get<std::string>();
   } else {  // std::vector<element>
-    if (!j.is_array()) return false;
+    if (!j.is_array()) return "a list";
     F result;
     for (const auto& item : j) {
       typename F::value_type element{};
-      if (!Convert(item, element)) return false;
+      if (auto expected = Convert(item, element)) return "a list of " + *expected;
       result.push_back(element);
     }
     out = std::move(result);
   }
-  return true;
+  return std::nullopt;
 }
 }  // namespace internal
 
@@ -151,14 +165,15 @@ class Schema {
       if (node == nullptr || node->is_null()) return;  // keep the default
       F value{};
       const std::string key = prefix + path;
-      if (!internal::Convert(*node, value)) {
-        throw ConfigError(internal::Concat("config key '", key, "': value ", node->dump(), " is ",
-                                           internal::TypeName(*node), "; expected ",
-                                           internal::ExpectedType<F>()));
+      if (auto expected = internal::Convert(*node, value)) {
+        throw ConfigError(internal::Concat("config key '", key, "': value ",
+                                           internal::ValueText(*node), " is ",
+                                           internal::TypeName(*node), "; expected ", *expected));
       }
       if (check) {
         if (auto allowed = check(value)) {
-          throw ConfigError(internal::Concat("config key '", key, "': value ", node->dump(),
+          throw ConfigError(internal::Concat("config key '", key, "': value ",
+                                             internal::ValueText(*node),
                                              " is not allowed; expected ", *allowed));
         }
       }

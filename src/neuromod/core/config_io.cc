@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -23,16 +25,23 @@ Json ScalarToJson(const YAML::Node& node) {
     try {
       return Json(std::stoll(s));
     } catch (const std::out_of_range&) {
-      return Json(s);
     }
+    try {
+      if (s[0] != '-') return Json(static_cast<uint64_t>(std::stoull(s)));
+    } catch (const std::out_of_range&) {
+    }
+    // Beyond 64 bits: kept as a (rounded) number, so integer keys reject it as out of range.
+    return Json(std::strtod(s.c_str(), nullptr));
   }
-  if (std::regex_match(s, kFloat)) return Json(std::stod(s));
+  // strtod saturates to ±inf (1e400) or underflows towards 0 instead of throwing; float keys
+  // then reject infinities by name.
+  if (std::regex_match(s, kFloat)) return Json(std::strtod(s.c_str(), nullptr));
   if (s == ".inf" || s == "+.inf") return Json(INFINITY);
   if (s == "-.inf") return Json(-INFINITY);
   return Json(s);
 }
 
-Json NodeToJson(const YAML::Node& node) {
+Json NodeToJson(const YAML::Node& node, const std::string& source) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
     case YAML::NodeType::Undefined:
@@ -41,12 +50,19 @@ Json NodeToJson(const YAML::Node& node) {
       return ScalarToJson(node);
     case YAML::NodeType::Sequence: {
       Json out = Json::array();
-      for (const auto& item : node) out.push_back(NodeToJson(item));
+      for (const auto& item : node) out.push_back(NodeToJson(item, source));
       return out;
     }
     case YAML::NodeType::Map: {
       Json out = Json::object();
-      for (const auto& kv : node) out[kv.first.as<std::string>()] = NodeToJson(kv.second);
+      for (const auto& kv : node) {
+        const auto key = kv.first.as<std::string>();
+        if (out.contains(key)) {
+          throw ConfigError("duplicate key '" + key + "' in " + source + " (line " +
+                            std::to_string(kv.first.Mark().line + 1) + ")");
+        }
+        out[key] = NodeToJson(kv.second, source);
+      }
       return out;
     }
   }
@@ -90,13 +106,16 @@ void Emit(YAML::Emitter& out, const Json& j) {
 
 Json ParseYaml(const std::string& text, const std::string& source) {
   try {
-    return NodeToJson(YAML::Load(text));
+    return NodeToJson(YAML::Load(text), source);
   } catch (const YAML::Exception& e) {
     throw ConfigError("cannot parse YAML in " + source + ": " + e.what());
   }
 }
 
 Json LoadYamlFile(const std::string& path) {
+  if (std::filesystem::is_directory(path)) {
+    throw ConfigError("config file '" + path + "' is a directory; expected a YAML file");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError("cannot read config file '" + path + "'");
   std::stringstream buffer;

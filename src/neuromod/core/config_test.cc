@@ -33,7 +33,7 @@ const Schema<Outer>& OuterSchema() {
   return *s;
 }
 
-std::string ErrorOf(const Json& tree) {
+std::string ParseError(const Json& tree) {
   try {
     OuterSchema().Parse(tree);
   } catch (const ConfigError& e) {
@@ -60,27 +60,27 @@ TEST(Config, ReadsNestedKeysAndSections) {
 }
 
 TEST(Config, UnknownKeyNamesTheKeyAndListsValidOnes) {
-  const std::string e = ErrorOf(ParseYaml("shape: {dpth: 2}"));
+  const std::string e = ParseError(ParseYaml("shape: {dpth: 2}"));
   EXPECT_NE(e.find("'shape.dpth'"), std::string::npos) << e;
   EXPECT_NE(e.find("depth"), std::string::npos) << e;
-  const std::string top = ErrorOf(ParseYaml("bogus: 1"));
+  const std::string top = ParseError(ParseYaml("bogus: 1"));
   EXPECT_NE(top.find("'bogus'"), std::string::npos) << top;
   EXPECT_NE(top.find("flag, inner, range, shape"), std::string::npos) << top;
-  const std::string nested = ErrorOf(ParseYaml("inner: {rte: 1}"));
+  const std::string nested = ParseError(ParseYaml("inner: {rte: 1}"));
   EXPECT_NE(nested.find("'inner.rte'"), std::string::npos) << nested;
   EXPECT_NE(nested.find("mode, rate"), std::string::npos) << nested;
 }
 
 TEST(Config, BadValuesNameKeyValueAndAllowedRange) {
-  const std::string e = ErrorOf(ParseYaml("shape: {depth: 0}"));
+  const std::string e = ParseError(ParseYaml("shape: {depth: 0}"));
   EXPECT_NE(e.find("'shape.depth'"), std::string::npos) << e;
   EXPECT_NE(e.find("0"), std::string::npos) << e;
   EXPECT_NE(e.find(">= 1"), std::string::npos) << e;
-  const std::string type = ErrorOf(ParseYaml("flag: 3"));
+  const std::string type = ParseError(ParseYaml("flag: 3"));
   EXPECT_NE(type.find("expected a boolean"), std::string::npos) << type;
-  const std::string one_of = ErrorOf(ParseYaml("inner: {mode: medium}"));
+  const std::string one_of = ParseError(ParseYaml("inner: {mode: medium}"));
   EXPECT_NE(one_of.find("one of: fast, slow"), std::string::npos) << one_of;
-  EXPECT_NE(ErrorOf(ParseYaml("shape: {depth: 2.5}")).find("expected an integer"),
+  EXPECT_NE(ParseError(ParseYaml("shape: {depth: 2.5}")).find("expected an integer"),
             std::string::npos);
 }
 
@@ -111,6 +111,64 @@ TEST(Config, KeysListsEveryLeaf) {
   const auto keys = OuterSchema().Keys();
   EXPECT_EQ(keys,
             (std::vector<std::string>{"shape.depth", "flag", "range", "inner.rate", "inner.mode"}));
+}
+
+}  // namespace
+}  // namespace neuromod
+
+namespace neuromod {
+namespace {
+
+std::string YamlError(const std::string& yaml) {
+  try {
+    OuterSchema().Parse(ParseYaml(yaml));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigNumbers, IntegersNeverWrapAndFloatsMustBeFinite) {
+  // 2^32 + 1 does not fit an int: refused, not wrapped to 1.
+  EXPECT_NE(YamlError("shape: {depth: 4294967297}").find("an integer in [-2147483648, 2147483647]"),
+            std::string::npos);
+  EXPECT_NE(YamlError("shape: {depth: 18446744073709551616}").find("shape.depth"),
+            std::string::npos);
+  EXPECT_NE(YamlError("shape: {depth: 1e400}").find("shape.depth"), std::string::npos);
+  EXPECT_NE(YamlError("shape: {depth: 2.5}").find("an integer"), std::string::npos);
+  EXPECT_EQ(OuterSchema().Parse(ParseYaml("shape: {depth: 1e3}")).depth, 1000);
+  // Non-finite numbers are refused by name (.inf, 1e400 saturating to inf, .nan).
+  EXPECT_NE(
+      YamlError("inner: {rate: .inf}").find("value inf is a number; expected a finite number"),
+      std::string::npos)
+      << YamlError("inner: {rate: .inf}");
+  EXPECT_NE(YamlError("inner: {rate: 1e400}").find("finite"), std::string::npos);
+  EXPECT_NE(YamlError("inner: {rate: .nan}").find("inner.rate"), std::string::npos);
+  EXPECT_NE(YamlError("range: [1, 1e30]").find("a list of an integer"), std::string::npos);
+}
+
+TEST(ConfigNumbers, UnsignedAndInt64Limits) {
+  int64_t i = 0;
+  uint64_t u = 0;
+  EXPECT_TRUE(internal::Convert(Json(uint64_t{1} << 63), i).has_value());  // > INT64_MAX
+  EXPECT_TRUE(internal::Convert(Json(int64_t{-1}), u).has_value());        // negative unsigned
+  EXPECT_FALSE(internal::Convert(Json(uint64_t{18446744073709551615ULL}), u).has_value());
+  EXPECT_EQ(u, 18446744073709551615ULL);
+}
+
+TEST(ConfigYaml, DuplicateKeysAreRefusedWithTheirLine) {
+  try {
+    ParseYaml("a: 1\nb:\n  c: 2\n  c: 3\n", "'x.yaml'");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("duplicate key 'c' in 'x.yaml' (line 4)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ConfigYaml, ADirectoryIsNotAConfigFile) {
+  EXPECT_THROW(LoadYamlFile(::testing::TempDir()), ConfigError);
 }
 
 }  // namespace

@@ -49,21 +49,4 @@ std::string ReadFile(const std::string& path) {
 
 bool FileExists(const std::string& path) { return fs::exists(path); }
 
-void PrepareRunDirectory(const std::string& dir, ExistingDirectory mode) {
-  if (fs::exists(dir) && !fs::is_directory(dir)) {
-    throw UsageError("--out '" + dir + "' exists and is not a directory");
-  }
-  if (fs::exists(dir) && !fs::is_empty(dir)) {
-    if (mode == ExistingDirectory::kRefuse) {
-      throw UsageError("--out '" + dir +
-                       "' exists and is not empty; pass --resume to continue it from its "
-                       "checkpoints or --force to replace it");
-    }
-    if (mode == ExistingDirectory::kReplace) {
-      for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
-    }
-  }
-  fs::create_directories(dir);
-}
-
 }  // namespace neuromod

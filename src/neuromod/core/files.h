@@ -1,5 +1,5 @@
 // File-system helpers with the project's safety rules: files are written atomically (write a
-// temporary beside the target, fsync, rename), and run directories are never silently replaced.
+// temporary beside the target, fsync, rename). Run directories: experiment/run_directory.h.
 #ifndef NEUROMOD_CORE_FILES_H_
 #define NEUROMOD_CORE_FILES_H_
 
@@ -13,13 +13,6 @@ void WriteFileAtomic(const std::string& path, std::string_view content);
 // Reads a whole file. Throws RuntimeFailure if it cannot be read.
 std::string ReadFile(const std::string& path);
 bool FileExists(const std::string& path);
-
-// How `PrepareRunDirectory` treats an existing non-empty directory.
-enum class ExistingDirectory { kRefuse, kResume, kReplace };
-
-// Ensures `dir` exists. If it exists and is not empty: kRefuse throws UsageError (naming --resume
-// and --force), kResume keeps it, kReplace deletes its contents.
-void PrepareRunDirectory(const std::string& dir, ExistingDirectory mode);
 
 }  // namespace neuromod
 

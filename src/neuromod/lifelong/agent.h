@@ -103,6 +103,14 @@ struct MethodType {
   // Whether the report shows forward transfer for the method (Mask RI learns each task from its
   // own random init, so the thesis reports none for it; experts are the reference).
   bool reports_forward_transfer = true;
+  // Validates a method config completely (unknown keys, types, ranges, cross-field checks) and
+  // throws ConfigError naming the key as `prefix` + its path — so that a run directory is never
+  // created for a config the factory would reject. Optional.
+  std::function<void(const Json& config, const std::string& prefix)> validate = nullptr;
+  // Environment steps per worker that one training iteration takes with `config` (PPO's
+  // rollout_length): the protocol checks that every task is a whole number of iterations.
+  // Optional.
+  std::function<int64_t(const Json& config)> rollout_length = nullptr;
 };
 
 using MethodRegistry = Registry<MethodType>;

@@ -1,6 +1,7 @@
 #include "neuromod/lifelong/curriculum.h"
 
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "neuromod/core/config_io.h"
@@ -8,6 +9,35 @@
 #include "neuromod/lifelong/agent.h"
 
 namespace neuromod::lifelong {
+
+namespace {
+
+// `reference:` is optional; when present every figure is a [mean, half-width] pair.
+void ValidateReference(const Json& r, const std::string& key) {
+  if (r.is_null()) return;
+  auto fail = [&](const std::string& what) {
+    throw ConfigError("config key '" + key + "': " + what +
+                      "; expected {source: text, methods: {method: {total_eval: [mean, ci], "
+                      "forward_transfer: [mean, ci]}}}");
+  };
+  if (!r.is_object() || !r.contains("methods") || !r["methods"].is_object()) {
+    fail("malformed");
+  }
+  if (r.contains("source") && !r["source"].is_string()) fail("'source' is not text");
+  for (const auto& [method, figures] : r["methods"].items()) {
+    if (!figures.is_object()) fail("'" + method + "' is not a mapping");
+    for (const auto& [metric, pair] : figures.items()) {
+      if (metric != "total_eval" && metric != "forward_transfer") {
+        fail("unknown figure '" + method + "." + metric + "'");
+      }
+      if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number()) {
+        fail("'" + method + "." + metric + "' is not [mean, ci]");
+      }
+    }
+  }
+}
+
+}  // namespace
 
 const Schema<CurriculumOptions>& CurriculumSchema() {
   using O = CurriculumOptions;
@@ -38,6 +68,9 @@ const Schema<CurriculumOptions>& CurriculumSchema() {
            .Add("tasks", &O::tasks, "the task list")
            .Add("agent", &O::agent, "config merged into every method's defaults")
            .Add("method_overrides", &O::method_overrides, "per-method config overrides")
+           .Add("reference", &O::reference,
+                "the thesis's figures: {source, methods: {m: {total_eval: [mean, ci], "
+                "forward_transfer: [mean, ci]}}}")
            .Validate([](const O& o, const std::string& prefix) {
              if (!o.tasks.is_array() || o.tasks.empty()) {
                throw ConfigError("config key '" + prefix + "tasks': expected a non-empty list");
@@ -48,6 +81,7 @@ const Schema<CurriculumOptions>& CurriculumSchema() {
              if (!o.method_overrides.is_object()) {
                throw ConfigError("config key '" + prefix + "method_overrides': expected a mapping");
              }
+             ValidateReference(o.reference, prefix + "reference");
              for (const auto& m : o.methods) MethodRegistry::Global().Get(m, "method");
              for (auto it = o.method_overrides.begin(); it != o.method_overrides.end(); ++it) {
                MethodRegistry::Global().Get(it.key(), "method");
@@ -96,7 +130,8 @@ std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_ro
     } catch (const ConfigError& e) {
       throw ConfigError(where + "': " + e.what());
     }
-    if (!t.contains("label") || !t["label"].is_number_integer()) {
+    if (!t.contains("label") || !t["label"].is_number_integer() ||
+        t["label"].get<int64_t>() > std::numeric_limits<int>::max()) {
       throw ConfigError(where + ".label': expected an integer label index");
     }
     spec.label = t["label"].get<int>();
@@ -105,7 +140,16 @@ std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_ro
                         " is not allowed; expected a value in [0, " +
                         std::to_string(label_dim - 1) + "]");
     }
+    if (t.contains("name") && (!t["name"].is_string() || t["name"].get<std::string>().empty())) {
+      throw ConfigError(where + ".name': expected a non-empty string");
+    }
     spec.name = t.contains("name") ? t["name"].get<std::string>() : "task" + std::to_string(i);
+    for (const auto& earlier : out) {
+      if (earlier.name == spec.name) {
+        throw ConfigError(where + ".name': '" + spec.name +
+                          "' is already the name of an earlier task; task names must be unique");
+      }
+    }
     out.push_back(std::move(spec));
   }
   return out;

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "neuromod/core/config.h"
-#include "neuromod/lifelong/experiment.h"
+#include "neuromod/experiment/experiment.h"
 
 namespace neuromod::lifelong {
 
@@ -44,19 +44,29 @@ struct CurriculumOptions {
   Json tasks = Json::array();              // as written; see ParseTasks
   Json agent = Json::object();             // config merged into every method's defaults
   Json method_overrides = Json::object();  // per-method config: {mask-blc: {...}}
+  // The thesis's table for this experiment: {source, methods: {m: {total_eval: [mean, ci],
+  // forward_transfer: [mean, ci]}}}, printed beside the measured figures by the report.
+  Json reference = Json();
 };
 
 const Schema<CurriculumOptions>& CurriculumSchema();
 
 // Parses the `tasks` list: each entry {name?, env, config?: file or mapping, set?: mapping,
-// label}; `config` files are relative to `config_root`. Env configs are validated and resolved.
+// label}; `config` files are relative to `config_root`. Env configs are validated and resolved;
+// task names must be unique (they are eval.csv's columns).
 std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_root, int label_dim);
 
 // The method config a run uses: the method's defaults, then `agent`, then its override.
 Json MethodConfig(const CurriculumOptions& options, const std::string& method);
 
-// Runs every method × seed of the request into request.out_dir (see CONTRACT.md for the layout).
-int RunCurriculum(const Json& resolved, const RunRequest& request);
+// Validates a whole curriculum experiment tree — tasks, every method's config, steps_per_task a
+// whole number of iterations of every method, analysis_task inside the curriculum — and returns
+// it fully resolved (tasks' env configs and every method's config written out).
+Json ResolveCurriculum(const Json& config);
+
+// Runs every method × seed of the request into request.out_dir (see CONTRACT.md for the layout),
+// `request.threads` runs side by side, then attaches forward transfer to the summaries.
+experiment::RunResults RunCurriculum(const Json& resolved, const experiment::RunRequest& request);
 
 }  // namespace neuromod::lifelong
 

@@ -1,37 +1,95 @@
-// Runs a curriculum experiment: every method × seed, `threads` runs side by side, then the
-// forward-transfer pass against the single-task experts and the report table.
+// The "curriculum" experiment kind: resolves and validates a curriculum, runs every method × seed
+// (`threads` runs side by side on the core thread pool), attaches forward transfer against the
+// single-task experts, and reports through lifelong/curriculum_report.h.
 #include <atomic>
-#include <chrono>
 #include <filesystem>
-#include <iostream>
 #include <mutex>
-#include <thread>
 
-#include "neuromod/core/config_io.h"
-#include "neuromod/core/files.h"
+#include "neuromod/core/parallel.h"
 #include "neuromod/core/progress.h"
+#include "neuromod/experiment/interrupt.h"
 #include "neuromod/lifelong/agent.h"
 #include "neuromod/lifelong/curriculum.h"
+#include "neuromod/lifelong/curriculum_report.h"
 #include "neuromod/lifelong/curriculum_run.h"
 #include "neuromod/lifelong/forward_transfer.h"
 
 namespace neuromod::lifelong {
 namespace {
-namespace fs = std::filesystem;
 
-std::string ConfigRootOf(const Json& resolved) {
-  return resolved.contains("_config_root") ? resolved["_config_root"].get<std::string>() : ".";
+std::string ConfigRootOf(const Json& tree) {
+  return tree.is_object() && tree.contains("_config_root") ? tree["_config_root"].get<std::string>()
+                                                           : ".";
 }
+
+// Every method's config must pass its own validation, and every task must be a whole number of
+// that method's iterations (the forward-transfer windows and the plots assume equal windows).
+void ValidateMethods(const CurriculumOptions& options) {
+  for (const auto& m : options.methods) {
+    const auto& type = MethodRegistry::Global().Get(m, "method");
+    const Json config = MethodConfig(options, m);
+    try {
+      if (type.validate) type.validate(config, "agent.");
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(e.what()) + " (method " + m +
+                        "; its config is the method's defaults, then 'agent', then "
+                        "'method_overrides." +
+                        m + "')");
+    }
+    if (!type.rollout_length) continue;
+    const int64_t per_iteration = type.rollout_length(config) * options.num_workers;
+    if (options.steps_per_task % per_iteration != 0) {
+      throw ConfigError(
+          "config key 'steps_per_task': value " + std::to_string(options.steps_per_task) +
+          " is not a multiple of " + std::to_string(per_iteration) +
+          ", the environment steps of one " + m +
+          " iteration (ppo.rollout_length × num_workers); tasks must be whole "
+          "numbers of iterations, e.g. " +
+          std::to_string(std::max<int64_t>(1, options.steps_per_task / per_iteration) *
+                         per_iteration));
+    }
+  }
+}
+
+std::vector<std::string> CurriculumMethods(const Json& resolved) {
+  return resolved.at("methods").get<std::vector<std::string>>();
+}
+
+experiment::ReportResult ReportCurriculum(const std::vector<std::string>& dirs,
+                                          const experiment::ReportRequest& request) {
+  CurriculumReportOptions options;
+  options.against = request.against;
+  options.plots = request.plots;
+  if (request.options.contains("forward_transfer")) {
+    options.forward_transfer = request.options["forward_transfer"].get<std::string>();
+  }
+  if (request.options.contains("significance")) {
+    options.significance = request.options["significance"].get<std::string>();
+  }
+  if (request.options.contains("bootstrap_resamples")) {
+    options.bootstrap_resamples = request.options["bootstrap_resamples"].get<int>();
+  }
+  if (request.options.contains("bootstrap_seed")) {
+    options.bootstrap_seed = request.options["bootstrap_seed"].get<uint64_t>();
+  }
+  const CurriculumReport report = BuildCurriculumReport(dirs, options);
+  return {report.markdown, report.plots};
+}
+
+}  // namespace
 
 Json ResolveCurriculum(const Json& config) {
   Json tree = config;
-  std::string root = ".";
-  if (tree.is_object() && tree.contains("_config_root")) {
-    root = tree["_config_root"].get<std::string>();
-    tree.erase("_config_root");
-  }
+  const std::string root = ConfigRootOf(tree);
+  if (tree.is_object()) tree.erase("_config_root");
   const CurriculumOptions options = CurriculumSchema().Parse(tree);
   const auto tasks = ParseTasks(options.tasks, root, options.label_dim);
+  if (options.analysis_task >= static_cast<int>(tasks.size())) {
+    throw ConfigError("config key 'analysis_task': value " + std::to_string(options.analysis_task) +
+                      " is not allowed; expected -1 (off) or a task index in [0, " +
+                      std::to_string(tasks.size() - 1) + "]");
+  }
+  ValidateMethods(options);
   Json resolved = CurriculumSchema().ToJson(options);
   Json task_list = Json::array();
   for (const auto& t : tasks) {
@@ -45,25 +103,15 @@ Json ResolveCurriculum(const Json& config) {
   return resolved;
 }
 
-}  // namespace
-
-int RunCurriculum(const Json& resolved_in, const RunRequest& request) {
+experiment::RunResults RunCurriculum(const Json& resolved_in,
+                                     const experiment::RunRequest& request) {
   Json resolved = resolved_in;
   resolved.erase("resolved_methods");
+  const std::string root = ConfigRootOf(resolved);
   resolved.erase("_config_root");
   CurriculumOptions options = CurriculumSchema().Parse(resolved);
   if (!request.methods.empty()) options.methods = request.methods;
-  for (const auto& m : options.methods) MethodRegistry::Global().Get(m, "method");
-  const auto tasks = ParseTasks(options.tasks, ConfigRootOf(resolved_in), options.label_dim);
-
-  PrepareRunDirectory(request.out_dir, request.existing);
-  Json written = resolved_in;
-  written["methods"] = options.methods;
-  Json methods = Json::object();
-  for (const auto& m : options.methods) methods[m] = MethodConfig(options, m);
-  written["resolved_methods"] = methods;
-  written.erase("_config_root");
-  if (!request.eval_only) WriteFileAtomic(request.out_dir + "/experiment.yaml", ToYaml(written));
+  const auto tasks = ParseTasks(options.tasks, root, options.label_dim);
 
   struct Job {
     std::string method;
@@ -71,75 +119,74 @@ int RunCurriculum(const Json& resolved_in, const RunRequest& request) {
   };
   // Single-task experts first, so forward transfer can be computed as soon as others finish.
   std::vector<Job> jobs;
-  for (const auto& m : options.methods) {
-    if (IsSingleTaskExpert(m)) {
-      for (auto s : request.seeds) jobs.push_back({m, s});
-    }
-  }
-  for (const auto& m : options.methods) {
-    if (!IsSingleTaskExpert(m)) {
+  for (bool experts : {true, false}) {
+    for (const auto& m : options.methods) {
+      if (IsSingleTaskExpert(m) != experts) continue;
       for (auto s : request.seeds) jobs.push_back({m, s});
     }
   }
 
   std::atomic<int64_t> steps_done{0};
-  std::atomic<size_t> next{0};
-  std::mutex mutex;
-  std::vector<std::string> errors;
+  std::atomic<int> started{0};
+  experiment::RunResults results;
+  results.runs.resize(jobs.size());
   const int64_t total_steps = static_cast<int64_t>(jobs.size()) * options.steps_per_task *
                               static_cast<int64_t>(tasks.size());
-  auto worker = [&]() {
-    for (size_t i = next++; i < jobs.size(); i = next++) {
-      RunSpec spec;
-      spec.options = &options;
-      spec.tasks = &tasks;
-      spec.method = jobs[i].method;
-      spec.method_config = MethodConfig(options, jobs[i].method);
-      spec.seed = jobs[i].seed;
-      spec.dir = request.out_dir + "/" + jobs[i].method + "/seed" + std::to_string(jobs[i].seed);
-      spec.resume = request.existing == ExistingDirectory::kResume;
-      spec.eval_only = request.eval_only;
-      spec.steps_done = &steps_done;
-      std::string error;
-      try {
-        const RunOutcome outcome = ExecuteRun(spec);
-        error = outcome.error;
-      } catch (const std::exception& e) {
-        error = e.what();
-      }
-      if (!error.empty()) {
-        std::lock_guard<std::mutex> lock(mutex);
-        errors.push_back(jobs[i].method + " seed " + std::to_string(jobs[i].seed) + ": " + error);
-      }
-    }
-  };
   const int threads = std::max(1, std::min<int>(request.threads, static_cast<int>(jobs.size())));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  {
-    Progress progress(options.experiment, total_steps, request.quiet || request.eval_only);
-    while (true) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (next.load() >= jobs.size() + static_cast<size_t>(threads)) break;
-      }
-      progress.Update(steps_done.load(), std::to_string(std::min(next.load(), jobs.size())) + "/" +
-                                             std::to_string(jobs.size()) + " runs started");
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    for (auto& t : pool) t.join();
-    progress.Finish(std::to_string(jobs.size()) + " runs");
-  }
+  ThreadPool pool(threads);
+  Progress progress(options.experiment, total_steps, request.quiet || request.eval_only);
+  ThreadPool::ForOptions for_options;
+  for_options.on_tick = [&] {
+    progress.Update(steps_done.load(),
+                    std::to_string(std::min<size_t>(started.load(), jobs.size())) + "/" +
+                        std::to_string(jobs.size()) + " runs started");
+  };
+  pool.ParallelFor(
+      static_cast<int64_t>(jobs.size()),
+      [&](int64_t i, int) {
+        const Job& job = jobs[static_cast<size_t>(i)];
+        auto& line = results.runs[static_cast<size_t>(i)];
+        line.method = job.method;
+        line.seed = job.seed;
+        if (experiment::StopRequested()) {  // not started: resume runs it
+          line.status = experiment::RunStatus::kInterrupted;
+          line.message = "not started before the stop";
+          return;
+        }
+        ++started;
+        RunSpec spec;
+        spec.options = &options;
+        spec.tasks = &tasks;
+        spec.method = job.method;
+        spec.method_config = MethodConfig(options, job.method);
+        spec.seed = job.seed;
+        spec.dir = request.out_dir + "/" + job.method + "/seed" + std::to_string(job.seed);
+        spec.resume = request.existing == experiment::ExistingDirectory::kResume;
+        spec.eval_only = request.eval_only;
+        spec.steps_done = &steps_done;
+        try {
+          const RunOutcome outcome = ExecuteRun(spec);
+          line.status = outcome.status;
+          line.message = outcome.error;
+        } catch (const std::exception& e) {
+          line.status = experiment::RunStatus::kFailed;
+          line.message = e.what();
+        }
+      },
+      for_options);
+  progress.Finish(std::to_string(jobs.size()) + " runs");
   if (!request.eval_only) AttachForwardTransfer(request.out_dir, tasks.size());
-  if (!errors.empty()) {
-    for (const auto& e : errors) std::cerr << "run failed: " << e << "\n";
-    return 1;
-  }
-  return 0;
+  return results;
 }
 
-NEUROMOD_REGISTER_EXPERIMENT_KIND((ExperimentKind{
-    "curriculum", "lifelong curriculum of tasks learned in sequence (Chapter 5)", ResolveCurriculum,
-    RunCurriculum}));
+NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
+    "curriculum",
+    "lifelong curriculum of tasks learned in sequence (Chapter 5)",
+    {{"--steps-per-task", "steps_per_task"}},
+    ResolveCurriculum,
+    CurriculumMethods,
+    RunCurriculum,
+    ReportCurriculum,
+    {}}));
 
 }  // namespace neuromod::lifelong

@@ -9,12 +9,17 @@
 #include "neuromod/core/files.h"
 #include "neuromod/core/rng.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_checkpoint.h"
+#include "neuromod/experiment/run_directory.h"
 #include "neuromod/lifelong/agent.h"
+#include "neuromod/lifelong/curriculum_summary.h"
 
 namespace neuromod::lifelong {
 namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using experiment::RunStatus;
 
 double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -26,10 +31,21 @@ std::unique_ptr<env::VectorEnv> MakeVector(const TaskSpec& task, int copies) {
   return std::make_unique<env::VectorEnv>(std::move(envs));
 }
 
+// The first line of an exception's text (LibTorch errors append a backtrace).
+std::string FirstLine(const std::exception& e) {
+  std::string s = e.what();
+  const auto nl = s.find('\n');
+  return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
 class CurriculumRun {
  public:
   explicit CurriculumRun(const RunSpec& spec)
-      : spec_(spec), o_(*spec.options), tasks_(*spec.tasks), ste_(IsSingleTaskExpert(spec.method)) {
+      : spec_(spec),
+        o_(*spec.options),
+        tasks_(*spec.tasks),
+        ste_(IsSingleTaskExpert(spec.method)),
+        checkpoint_(spec.dir) {
     for (const auto& t : tasks_) task_names_.push_back(t.name);
     auto probe = env::MakeEnvironment(tasks_[0].env, tasks_[0].env_config);
     context_.observation_space = probe->observation_space();
@@ -39,7 +55,7 @@ class CurriculumRun {
     context_.threads = 1;
     for (const auto& t : tasks_) {
       auto e = env::MakeEnvironment(t.env, t.env_config);
-      if (e->observation_space().bytes() != context_.observation_space.bytes() ||
+      if (!(e->observation_space() == context_.observation_space) ||
           !(e->action_space() == context_.action_space)) {
         throw ConfigError("config key 'tasks': task '" + t.name +
                           "' has a different observation or action space from task '" +
@@ -49,16 +65,17 @@ class CurriculumRun {
   }
 
   RunOutcome Execute() {
-    RunOutcome outcome;
     fs::create_directories(spec_.dir);
-    const std::string summary_path = spec_.dir + "/summary.json";
     if (spec_.eval_only) return EvaluateOnly();
+    const std::string summary_path = spec_.dir + "/summary.json";
     if (spec_.resume && FileExists(summary_path)) {
-      outcome.completed = true;
-      outcome.summary = Json::parse(ReadFile(summary_path));
-      outcome.eval_rows = ReadEvalCsv(spec_.dir + "/eval.csv", nullptr);
-      return outcome;
+      RunOutcome done;
+      done.status = RunStatus::kCompleted;
+      done.summary = CurriculumSummary::Read(summary_path).ToJson();  // validated
+      done.eval_rows = ReadEvalCsv(spec_.dir + "/eval.csv", nullptr);
+      return done;
     }
+    if (spec_.resume) experiment::RemoveStaleTemporaries(spec_.dir);
     WriteRunConfig();
     start_ = Clock::now();
     std::unique_ptr<env::VectorEnv> envs;
@@ -83,30 +100,41 @@ class CurriculumRun {
         try {
           stats = agent_->TrainIteration(*envs);
         } catch (const RuntimeFailure& e) {
-          outcome.error = std::string(e.what()) + " (task " + std::to_string(task_) +
-                          ", iteration " + std::to_string(global_iteration_ + 1) +
-                          "); the last good checkpoint is kept in " + spec_.dir + "/checkpoint";
-          FlushLogs();
-          return outcome;
+          return Fail(e.what(), "iteration " + std::to_string(global_iteration_ + 1));
         }
         Record(stats);
         if (spec_.steps_done) spec_.steps_done->fetch_add(stats.env_steps);
         if (global_iteration_ % o_.eval_interval == 0) EvaluateAll();
-        if (o_.checkpoint_interval > 0 && global_iteration_ % o_.checkpoint_interval == 0 &&
-            total_steps_ < task_end) {
+        const bool task_over = total_steps_ >= task_end;
+        if (!task_over && o_.checkpoint_interval > 0 &&
+            global_iteration_ % o_.checkpoint_interval == 0) {
           SaveCheckpoint(task_, envs.get());
         }
         if (spec_.stop_after_iterations > 0 && global_iteration_ >= spec_.stop_after_iterations) {
-          outcome.error = "stopped after " + std::to_string(global_iteration_) + " iterations";
-          return outcome;
+          RunOutcome killed;
+          killed.error = "stopped after " + std::to_string(global_iteration_) + " iterations";
+          return killed;
+        }
+        if (!task_over && experiment::StopRequested()) {
+          SaveCheckpoint(task_, envs.get());
+          return Interrupted();
         }
       }
-      agent_->EndTask();
+      try {
+        agent_->EndTask();
+      } catch (const RuntimeFailure& e) {
+        return Fail(e.what(), "end of task " + std::to_string(task_));
+      }
       SaveCheckpoint(task_ + 1, nullptr);
+      if (experiment::StopRequested() && task_ + 1 < static_cast<int>(tasks_.size())) {
+        ++task_;
+        return Interrupted();
+      }
     }
+    RunOutcome outcome;
     outcome.summary = Finish();
     outcome.eval_rows = eval_rows_;
-    outcome.completed = true;
+    outcome.status = RunStatus::kCompleted;
     return outcome;
   }
 
@@ -114,6 +142,33 @@ class CurriculumRun {
   TaskId TrainingTaskId() const { return TaskIdFor(task_); }
   TaskId TaskIdFor(int j) const {
     return TaskId{ste_ ? 0 : j, tasks_[static_cast<size_t>(j)].label};
+  }
+
+  std::string CheckpointNote() const {
+    if (last_checkpoint_iteration_ < 0) {
+      return "no checkpoint was written before it (they are written at task ends and every "
+             "checkpoint_interval iterations)";
+    }
+    return "the last good checkpoint (task " + std::to_string(last_checkpoint_task_) +
+           ", iteration " + std::to_string(last_checkpoint_iteration_) + ") is kept in " +
+           checkpoint_.path();
+  }
+
+  RunOutcome Fail(const std::string& what, const std::string& where) {
+    RunOutcome outcome;
+    outcome.status = RunStatus::kFailed;
+    outcome.error =
+        what + " (task " + std::to_string(task_) + ", " + where + "); " + CheckpointNote();
+    FlushLogs();
+    return outcome;
+  }
+
+  RunOutcome Interrupted() {
+    RunOutcome outcome;
+    outcome.status = RunStatus::kInterrupted;
+    outcome.error = "stopped at task " + std::to_string(task_) + ", iteration " +
+                    std::to_string(global_iteration_) + "; checkpoint in " + checkpoint_.path();
+    return outcome;
   }
 
   // Fig. 5.8: the policy a new task starts from, along that task's optimal trajectory.
@@ -165,10 +220,10 @@ class CurriculumRun {
     row.mean_return =
         row.episodes > 0 ? sum / row.episodes : std::numeric_limits<double>::quiet_NaN();
     row.values = stats.values;
-    train_rows_.push_back(row);
+    train_rows_.push_back(std::move(row));
   }
 
-  // Mean greedy return of `episodes` episodes of task j under the agent's current parameters.
+  // Mean greedy return of `eval_episodes` episodes of task j under the current parameters.
   double EvaluateTask(int j) {
     auto& envs = EvalEnvs(j);
     agent_->SelectTask(TaskIdFor(j));
@@ -245,17 +300,14 @@ class CurriculumRun {
   }
 
   void SaveCheckpoint(int next_task, const env::VectorEnv* envs) {
-    const std::string dir = spec_.dir + "/checkpoint";
-    const std::string fresh = dir + ".new";
-    const std::string old = dir + ".old";
-    fs::remove_all(fresh);
-    fs::create_directories(fresh + "/agent");
     const bool agent_needed = agent_ && !(ste_ && envs == nullptr);
-    if (agent_needed) agent_->Save(fresh + "/agent");
     Json eval = Json::array(), train = Json::array();
     for (const auto& r : eval_rows_) eval.push_back(ToJson(r));
     for (const auto& r : train_rows_) train.push_back(ToJson(r));
-    Json state = {{"next_task", next_task},
+    Json state = {{"method", spec_.method},
+                  {"seed", spec_.seed},
+                  {"num_tasks", tasks_.size()},
+                  {"next_task", next_task},
                   {"mid_task", envs != nullptr},
                   {"iteration_in_task", iteration_in_task_},
                   {"global_iteration", global_iteration_},
@@ -268,80 +320,136 @@ class CurriculumRun {
                   {"train_rows", train},
                   {"statistic_names", statistic_names_}};
     if (envs) state["train_envs"] = envs->GetState();
-    WriteFileAtomic(fresh + "/state.json", state.dump());
-    // Swap in the new checkpoint; a crash at any point leaves a complete one on disk.
-    if (fs::exists(dir)) fs::rename(dir, old);
-    fs::rename(fresh, dir);
-    fs::remove_all(old);
+    checkpoint_.Save(state, [&](const std::string& staging) {
+      if (agent_needed) {
+        fs::create_directories(staging + "/agent");
+        agent_->Save(staging + "/agent");
+      }
+    });
+    last_checkpoint_task_ = envs != nullptr ? next_task : next_task - 1;
+    last_checkpoint_iteration_ = global_iteration_;
     FlushLogs();
   }
 
-  // The complete checkpoint on disk: `checkpoint`, or `checkpoint.old` if a crash interrupted
-  // SaveCheckpoint between its two renames; empty if there is none.
-  std::string CheckpointDir() const {
-    for (const char* name : {"/checkpoint", "/checkpoint.old"}) {
-      if (fs::exists(spec_.dir + name + "/state.json")) return spec_.dir + name;
-    }
-    return "";
-  }
-
-  // Restores the run from its checkpoint; returns true if it stopped mid-task.
+  // Restores the run from its checkpoint (validated against this experiment); returns true if it
+  // stopped mid-task.
   bool LoadCheckpoint(std::unique_ptr<env::VectorEnv>* envs) {
-    const std::string dir = CheckpointDir();
-    if (dir.empty()) return false;  // nothing saved yet: start afresh
-    const Json state = Json::parse(ReadFile(dir + "/state.json"));
-    task_ = state.at("next_task").get<int>();
-    iteration_in_task_ = state.at("iteration_in_task").get<int64_t>();
-    global_iteration_ = state.at("global_iteration").get<int64_t>();
-    total_steps_ = state.at("total_steps").get<int64_t>();
-    eval_count_ = state.at("eval_count").get<int64_t>();
-    previous_wall_ = state.at("wall_seconds").get<double>();
-    const auto seconds = state.at("seconds").get<std::vector<double>>();
+    const auto snapshot = checkpoint_.Load();
+    if (!snapshot) return false;  // nothing saved yet: start afresh
+    const Json& state = snapshot->state;
+    const experiment::StateReader r(state, snapshot->dir + "/state.json");
+    const auto num_tasks = static_cast<int64_t>(tasks_.size());
+    if (state.contains("method") && state["method"] != spec_.method) {
+      r.Fail("method", "is " + state["method"].dump() + "; this run is '" + spec_.method + "'");
+    }
+    if (state.contains("num_tasks") && state["num_tasks"] != num_tasks) {
+      r.Fail("num_tasks", "is " + state["num_tasks"].dump() + "; the experiment has " +
+                              std::to_string(num_tasks) + " tasks");
+    }
+    task_ = static_cast<int>(r.Int("next_task", 0, num_tasks));
+    const bool mid_task = r.Bool("mid_task");
+    if (mid_task && task_ >= num_tasks) r.Fail("mid_task", "is true after the last task");
+    const int64_t max_steps = o_.steps_per_task * num_tasks;
+    global_iteration_ = r.Int("global_iteration", 0, max_steps);
+    iteration_in_task_ = r.Int("iteration_in_task", 0, global_iteration_);
+    const int64_t low = o_.steps_per_task * task_;
+    const int64_t high = o_.steps_per_task * (task_ + (mid_task ? 1 : 0));
+    total_steps_ = r.Int("total_steps", mid_task ? low : high, high);
+    eval_count_ = r.Int("eval_count", 0, global_iteration_ + num_tasks + 1);
+    previous_wall_ = r.Number("wall_seconds", 0.0, 1e12);
+    const auto seconds = r.Numbers("seconds", 4);
+    for (double s : seconds) {
+      if (s < 0) r.Fail("seconds", "holds a negative time");
+    }
     seconds_env_ = seconds[0];
     seconds_inference_ = seconds[1];
     seconds_update_ = seconds[2];
     seconds_eval_ = seconds[3];
-    for (const auto& r : state.at("eval_rows")) eval_rows_.push_back(EvalRowFromJson(r));
-    for (const auto& r : state.at("train_rows")) train_rows_.push_back(TrainRowFromJson(r));
-    statistic_names_ = state.at("statistic_names").get<std::vector<std::string>>();
-    if (spec_.steps_done) spec_.steps_done->fetch_add(total_steps_);
-    if (state.at("has_agent").get<bool>()) {
-      agent_ = NewAgent();
-      agent_->Load(dir + "/agent");
+    statistic_names_ = r.Strings("statistic_names");
+    try {
+      for (const auto& row : r.Array("eval_rows")) eval_rows_.push_back(EvalRowFromJson(row));
+      for (const auto& row : r.Array("train_rows")) train_rows_.push_back(TrainRowFromJson(row));
+    } catch (const Json::exception& e) {
+      r.Fail("eval_rows/train_rows", std::string("holds a malformed row: ") + e.what());
     }
-    const bool mid_task = state.at("mid_task").get<bool>();
+    for (const auto& row : eval_rows_) {
+      if (row.returns.size() != tasks_.size() || row.iteration > global_iteration_) {
+        r.Fail("eval_rows", "holds a row that does not fit this experiment");
+      }
+    }
+    if (static_cast<int64_t>(train_rows_.size()) != global_iteration_) {
+      r.Fail("train_rows", "holds " + std::to_string(train_rows_.size()) + " rows for " +
+                               std::to_string(global_iteration_) + " iterations");
+    }
+    for (const auto& row : train_rows_) {
+      if (row.values.size() != statistic_names_.size()) {
+        r.Fail("train_rows", "holds a row of " + std::to_string(row.values.size()) +
+                                 " statistics for the " + std::to_string(statistic_names_.size()) +
+                                 " names of statistic_names");
+      }
+      if (row.task < 0 || row.task >= num_tasks) {
+        r.Fail("train_rows", "holds a row of task " + std::to_string(row.task));
+      }
+    }
+    if (!train_rows_.empty() && train_rows_.back().env_steps != total_steps_) {
+      r.Fail("total_steps", "disagrees with the last training row");
+    }
+    const bool has_agent = r.Bool("has_agent");
+    const bool agent_expected = ste_ ? mid_task : (task_ > 0 || mid_task);
+    if (has_agent != agent_expected) {
+      r.Fail("has_agent", has_agent ? "is true where no agent is kept"
+                                    : "is false, but this point of the run needs the agent");
+    }
+    if (spec_.steps_done) spec_.steps_done->fetch_add(total_steps_);
+    if (has_agent) {
+      agent_ = NewAgent();
+      try {
+        agent_->Load(snapshot->dir + "/agent");
+      } catch (const std::exception& e) {
+        throw RuntimeFailure("checkpoint " + snapshot->dir +
+                             "/agent cannot be loaded: " + FirstLine(e));
+      }
+      if (agent_->StatisticNames() != statistic_names_) {
+        r.Fail("statistic_names", "do not match the method's statistics");
+      }
+    }
     if (mid_task) {
       *envs = MakeVector(tasks_[static_cast<size_t>(task_)], o_.num_workers);
-      (*envs)->SetState(state.at("train_envs"));
+      try {
+        (*envs)->SetState(r.At("train_envs"));
+      } catch (const std::exception& e) {
+        r.Fail("train_envs", "cannot be restored: " + FirstLine(e));
+      }
     }
+    last_checkpoint_task_ = mid_task ? task_ : task_ - 1;
+    last_checkpoint_iteration_ = global_iteration_;
     return mid_task;
   }
 
-  Json Summary(const std::vector<double>& final_eval) const {
-    double total = 0;
+  CurriculumSummary Summary(const std::vector<double>& final_eval) const {
+    CurriculumSummary s;
+    s.run.experiment = o_.experiment;
+    s.run.method = spec_.method;
+    s.run.seed = spec_.seed;
+    s.run.wall_seconds = previous_wall_ + Since(start_);
+    s.run.env_steps = total_steps_;
+    const auto& type = MethodRegistry::Global().Get(spec_.method, "method");
+    s.run.single_task_expert = type.single_task_expert;
+    s.run.reports_forward_transfer = type.reports_forward_transfer;
+    s.run.timing.seconds_env = seconds_env_;
+    s.run.timing.seconds_inference = seconds_inference_;
+    s.run.timing.seconds_update = seconds_update_;
+    s.run.timing.seconds_evaluation = seconds_eval_;
+    s.run.timing.env_steps_per_second =
+        s.run.wall_seconds > 0 ? total_steps_ / s.run.wall_seconds : 0.0;
     for (const auto& row : eval_rows_) {
       for (double v : row.returns) {
-        if (!std::isnan(v)) total += v;
+        if (!std::isnan(v)) s.total_eval += v;
       }
     }
-    Json final_json = Json::array();
-    for (double v : final_eval) final_json.push_back(std::isnan(v) ? Json(nullptr) : Json(v));
-    const double wall = previous_wall_ + Since(start_);
-    return {{"experiment", o_.experiment},
-            {"method", spec_.method},
-            {"seed", spec_.seed},
-            {"wall_seconds", wall},
-            {"env_steps", total_steps_},
-            {"total_eval", total},
-            {"forward_transfer", {{"mean", nullptr}, {"per_task", Json::array()}}},
-            {"final_eval", final_json},
-            {"task_names", task_names_},
-            {"timing",
-             {{"seconds_env", seconds_env_},
-              {"seconds_inference", seconds_inference_},
-              {"seconds_update", seconds_update_},
-              {"seconds_evaluation", seconds_eval_},
-              {"env_steps_per_second", wall > 0 ? total_steps_ / wall : 0.0}}}};
+    for (double v : final_eval) s.final_eval.push_back(OptionalValue(v));
+    s.task_names = task_names_;
+    return s;
   }
 
   Json Finish() {
@@ -361,32 +469,48 @@ class CurriculumRun {
       if (!analysis.empty()) WriteFileAtomic(spec_.dir + "/analysis.json", analysis.dump(1));
     }
     FlushLogs();
-    Json summary = Summary(final_eval);
-    WriteFileAtomic(spec_.dir + "/summary.json", summary.dump(2) + "\n");
-    return summary;
+    const CurriculumSummary summary = Summary(final_eval);
+    summary.Write(spec_.dir + "/summary.json");
+    return summary.ToJson();
   }
 
   RunOutcome EvaluateOnly() {
-    RunOutcome outcome;
-    const std::string dir = CheckpointDir();
-    if (dir.empty()) {
-      throw UsageError("eval_only: no checkpoint in " + spec_.dir + "; train the run first");
+    const auto snapshot = checkpoint_.Load();
+    if (!snapshot) {
+      throw UsageError("--eval-only: no checkpoint in " + spec_.dir + "; train the run first");
     }
-    const Json state = Json::parse(ReadFile(dir + "/state.json"));
-    if (!state.at("has_agent").get<bool>()) {
-      throw UsageError("eval_only: the checkpoint in " + dir + " holds no trained agent");
+    const experiment::StateReader r(snapshot->state, snapshot->dir + "/state.json");
+    const auto num_tasks = static_cast<int64_t>(tasks_.size());
+    if (!r.Bool("has_agent")) {
+      throw UsageError("--eval-only: the checkpoint in " + snapshot->dir +
+                       " holds no trained agent" +
+                       (ste_ ? " (a single-task expert keeps none after its last task)" : ""));
     }
-    task_ = state.at("next_task").get<int>() - 1;
+    task_ = static_cast<int>(r.Int("next_task", 0, num_tasks)) - 1;
+    // The final evaluation of an uninterrupted run used this evaluation count's seeds.
+    eval_count_ = r.Int("eval_count", 0, std::numeric_limits<int32_t>::max());
     agent_ = NewAgent();
-    agent_->Load(dir + "/agent");
+    try {
+      agent_->Load(snapshot->dir + "/agent");
+    } catch (const std::exception& e) {
+      throw RuntimeFailure("checkpoint " + snapshot->dir +
+                           "/agent cannot be loaded: " + FirstLine(e));
+    }
     start_ = Clock::now();
     const auto returns = EvaluateTasks(false);
-    Json out = {{"method", spec_.method}, {"seed", spec_.seed}, {"task_names", task_names_}};
+    Json out = {{"method", spec_.method},
+                {"seed", spec_.seed},
+                {"task_names", task_names_},
+                {"checkpoint",
+                 {{"next_task", task_ + 1},
+                  {"mid_task", r.Bool("mid_task")},
+                  {"global_iteration", r.At("global_iteration")}}}};
     Json values = Json::array();
-    for (double v : returns) values.push_back(v);
+    for (double v : returns) values.push_back(std::isnan(v) ? Json(nullptr) : Json(v));
     out["eval"] = values;
     WriteFileAtomic(spec_.dir + "/eval_only.json", out.dump(2) + "\n");
-    outcome.completed = true;
+    RunOutcome outcome;
+    outcome.status = RunStatus::kCompleted;
     outcome.summary = out;
     return outcome;
   }
@@ -395,6 +519,7 @@ class CurriculumRun {
   const CurriculumOptions& o_;
   const std::vector<TaskSpec>& tasks_;
   const bool ste_;
+  experiment::RunCheckpoint checkpoint_;
   std::vector<std::string> task_names_;
   AgentContext context_;
   std::unique_ptr<Agent> agent_;
@@ -407,6 +532,8 @@ class CurriculumRun {
   int64_t global_iteration_ = 0;
   int64_t total_steps_ = 0;
   int64_t eval_count_ = 0;
+  int last_checkpoint_task_ = -1;
+  int64_t last_checkpoint_iteration_ = -1;
   Clock::time_point start_ = Clock::now();
   double previous_wall_ = 0;
   double seconds_env_ = 0, seconds_inference_ = 0, seconds_update_ = 0, seconds_eval_ = 0;

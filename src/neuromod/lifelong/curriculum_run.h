@@ -1,6 +1,11 @@
 // One curriculum run: one method, one seed, into DIR/<method>/seed<k>/ (see curriculum.h).
-// Checkpoints at task boundaries and every `checkpoint_interval` iterations; a resumed run
-// continues to the same result as an uninterrupted one (same seed and thread count).
+//
+// Checkpoints (experiment/run_checkpoint.h) at task boundaries, every `checkpoint_interval`
+// iterations and when a stop is requested (Ctrl-C, SIGTERM); a run resumed from any of them ends
+// byte-identical (eval.csv, train.csv, summary.json figures) to an uninterrupted one with the
+// same seed, and `eval_only` on the final checkpoint reproduces the final evaluation. A
+// checkpoint is validated field by field against the experiment before use; a NaN/Inf in a
+// loss, gradient or parameter stops the run with the last good checkpoint named.
 #ifndef NEUROMOD_LIFELONG_CURRICULUM_RUN_H_
 #define NEUROMOD_LIFELONG_CURRICULUM_RUN_H_
 
@@ -9,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "neuromod/experiment/experiment.h"
 #include "neuromod/lifelong/curriculum.h"
 #include "neuromod/lifelong/run_log.h"
 
@@ -24,15 +30,17 @@ struct RunSpec {
   bool resume = false;
   bool eval_only = false;
   std::atomic<int64_t>* steps_done = nullptr;  // progress counter shared by parallel runs
-  // Testing hook: stop (as if killed) after this many global iterations; 0 = never.
+  // Testing hook: stop (as if killed, without a checkpoint) after this many global iterations;
+  // 0 = never.
   int64_t stop_after_iterations = 0;
 };
 
 struct RunOutcome {
-  bool completed = false;
-  std::string error;  // non-empty: the run failed (message says what was kept)
+  experiment::RunStatus status = experiment::RunStatus::kFailed;
+  std::string error;  // what failed (or why it stopped) and what was kept
   std::vector<EvalRow> eval_rows;
   Json summary;
+  bool completed() const { return status == experiment::RunStatus::kCompleted; }
 };
 
 // Single-task-expert methods train a fresh agent on each task alone.

@@ -156,7 +156,7 @@ TEST(Curriculum, EvaluatesEveryTaskOnScheduleAndLearnsWhatTheAgentKnows) {
   Fixture f;
   const auto dir = Temp("schedule");
   const RunOutcome out = ExecuteRun(f.Spec("test-scripted", dir.string()));
-  ASSERT_TRUE(out.completed) << out.error;
+  ASSERT_TRUE(out.completed()) << out.error;
   // 128 steps per task / 32 steps per iteration = 4 iterations per task, eval after each.
   ASSERT_EQ(out.eval_rows.size(), 8u);
   for (size_t r = 0; r < 8; ++r) {
@@ -186,17 +186,17 @@ TEST(Curriculum, ResumeAfterAKillEqualsAnUninterruptedRun) {
   Fixture f;
   const auto straight = Temp("straight");
   const auto resumed = Temp("resumed");
-  ASSERT_TRUE(ExecuteRun(f.Spec("test-scripted", straight.string())).completed);
+  ASSERT_TRUE(ExecuteRun(f.Spec("test-scripted", straight.string())).completed());
   // Checkpoints fall at iterations 3 (mid task a), 4 (task boundary) and 6 (mid task b): stop
   // before any checkpoint, after the boundary one, and after a mid-task one.
   for (int64_t stop : {2, 5, 7}) {
     fs::remove_all(resumed);
     RunSpec first = f.Spec("test-scripted", resumed.string());
     first.stop_after_iterations = stop;
-    EXPECT_FALSE(ExecuteRun(first).completed);
+    EXPECT_FALSE(ExecuteRun(first).completed());
     RunSpec second = f.Spec("test-scripted", resumed.string());
     second.resume = true;
-    ASSERT_TRUE(ExecuteRun(second).completed);
+    ASSERT_TRUE(ExecuteRun(second).completed());
     EXPECT_EQ(ReadFile((straight / "eval.csv").string()), ReadFile((resumed / "eval.csv").string()))
         << "stop " << stop;
     EXPECT_EQ(ReadFile((straight / "train.csv").string()),
@@ -211,7 +211,7 @@ TEST(Curriculum, SingleTaskExpertEvaluatesOnlyItsTaskInItsWindow) {
   Fixture f;
   const auto dir = Temp("ste");
   const RunOutcome out = ExecuteRun(f.Spec("test-scripted-ste", dir.string()));
-  ASSERT_TRUE(out.completed) << out.error;
+  ASSERT_TRUE(out.completed()) << out.error;
   ASSERT_EQ(out.eval_rows.size(), 8u);
   EXPECT_FALSE(std::isnan(out.eval_rows[0].returns[0]));
   EXPECT_TRUE(std::isnan(out.eval_rows[0].returns[1]));

@@ -1,5 +1,6 @@
 #include "neuromod/lifelong/forward_transfer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -7,6 +8,7 @@
 
 #include "neuromod/core/config.h"
 #include "neuromod/core/files.h"
+#include "neuromod/lifelong/curriculum_summary.h"
 #include "neuromod/lifelong/run_log.h"
 #include "neuromod/metrics/lifelong_metrics.h"
 
@@ -68,34 +70,61 @@ ForwardTransfer ComputeTrainingForwardTransfer(const std::vector<TrainRow>& rows
 }
 
 namespace {
-Json ToJson(const ForwardTransfer& ft) {
-  Json per_task = Json::array();
-  for (double v : ft.per_task) per_task.push_back(std::isnan(v) ? Json(nullptr) : Json(v));
-  return {{"mean", std::isnan(ft.mean) ? Json(nullptr) : Json(ft.mean)}, {"per_task", per_task}};
+
+ForwardTransferSummary ToSummary(const ForwardTransfer& ft) {
+  ForwardTransferSummary out;
+  out.mean = OptionalValue(ft.mean);
+  for (double v : ft.per_task) out.per_task.push_back(OptionalValue(v));
+  return out;
 }
+
+// The single-task-expert method directories under `out_dir` (their summaries say so).
+std::vector<fs::path> ExpertMethodDirs(const std::string& out_dir) {
+  std::vector<fs::path> out;
+  for (const auto& method_dir : fs::directory_iterator(out_dir)) {
+    if (!method_dir.is_directory()) continue;
+    for (const auto& seed_dir : fs::directory_iterator(method_dir.path())) {
+      const fs::path summary = seed_dir.path() / "summary.json";
+      if (!fs::exists(summary)) continue;
+      if (CurriculumSummary::Read(summary.string()).run.single_task_expert) {
+        out.push_back(method_dir.path());
+      }
+      break;
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 void AttachForwardTransfer(const std::string& out_dir, size_t num_tasks) {
   if (!fs::exists(out_dir)) return;
+  const auto experts = ExpertMethodDirs(out_dir);
+  if (experts.empty()) return;
+  const fs::path& expert_dir = experts.front();  // one expert method per experiment (ste)
   for (const auto& method_dir : fs::directory_iterator(out_dir)) {
-    if (!method_dir.is_directory() || method_dir.path().filename() == "ste") continue;
+    if (!method_dir.is_directory() ||
+        std::find(experts.begin(), experts.end(), method_dir.path()) != experts.end()) {
+      continue;
+    }
     for (const auto& seed_dir : fs::directory_iterator(method_dir.path())) {
       const fs::path summary_path = seed_dir.path() / "summary.json";
-      const fs::path ste = fs::path(out_dir) / "ste" / seed_dir.path().filename();
-      if (!fs::exists(summary_path) || !fs::exists(ste / "eval.csv") ||
-          !fs::exists(ste / "train.csv")) {
+      const fs::path ste = expert_dir / seed_dir.path().filename();
+      if (!fs::exists(summary_path) || !fs::exists(ste / "summary.json") ||
+          !fs::exists(ste / "eval.csv") || !fs::exists(ste / "train.csv")) {
         continue;
       }
       const auto rows = ReadEvalCsv((seed_dir.path() / "eval.csv").string(), nullptr);
       const auto expert = ReadEvalCsv((ste / "eval.csv").string(), nullptr);
       const auto train = ReadTrainCsv((seed_dir.path() / "train.csv").string());
       const auto expert_train = ReadTrainCsv((ste / "train.csv").string());
-      Json summary = Json::parse(ReadFile(summary_path.string()));
-      summary["forward_transfer"] =
-          ToJson(ComputeTrainingForwardTransfer(train, expert_train, num_tasks));
-      summary["forward_transfer_evaluation"] =
-          ToJson(ComputeForwardTransfer(rows, expert, num_tasks));
-      WriteFileAtomic(summary_path.string(), summary.dump(2) + "\n");
+      CurriculumSummary summary = CurriculumSummary::Read(summary_path.string());
+      summary.forward_transfer =
+          ToSummary(ComputeTrainingForwardTransfer(train, expert_train, num_tasks));
+      summary.forward_transfer_evaluation =
+          ToSummary(ComputeForwardTransfer(rows, expert, num_tasks));
+      summary.Write(summary_path.string());
     }
   }
 }

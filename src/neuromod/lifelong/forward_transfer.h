@@ -30,7 +30,8 @@ ForwardTransfer ComputeForwardTransfer(const std::vector<EvalRow>& rows,
 ForwardTransfer ComputeTrainingForwardTransfer(const std::vector<TrainRow>& rows,
                                                const std::vector<TrainRow>& expert,
                                                size_t num_tasks);
-// For every DIR/<method>/seed<k>/summary.json (method ≠ ste) whose DIR/ste/seed<k> exists,
+// For every DIR/<method>/seed<k>/summary.json of a learner whose single-task expert run of the
+// same seed exists (the method whose summaries say single_task_expert, e.g. DIR/ste/seed<k>),
 // writes "forward_transfer" (training curves) and "forward_transfer_evaluation" (evaluation
 // windows), each {"mean", "per_task"}, into the summary.
 void AttachForwardTransfer(const std::string& out_dir, size_t num_tasks);

@@ -77,12 +77,16 @@ MaskedLayer::MaskedLayer(std::vector<int64_t> weight_shape, int64_t fan_in,
   if (options.combination() != MaskCombination::kRandom) {
     beta_ = register_parameter("beta", torch::zeros({options.num_tasks(), options.num_tasks()}));
   }
+  // A buffer, so that module save/load carries it: after a reload, tasks already learned must be
+  // evaluated with their own consolidated scores, not through the combination.
+  tasks_learned_ = register_buffer("tasks_learned", torch::zeros({1}, torch::kLong));
 }
 
 void MaskedLayer::SetTask(int task, bool new_task) {
   NEUROMOD_CHECK(task >= 0 && task < options_.num_tasks(), "task ", task, " out of range [0, ",
                  options_.num_tasks(), ")");
   task_ = task;
+  SyncTasksLearned();
   if (new_task && options_.combination() != MaskCombination::kRandom && task > 0) {
     torch::NoGradGuard no_grad;
     const std::vector<double> init = InitialCoefficients(options_.combination(), task);
@@ -162,7 +166,19 @@ void MaskedLayer::EndTask() {
     scores_[static_cast<size_t>(task_)].copy_(consolidated);
   }
   num_tasks_learned_ = std::max(num_tasks_learned_, task_ + 1);
+  tasks_learned_.fill_(static_cast<int64_t>(num_tasks_learned_));
   cached_task_ = -1;
+}
+
+void MaskedLayer::SyncTasksLearned() {
+  const auto learned = tasks_learned_.item<int64_t>();
+  NEUROMOD_CHECK(learned >= 0 && learned <= options_.num_tasks(), "a masked layer records ",
+                 learned, " learned tasks of ", options_.num_tasks());
+  if (learned != num_tasks_learned_) {
+    num_tasks_learned_ = static_cast<int>(learned);
+    cached_task_ = -1;
+    previous_task_ = -1;
+  }
 }
 
 torch::Tensor MaskedLayer::Mask(int task) const {

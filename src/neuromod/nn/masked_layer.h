@@ -38,7 +38,8 @@ class MaskedLayer : public torch::nn::Module {
               at::Generator generator);
 
   // Selects the scores used by the forward pass. `new_task` (first training of the task)
-  // initialises β[task, 0..task] for LC/BLC.
+  // initialises β[task, 0..task] for LC/BLC. Also re-reads the learned-task count from its
+  // buffer, which module load may have replaced.
   void SetTask(int task, bool new_task);
   // End of training on the current task: consolidation (LC/BLC, new task t > 0) and bookkeeping.
   void EndTask();
@@ -73,6 +74,7 @@ class MaskedLayer : public torch::nn::Module {
 
  private:
   void RefreshPrevious();
+  void SyncTasksLearned();
 
   MaskedLayerOptions options_;
   int64_t fan_in_;
@@ -81,6 +83,7 @@ class MaskedLayer : public torch::nn::Module {
   torch::Tensor beta_;                 // [T, T] (LC/BLC only)
   int task_ = 0;
   int num_tasks_learned_ = 0;
+  torch::Tensor tasks_learned_;  // [1] int64 buffer mirroring num_tasks_learned_ (checkpointed)
   // Detached S_0 .. S_{t-1} stacked as [t, numel] for the combination (rebuilt if they change).
   torch::Tensor previous_;
   std::vector<int64_t> previous_versions_;

@@ -53,9 +53,11 @@ std::string FormatInterval(double lo, double hi, int decimals) {
 std::vector<TableColumn> ThesisResultColumns() { return {{"Total Eval", 1}, {"Fwd Trnsf.", 2}}; }
 
 std::string ResultsTable(const std::vector<TableColumn>& columns,
-                         const std::vector<ResultRow>& rows) {
+                         const std::vector<ResultRow>& rows,
+                         const std::vector<std::string>& extra_headers) {
   std::vector<std::string> header = {"Method"};
   for (const auto& column : columns) header.push_back(column.header);
+  for (const auto& h : extra_headers) header.push_back(h);
   std::string table = Line(header) + Separator(header.size());
   for (const auto& row : rows) {
     if (row.cells.size() != columns.size()) {
@@ -67,6 +69,9 @@ std::string ResultsTable(const std::vector<TableColumn>& columns,
       cells.push_back(row.cells[c] ? FormatMeanInterval(*row.cells[c], columns[c].decimals)
                                    : kDash);
     }
+    for (size_t e = 0; e < extra_headers.size(); ++e) {
+      cells.push_back(e < row.extra.size() && !row.extra[e].empty() ? row.extra[e] : kDash);
+    }
     table += Line(cells);
   }
   return table;
@@ -75,10 +80,8 @@ std::string ResultsTable(const std::vector<TableColumn>& columns,
 SignificanceCell CompareSamples(std::span<const double> reference, std::span<const double> other,
                                 Rng& rng, const metrics::BootstrapOptions& options) {
   SignificanceCell cell;
-  if (reference.empty() || other.empty()) return cell;
-  if (reference.size() >= 2 && other.size() >= 2) {
-    cell.p_value = metrics::WelchTTest(reference, other).p_value;
-  }
+  if (reference.size() < 2 || other.size() < 2) return cell;
+  cell.p_value = metrics::WelchTTest(reference, other).p_value;
   cell.interval = metrics::BootstrapMeanDifference(reference, other, rng, options);
   return cell;
 }

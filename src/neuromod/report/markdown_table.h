@@ -42,20 +42,24 @@ struct ResultRow {
   std::string method;
   // One entry per column; nullopt prints "—".
   std::vector<std::optional<metrics::MeanInterval>> cells;
+  // Free-text cells after the numeric ones (e.g. the thesis's figures), one per extra header.
+  std::vector<std::string> extra = {};
 };
 
-// | Method | <headers...> |, then one line per row. Throws UsageError if a row's cell count
-// differs from the column count.
+// | Method | <headers...> | <extra headers...> |, then one line per row. Throws UsageError if a
+// row's cell count differs from the column count.
 std::string ResultsTable(const std::vector<TableColumn>& columns,
-                         const std::vector<ResultRow>& rows);
+                         const std::vector<ResultRow>& rows,
+                         const std::vector<std::string>& extra_headers = {});
 
 struct SignificanceCell {
   std::optional<double> p_value;  // nullopt where the test is undefined (fewer than 2 samples)
   std::optional<metrics::BootstrapInterval> interval;
 };
 
-// Welch p-value (if both samples have >= 2 values) and bootstrap CI of mean(reference) −
-// mean(other); nullopt cell parts where a sample is empty.
+// Welch p-value and bootstrap CI of mean(reference) − mean(other), both only when each sample
+// has at least 2 values (with one value per group a test is undefined and a bootstrap interval
+// degenerates to a point); an empty cell otherwise.
 SignificanceCell CompareSamples(std::span<const double> reference, std::span<const double> other,
                                 Rng& rng, const metrics::BootstrapOptions& options = {});
 

@@ -69,10 +69,10 @@ TEST(MarkdownTableTest, CompareSamplesComputesWelchAndBootstrap) {
   EXPECT_DOUBLE_EQ(cell.interval->estimate, -3.5);
   EXPECT_LT(cell.interval->lo, -3.5);
   EXPECT_GT(cell.interval->hi, -3.5);
-  // One value in a sample: no Welch test, but a bootstrap interval.
+  // One value in a sample: neither a Welch test nor a (degenerate, [d, d]) bootstrap interval.
   const SignificanceCell single = CompareSamples(std::vector<double>{3}, other, rng);
   EXPECT_FALSE(single.p_value.has_value());
-  EXPECT_TRUE(single.interval.has_value());
+  EXPECT_FALSE(single.interval.has_value());
   EXPECT_FALSE(CompareSamples(std::vector<double>{}, other, rng).interval.has_value());
 }
 

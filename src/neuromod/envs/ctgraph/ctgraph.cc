@@ -266,9 +266,8 @@ CTGraph::CTGraph(const CTGraphOptions& options)
   set_range(StateType::kEnd, options_.graph_ends[0], options_.graph_ends[1]);
   set_range(StateType::kCrash, 1, 1);
 
-  dataset_ = onehot_ ? ComputeOneHotSet(options_.nr_of_images, options_.noise_on_images_on_read)
-                     : ComputeRandomSet(static_cast<uint32_t>(options_.image_seed),
-                                        options_.nr_of_images, options_.noise_on_images_on_read);
+  dataset_ = SharedDataset(onehot_, static_cast<uint32_t>(options_.image_seed),
+                           options_.nr_of_images, options_.noise_on_images_on_read);
   read_scratch_.assign(obs_bytes_, 0.0);
   if (onehot_) {
     observation_space_ =
@@ -431,7 +430,7 @@ int CTGraph::ImageIndex() {
 
 void CTGraph::Emit(int index, std::span<std::byte> obs) {
   current_image_ = index;
-  const uint8_t* src = dataset_.data() + static_cast<size_t>(index) * obs_bytes_;
+  const uint8_t* src = dataset_->data() + static_cast<size_t>(index) * obs_bytes_;
   auto* dst = reinterpret_cast<uint8_t*>(obs.data());
   if (deterministic_reads_) {
     std::memcpy(dst, src, obs_bytes_);
@@ -577,7 +576,7 @@ std::vector<env::LabelledObservation> CTGraph::DistinctObservations() const {
   for (int i = 0; i < options_.nr_of_images; ++i) {
     env::LabelledObservation o;
     o.label = std::to_string(i) + " " + std::string(type_of(i));
-    const auto* begin = dataset_.data() + static_cast<size_t>(i) * obs_bytes_;
+    const auto* begin = dataset_->data() + static_cast<size_t>(i) * obs_bytes_;
     o.pixels.assign(begin, begin + obs_bytes_);
     result.push_back(std::move(o));
   }

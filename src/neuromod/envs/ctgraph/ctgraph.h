@@ -36,6 +36,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -126,7 +127,7 @@ class CTGraph : public env::Environment {
   int current_image() const { return current_image_; }
   const CTGraphOptions& options() const { return options_; }
   // The whole dataset (nr_of_images observations of observation_space().bytes() each).
-  std::span<const uint8_t> dataset() const { return dataset_; }
+  std::span<const uint8_t> dataset() const { return *dataset_; }
 
  private:
   void CheckBuffer(std::span<std::byte> obs) const;
@@ -155,8 +156,8 @@ class CTGraph : public env::Environment {
   // Index range [start, start + size) per state type (home, wait, decision, end, crash).
   std::array<int, 5> range_start_{};
   std::array<int, 5> range_size_{};
-  std::vector<uint8_t> dataset_;
-  std::vector<double> read_scratch_;  // noisy image before rotation on read
+  std::shared_ptr<const std::vector<uint8_t>> dataset_;  // shared between instances
+  std::vector<double> read_scratch_;                     // noisy image before rotation on read
 
   // Episode state.
   StateType state_ = StateType::kHome;

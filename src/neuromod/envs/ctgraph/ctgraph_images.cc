@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <numbers>
+#include <tuple>
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/random/numpy_random_state.h"
@@ -111,6 +114,21 @@ std::vector<uint8_t> ComputeOneHotSet(int count, int noise_on_read) {
         static_cast<uint8_t>(254 - noise_on_read);
   }
   return dataset;
+}
+
+std::shared_ptr<const std::vector<uint8_t>> SharedDataset(bool one_hot, uint32_t seed, int count,
+                                                          int noise_on_read) {
+  using Key = std::tuple<bool, uint32_t, int, int>;
+  static std::mutex mutex;
+  static std::map<Key, std::weak_ptr<const std::vector<uint8_t>>> cache;
+  const Key key{one_hot, one_hot ? 0u : seed, count, noise_on_read};
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto existing = cache[key].lock()) return existing;
+  auto fresh = std::make_shared<const std::vector<uint8_t>>(
+      one_hot ? ComputeOneHotSet(count, noise_on_read)
+              : ComputeRandomSet(seed, count, noise_on_read));
+  cache[key] = fresh;
+  return fresh;
 }
 
 }  // namespace neuromod::envs::ctgraph

@@ -18,6 +18,7 @@
 #define NEUROMOD_ENVS_CTGRAPH_CTGRAPH_IMAGES_H_
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -44,6 +45,12 @@ std::vector<uint8_t> ComputeRandomSet(uint32_t seed, int count, int noise_on_rea
 
 // The 1D dataset: `count` one-hot vectors of count + 1 bytes each, in index order.
 std::vector<uint8_t> ComputeOneHotSet(int count, int noise_on_read);
+
+// The dataset of (mode, seed, count, noise), computed once and shared, read-only, by every
+// CT-graph instance that uses it (PENN-A and vectorised runs create environments by the
+// thousand); released when its last user goes. Thread-safe.
+std::shared_ptr<const std::vector<uint8_t>> SharedDataset(bool one_hot, uint32_t seed, int count,
+                                                          int noise_on_read);
 
 }  // namespace neuromod::envs::ctgraph
 

@@ -802,3 +802,19 @@ TEST(CTGraphTest, EveryShippedConfigLoadsAndIsSolvable) {
 
 }  // namespace
 }  // namespace neuromod::envs::ctgraph
+
+namespace neuromod::envs::ctgraph {
+namespace {
+
+TEST(CTGraphDataset, InstancesShareOneReadOnlyDataset) {
+  CTGraph a(CTGraphOptions{}), b(CTGraphOptions{});
+  EXPECT_EQ(a.dataset().data(), b.dataset().data());  // computed once
+  CTGraphOptions other;
+  other.image_seed = 2;
+  CTGraph c(other);
+  EXPECT_NE(a.dataset().data(), c.dataset().data());
+  EXPECT_EQ(a.dataset().size(), c.dataset().size());
+}
+
+}  // namespace
+}  // namespace neuromod::envs::ctgraph

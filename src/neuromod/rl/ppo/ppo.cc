@@ -65,20 +65,32 @@ const Schema<PpoOptions>& PpoSchema() {
            .Add("learning_rate", &PpoOptions::learning_rate, "RMSprop learning rate", AtLeast(0.0))
            .Add("rmsprop_alpha", &PpoOptions::rmsprop_alpha, "RMSprop smoothing constant",
                 InRange(0.0, 1.0))
-           .Add("rmsprop_eps", &PpoOptions::rmsprop_eps, "RMSprop epsilon", AtLeast(0.0))
+           .Add("rmsprop_eps", &PpoOptions::rmsprop_eps, "RMSprop epsilon", InRange(0.0, 1.0))
            .Add("rollout_length", &PpoOptions::rollout_length, "steps per worker per iteration",
-                AtLeast(1))
+                InRange(1, 1 << 20))
            .Add("num_mini_batches", &PpoOptions::num_mini_batches,
-                "minibatches per epoch (batch = samples / this)", AtLeast(1))
-           .Add("optimization_epochs", &PpoOptions::optimization_epochs, "PPO epochs", AtLeast(1))
+                "minibatches per epoch (batch = samples / this)", InRange(1, 1 << 20))
+           .Add("optimization_epochs", &PpoOptions::optimization_epochs, "PPO epochs",
+                InRange(1, 10000))
            .Add("reference_batcher", &PpoOptions::reference_batcher,
                 "reproduce the never-reset Batcher (one effective epoch)")
            .Add("gradient_clip", &PpoOptions::gradient_clip, "global gradient-norm clip",
                 AtLeast(0.0))
-           .Add("hidden_sizes", &PpoOptions::hidden_sizes, "trunk hidden layer sizes")
+           .Add("hidden_sizes", &PpoOptions::hidden_sizes, "trunk hidden layer sizes",
+                Check<std::vector<int64_t>>(
+                    [](const std::vector<int64_t>& sizes) -> std::optional<std::string> {
+                      const bool ok = !sizes.empty() && sizes.size() <= 64 &&
+                                      std::all_of(sizes.begin(), sizes.end(),
+                                                  [](int64_t n) { return n >= 1 && n <= 65536; });
+                      if (ok) return std::nullopt;
+                      return "a non-empty list of at most 64 layer sizes, each in [1, 65536]";
+                    }))
            .Add("observation_scale", &PpoOptions::observation_scale,
                 "factor applied to uint8 observations (1/255: CT-graph; 1: MiniGrid indices)",
-                InRange(0.0, 1.0));
+                InRange(0.0, 1.0))
+           .Add("bootstrap_on_truncation", &PpoOptions::bootstrap_on_truncation,
+                "bootstrap from V(final observation) when a time limit cuts an episode (the "
+                "reference treats truncation as termination)");
   return *schema;
 }
 
@@ -122,7 +134,8 @@ torch::Tensor ObservationEncoder::Encode(std::span<const std::byte> obs, int bat
 ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
                                                  const torch::Tensor& masks,
                                                  const torch::Tensor& values, double gamma,
-                                                 double gae_tau, bool use_gae) {
+                                                 double gae_tau, bool use_gae,
+                                                 const torch::Tensor& truncation_values) {
   const int64_t steps = rewards.size(0);
   const int64_t workers = rewards.size(1);
   NEUROMOD_CHECK(values.size(0) == steps + 1, "values must hold V(s_T) as the last row");
@@ -135,6 +148,12 @@ ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
   in.rewards = r.data_ptr<float>();
   in.continues = m.data_ptr<float>();
   in.values = v.data_ptr<float>();
+  torch::Tensor u;
+  if (truncation_values.defined()) {
+    u = truncation_values.contiguous();
+    NEUROMOD_CHECK(u.numel() == steps * workers, "truncation values must be [T, N]");
+    in.truncation_values = u.data_ptr<float>();
+  }
   AdvantageOptions o;
   o.gamma = gamma;
   o.tau = gae_tau;
@@ -312,7 +331,8 @@ RolloutStorage::RolloutStorage(int64_t steps, int64_t workers, int64_t obs_dim)
       log_probs(torch::zeros({steps, workers})),
       values(torch::zeros({steps + 1, workers})),
       rewards(torch::zeros({steps, workers})),
-      masks(torch::zeros({steps, workers})) {}
+      masks(torch::zeros({steps, workers})),
+      truncation_values(torch::zeros({steps, workers})) {}
 
 Ppo::Ppo(const PpoOptions& options, std::shared_ptr<ActorCriticImpl> network,
          std::vector<torch::Tensor> trainable, at::Generator generator, ObservationEncoder encoder)
@@ -350,6 +370,8 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& sta
   float* values = s.values.data_ptr<float>();
   float* rewards = s.rewards.data_ptr<float>();
   float* masks = s.masks.data_ptr<float>();
+  float* truncation =
+      options_.bootstrap_on_truncation ? s.truncation_values.data_ptr<float>() : nullptr;
   double seconds_env = 0.0, seconds_inference = 0.0;
   for (int64_t t = 0; t <= steps; ++t) {
     auto start = std::chrono::steady_clock::now();
@@ -378,13 +400,19 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& sta
     const auto r = envs.rewards();
     const auto term = envs.terminated();
     const auto trunc = envs.truncated();
+    int truncated = 0;
     for (int w = 0; w < workers; ++w) {
       rewards[t * workers + w] = static_cast<float>(r[static_cast<size_t>(w)]);
       const bool done = term[static_cast<size_t>(w)] || trunc[static_cast<size_t>(w)];
       masks[t * workers + w] = done ? 0.0f : 1.0f;
       if (done) stats.episode_returns.push_back(envs.episode_returns()[static_cast<size_t>(w)]);
+      if (options_.bootstrap_on_truncation) {
+        truncation[t * workers + w] = 0.0f;
+        truncated += trunc[static_cast<size_t>(w)] && !term[static_cast<size_t>(w)];
+      }
     }
     seconds_env += Seconds(start);
+    if (truncated > 0) BootstrapTruncated(envs, label, truncation + t * workers);
   }
   stats.env_steps += steps * workers;
   stats.seconds_env += seconds_env;
@@ -395,7 +423,8 @@ PpoSamples Ppo::ProcessRollout() const {
   NEUROMOD_CHECK(storage_ != nullptr, "no rollout collected");
   const RolloutStorage& s = *storage_;
   const ReturnsAndAdvantages ra = ComputeReturnsAndAdvantages(
-      s.rewards, s.masks, s.values, options_.gamma, options_.gae_tau, options_.use_gae);
+      s.rewards, s.masks, s.values, options_.gamma, options_.gae_tau, options_.use_gae,
+      options_.bootstrap_on_truncation ? s.truncation_values : torch::Tensor());
   const int64_t m = s.actions.numel();
   return {s.states.reshape({m, -1}).clone(), s.actions.reshape({m}).clone(),
           s.log_probs.reshape({m}).clone(), ra.returns.reshape({m}), ra.advantages.reshape({m})};
@@ -478,14 +507,9 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty, PpoIteration
           std::isfinite(f.total) && std::isfinite(pen) ? optimizer_->GradNorm() : f.total + pen;
       // A finite loss can still have a non-finite gradient; neither may reach the parameters.
       if (!std::isfinite(norm)) {
-        torch::NoGradGuard no_grad;
-        optimizer_->flat_params().copy_(params_before);
-        optimizer_->square_avg().copy_(square_avg_before);
-        optimizer_->MarkParamsModified();
-        optimizer_->ZeroGrad();
-        throw RuntimeFailure(internal::Concat("PPO loss or gradient is not finite (loss ",
-                                              f.total + pen, ", gradient norm ", norm,
-                                              ") at update ", updates, "; parameters restored"));
+        RestoreAndFail(params_before, square_avg_before,
+                       internal::Concat("PPO loss or gradient is not finite (loss ", f.total + pen,
+                                        ", gradient norm ", norm, ") at update ", updates));
       }
       optimizer_->ClipGradNorm(options_.gradient_clip, norm);
       sum_norm += norm;
@@ -498,6 +522,17 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty, PpoIteration
     }
   }
   NEUROMOD_CHECK(optimizer_->GradientsBound(), "gradients left the flat buffer");
+  // Finite losses and gradients can still step the parameters (or RMSprop's averages) to
+  // infinity, e.g. with a huge learning rate: such an update is undone too.
+  {
+    torch::NoGradGuard no_grad;
+    if (!optimizer_->flat_params().isfinite().all().item<bool>() ||
+        !optimizer_->square_avg().isfinite().all().item<bool>()) {
+      RestoreAndFail(params_before, square_avg_before,
+                     "PPO update produced non-finite parameters (learning rate " +
+                         std::to_string(options_.learning_rate) + ")");
+    }
+  }
   const double n = std::max<int64_t>(1, updates);
   stats.policy_loss = sum_policy / n;
   stats.value_loss = sum_value / n;
@@ -522,6 +557,36 @@ void Ppo::ActGreedy(std::span<const std::byte> observations, int batch, int labe
     }
     actions[static_cast<size_t>(i)] = best;
   }
+}
+
+void Ppo::RestoreAndFail(const torch::Tensor& params, const torch::Tensor& square_avg,
+                         const std::string& what) {
+  {
+    torch::NoGradGuard no_grad;
+    optimizer_->flat_params().copy_(params);
+    optimizer_->square_avg().copy_(square_avg);
+    optimizer_->MarkParamsModified();
+    optimizer_->ZeroGrad();
+  }
+  throw RuntimeFailure(what + "; parameters restored to before the update");
+}
+
+void Ppo::BootstrapTruncated(const env::VectorEnv& envs, int label, float* out) {
+  const int workers = envs.num_envs();
+  const int64_t width = encoder_.encoded_dim();
+  const size_t bytes = envs.observation_bytes();
+  Grow(truncated_rows_, workers * width);
+  std::vector<int>& rows = truncated_workers_;
+  rows.clear();
+  for (int w = 0; w < workers; ++w) {
+    if (envs.truncated()[static_cast<size_t>(w)] && !envs.terminated()[static_cast<size_t>(w)]) {
+      encoder_.Encode(envs.final_observations().subspan(static_cast<size_t>(w) * bytes, bytes), 1,
+                      label, truncated_rows_.data() + static_cast<int64_t>(rows.size()) * width);
+      rows.push_back(w);
+    }
+  }
+  InferenceForward(truncated_rows_.data(), static_cast<int64_t>(rows.size()));
+  for (size_t k = 0; k < rows.size(); ++k) out[rows[k]] = values_[k];
 }
 
 void Ppo::ActSample(std::span<const std::byte> observations, int batch, int label,

@@ -55,11 +55,16 @@ struct PpoOptions {
   // `ImageNormalizer` (CT-graph); MiniGrid's 0–10 object/colour/state indices go in unscaled
   // (DeepRL's `RescaleNormalizer(1)`), see configs/experiments/mg10.yaml.
   double observation_scale = 1.0 / 255.0;
+  // The reference's `done` includes the time limit (MG10's episodes end at 324 steps), so GAE
+  // and the returns stop at a truncation as at a termination: the default. True bootstraps from
+  // V(final observation) instead (rl/advantages.h's truncation values).
+  bool bootstrap_on_truncation = false;
 };
 
 // Keys: gamma, use_gae, gae_tau, entropy_weight, value_loss_weight, ppo_ratio_clip,
 // learning_rate, rmsprop_alpha, rmsprop_eps, rollout_length, num_mini_batches,
-// optimization_epochs, reference_batcher, gradient_clip, hidden_sizes, observation_scale.
+// optimization_epochs, reference_batcher, gradient_clip, hidden_sizes, observation_scale,
+// bootstrap_on_truncation.
 const Schema<PpoOptions>& PpoSchema();
 
 // What one PPO iteration (rollout + update) measured; losses are means over the minibatch
@@ -97,11 +102,13 @@ struct ReturnsAndAdvantages {
   torch::Tensor returns;     // [T, N]
   torch::Tensor advantages;  // [T, N], not normalised
 };
-// rewards, masks (1 − done): [T, N]; values: [T + 1, N] with V(s_T) last. float32.
-ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
-                                                 const torch::Tensor& masks,
-                                                 const torch::Tensor& values, double gamma,
-                                                 double gae_tau, bool use_gae);
+// rewards, masks (1 − done): [T, N]; values: [T + 1, N] with V(s_T) last; truncation_values
+// (optional, [T, N]): V(final observation) where a time limit cut the episode. float32. Calls
+// rl/advantages.h.
+ReturnsAndAdvantages ComputeReturnsAndAdvantages(
+    const torch::Tensor& rewards, const torch::Tensor& masks, const torch::Tensor& values,
+    double gamma, double gae_tau, bool use_gae,
+    const torch::Tensor& truncation_values = torch::Tensor());
 // (a − mean) / (std + 1e-6), unbiased std over all entries.
 torch::Tensor NormalizeAdvantages(const torch::Tensor& advantages);
 
@@ -157,12 +164,13 @@ MinibatchPlan PlanMinibatches(int64_t num_samples, const PpoOptions& options,
 // Rollout buffers for N workers × T steps, allocated once.
 struct RolloutStorage {
   RolloutStorage(int64_t steps, int64_t workers, int64_t obs_dim);
-  torch::Tensor states;     // [T, N, D]
-  torch::Tensor actions;    // [T, N] int64
-  torch::Tensor log_probs;  // [T, N]
-  torch::Tensor values;     // [T + 1, N]
-  torch::Tensor rewards;    // [T, N]
-  torch::Tensor masks;      // [T, N]  1 − done
+  torch::Tensor states;             // [T, N, D]
+  torch::Tensor actions;            // [T, N] int64
+  torch::Tensor log_probs;          // [T, N]
+  torch::Tensor values;             // [T + 1, N]
+  torch::Tensor rewards;            // [T, N]
+  torch::Tensor masks;              // [T, N]  1 − done
+  torch::Tensor truncation_values;  // [T, N]  V(final obs) of truncated steps, else 0
 };
 
 class Ppo {
@@ -179,7 +187,8 @@ class Ppo {
   // flat parameters, adds its gradient into the flat gradient and returns its value.
   using Penalty = std::function<double(const torch::Tensor& flat_params, torch::Tensor& flat_grad)>;
   // PPO update on `samples` (advantages are normalised here). Throws RuntimeFailure on a NaN/Inf
-  // loss, restoring the parameters and optimiser state from before the update.
+  // loss, gradient or resulting parameter, restoring the parameters and optimiser state from
+  // before the update.
   void Update(const PpoSamples& samples, const Penalty& penalty, PpoIterationStats& stats);
   // Rebinds the optimiser to another parameter set, keeping the running averages of shared ones.
   void SetTrainable(std::vector<torch::Tensor> trainable);
@@ -212,12 +221,19 @@ class Ppo {
   PpoLossValues MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin, int64_t length);
   // logits_ / values_ of `batch` encoded rows; returns the number of actions.
   int64_t InferenceForward(const float* encoded, int64_t batch);
+  // Puts the parameters and RMSprop state back and throws RuntimeFailure(what).
+  [[noreturn]] void RestoreAndFail(const torch::Tensor& params, const torch::Tensor& square_avg,
+                                   const std::string& what);
+  // V(final observation) of the workers a time limit just cut, written to out[worker].
+  void BootstrapTruncated(const env::VectorEnv& envs, int label, float* out);
 
   Rng act_rng_;
   std::vector<int64_t> action_buffer_;
   // Scratch reused across steps and minibatches (grown, never shrunk).
   std::vector<float> bootstrap_rows_, eval_rows_;
   std::vector<float> logits_, values_, grad_logits_, grad_values_;
+  std::vector<float> truncated_rows_;
+  std::vector<int> truncated_workers_;
 };
 
 }  // namespace neuromod::rl

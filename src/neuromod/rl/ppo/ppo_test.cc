@@ -198,6 +198,69 @@ TEST(Ppo, UpdateCountsAndNaNRollback) {
   EXPECT_TRUE(torch::equal(before, f.ppo->optimizer().flat_params()));
 }
 
+// Episodes of 2 steps that a time limit cuts (truncated, never terminated); the observation
+// counts the steps, so the final observation differs from the reset one.
+class TimeLimitEnv : public env::Environment {
+ public:
+  std::string_view name() const override { return "time-limit"; }
+  const env::Space& observation_space() const override { return obs_; }
+  const env::Space& action_space() const override { return actions_; }
+  void Reset(uint64_t, std::span<std::byte> obs) override { Reset(obs); }
+  void Reset(std::span<std::byte> obs) override {
+    t_ = 0;
+    Fill(obs);
+  }
+  env::StepResult Step(const env::Action& action, std::span<std::byte> obs) override {
+    ValidateAction(action);
+    ++t_;
+    Fill(obs);
+    return {1.0, false, t_ == 2};
+  }
+
+ private:
+  void Fill(std::span<std::byte> obs) const {
+    for (auto& b : obs) b = static_cast<std::byte>(100 * t_);
+  }
+  env::Space obs_ = env::Space::Box({4}, env::DType::kUInt8, 0, 255);
+  env::Space actions_ = env::Space::Discrete(3);
+  int t_ = 0;
+};
+
+TEST(Ppo, TruncationBootstrapsFromTheFinalObservationWhenAsked) {
+  for (bool bootstrap : {false, true}) {
+    PpoOptions o;
+    o.bootstrap_on_truncation = bootstrap;
+    o.rollout_length = 4;
+    o.num_mini_batches = 2;
+    Fixture f(o);
+    std::vector<std::unique_ptr<env::Environment>> copies;
+    for (int i = 0; i < 2; ++i) copies.push_back(std::make_unique<TimeLimitEnv>());
+    env::VectorEnv envs(std::move(copies));
+    envs.Reset(0);
+    PpoIterationStats stats;
+    f.ppo->CollectRollout(envs, 0, stats);
+    const PpoSamples samples = f.ppo->ProcessRollout();
+    // Value of the final observation (all bytes 200) under label 0.
+    std::vector<std::byte> final_obs(4, std::byte{200});
+    const torch::Tensor encoded = f.ppo->encoder().Encode(final_obs, 1, 0);
+    float v_final = 0;
+    {
+      torch::NoGradGuard ng;
+      v_final = f.net->Forward(encoded).value.item<float>();
+    }
+    const auto& u = f.ppo->storage().truncation_values;
+    // Steps 1 and 3 end their episodes by truncation (rows [t, worker]); u holds V(final obs)
+    // there when bootstrapping and is never written otherwise.
+    EXPECT_FLOAT_EQ(u[1][0].item<float>(), bootstrap ? v_final : 0.0f);
+    EXPECT_FLOAT_EQ(u[0][0].item<float>(), 0.0f);
+    // R_1 = r_1 + γ·u_1 (the episode's value is cut, not continued into the next one).
+    const float r1 = samples.returns[1 * 2 + 0].item<float>();
+    EXPECT_NEAR(r1, 1.0f + (bootstrap ? 0.99f * v_final : 0.0f), 1e-5) << bootstrap;
+    const float r0 = samples.returns[0].item<float>();
+    EXPECT_NEAR(r0, 1.0f + 0.99f * r1, 1e-5);
+  }
+}
+
 TEST(Ppo, FlatOptimiserMatchesPerTensorRmsprop) {
   Fixture f;
   auto envs = testing::MakeBandits(1);

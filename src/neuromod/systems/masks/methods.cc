@@ -39,6 +39,13 @@ lifelong::MethodType MaskMethod(const std::string& name, nn::MaskCombination c,
   // Mask RI learns each task from its own random scores: the thesis reports no forward
   // transfer for it (Tables 5.1–5.3).
   type.reports_forward_transfer = c != nn::MaskCombination::kRandom;
+  type.validate = [](const Json& config, const std::string& prefix) {
+    MaskMethodSchema().Parse(config, MaskMethodOptionsDefaults(), prefix);
+  };
+  type.rollout_length = [](const Json& config) {
+    return static_cast<int64_t>(
+        MaskMethodSchema().Parse(config, MaskMethodOptionsDefaults()).ppo.rollout_length);
+  };
   return type;
 }
 

@@ -1,18 +1,24 @@
-#include "neuromod/report/report_plots.h"
+#include "neuromod/lifelong/curriculum_plots.h"
 
 #include <cmath>
 #include <filesystem>
 
+#include "neuromod/lifelong/curriculum_report.h"
 #include "neuromod/metrics/lifelong_metrics.h"
 #include "neuromod/metrics/statistics.h"
 #include "neuromod/report/plots.h"
-#include "neuromod/report/report_command.h"
 
-namespace neuromod::report {
+namespace neuromod::lifelong {
 namespace fs = std::filesystem;
 namespace {
 
-metrics::EvalMatrix Matrix(const std::vector<lifelong::EvalRow>& rows) {
+using report::LinePlot;
+using report::RenderLinePlot;
+using report::RenderSmallMultiples;
+using report::Series;
+using report::SmallMultiples;
+
+metrics::EvalMatrix Matrix(const std::vector<EvalRow>& rows) {
   metrics::EvalMatrix m;
   for (const auto& r : rows) {
     std::vector<double> row = r.returns;
@@ -24,7 +30,7 @@ metrics::EvalMatrix Matrix(const std::vector<lifelong::EvalRow>& rows) {
   return m;
 }
 
-int PointsPerTask(const std::vector<lifelong::EvalRow>& rows) {
+int PointsPerTask(const std::vector<EvalRow>& rows) {
   int n = 0;
   for (const auto& r : rows) n += r.task == 0;
   return n;
@@ -45,14 +51,14 @@ Series Band(const std::string& label, const std::vector<double>& x,
 }
 
 // Fig. 5.2 left: the lifelong evaluation curve (sum over tasks), mean and 95% CI over seeds.
-std::string LifelongCurve(const RunReport& report, const std::string& dir) {
+std::string LifelongCurve(const CurriculumReport& report, const std::string& dir) {
   LinePlot plot;
   plot.title = "Lifelong evaluation on all tasks (mean and 95% CI over seeds)";
   plot.x_label = "environment steps";
   plot.y_label = "sum of per-task mean return";
   plot.y_min = 0;
   for (const auto& m : report.methods) {
-    if (m.method == "ste" || m.eval.empty()) continue;
+    if (m.single_task_expert || m.eval.empty()) continue;
     std::vector<std::vector<double>> curves;
     size_t length = m.eval[0].size();
     for (const auto& rows : m.eval) length = std::min(length, rows.size());
@@ -81,7 +87,7 @@ std::string LifelongCurve(const RunReport& report, const std::string& dir) {
 
 // Fig. 5.2 right: each task's curve over its own training window, mean and 95% CI over
 // tasks × seeds; and Fig. 5.19: one panel per task.
-std::vector<std::string> TrainingCurves(const RunReport& report, const std::string& dir) {
+std::vector<std::string> TrainingCurves(const CurriculumReport& report, const std::string& dir) {
   LinePlot pooled;
   pooled.title = "Training performance on each task (mean and 95% CI over tasks x seeds)";
   pooled.x_label = "evaluation point within the task's training window";
@@ -125,7 +131,8 @@ std::vector<std::string> TrainingCurves(const RunReport& report, const std::stri
 
 }  // namespace
 
-std::vector<std::string> WriteReportPlots(const RunReport& report, const std::string& plot_dir) {
+std::vector<std::string> WriteReportPlots(const CurriculumReport& report,
+                                          const std::string& plot_dir) {
   fs::create_directories(plot_dir);
   std::vector<std::string> written;
   if (auto p = LifelongCurve(report, plot_dir); !p.empty()) written.push_back(p);
@@ -134,4 +141,4 @@ std::vector<std::string> WriteReportPlots(const RunReport& report, const std::st
   return written;
 }
 
-}  // namespace neuromod::report
+}  // namespace neuromod::lifelong

@@ -10,13 +10,18 @@
 #include <filesystem>
 #include <limits>
 
+#include "neuromod/lifelong/curriculum_plots.h"
+#include "neuromod/lifelong/curriculum_report.h"
 #include "neuromod/report/plots.h"
-#include "neuromod/report/report_command.h"
-#include "neuromod/report/report_plots.h"
 
-namespace neuromod::report {
+namespace neuromod::lifelong {
 namespace fs = std::filesystem;
 namespace {
+
+using report::BarChart;
+using report::Heatmap;
+using report::RenderBarChart;
+using report::RenderHeatmap;
 
 std::string BetaHeatmaps(const MethodRuns& m, const Json& analysis, const std::string& dir) {
   const auto& layers = analysis["layers"];
@@ -102,7 +107,8 @@ std::string ActionProbabilities(const MethodRuns& m, const Json& record, const s
 
 }  // namespace
 
-std::vector<std::string> AnalysisPlots(const RunReport& report, const std::string& plot_dir) {
+std::vector<std::string> AnalysisPlots(const CurriculumReport& report,
+                                       const std::string& plot_dir) {
   std::vector<std::string> written;
   for (const auto& m : report.methods) {
     if (m.analysis.empty()) continue;
@@ -122,4 +128,4 @@ std::vector<std::string> AnalysisPlots(const RunReport& report, const std::strin
   return written;
 }
 
-}  // namespace neuromod::report
+}  // namespace neuromod::lifelong
