@@ -1,5 +1,6 @@
 # CT12 curriculum (thesis §5.5.1, Table 5.2): the 4 leaves of a depth-2 and the 8 leaves of a
-# depth-3 CT-graph, interleaved as mask-lrl does (zip_longest), labels by position (notes §2.6).
+# depth-3 CT-graph, interleaved as mask-lrl does (zip_longest), labels by position (dlpbc/mask-lrl
+# 584f785 env_configs/, docs/reference/mask_lrl.md §6).
 experiment: ct12
 kind: curriculum
 summary: "CT12: depth-2 and depth-3 CT-graph leaves interleaved (Table 5.2)"

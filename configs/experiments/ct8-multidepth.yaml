@@ -1,6 +1,7 @@
 # CT8 multi-depth curriculum (thesis §5.5.1, Table 5.6): two leaves each of depth-2, 3, 4 and 5
 # CT-graphs. mask-lrl concatenates the d2..d5 task lists (4+8+16+32 = 60 labels) and keeps
-# positions 0,1,4,5,12,13,28,29 (notes §2.6); labels keep those positions.
+# positions 0,1,4,5,12,13,28,29 (dlpbc/mask-lrl 584f785 env_configs/, docs/reference/mask_lrl.md
+# §6); labels keep those positions.
 experiment: ct8-multidepth
 kind: curriculum
 summary: "CT8 multi-depth: 2 leaves each of depth 2..5 CT-graphs (Table 5.6)"

@@ -1,6 +1,7 @@
 # CT8 curriculum (thesis §5.5.1, Table 5.1): the 8 leaves of a depth-3 binary CT-graph learned in
-# sequence. Tasks, order and labels as mask-lrl's ctgraph config (reference notes §2.6): task j's
-# goal path is j in binary, most significant bit first; label = j.
+# sequence. Tasks, order and labels as mask-lrl's ctgraph config (dlpbc/mask-lrl 584f785
+# env_configs/, docs/reference/mask_lrl.md §6): task j's goal path is j in binary, most
+# significant bit first; label = j.
 experiment: ct8
 kind: curriculum
 summary: "CT8: 8 goal leaves of a depth-3 CT-graph (Table 5.1)"

@@ -2,8 +2,9 @@
 """Golden Minigrid CrossingEnv layouts for neuromod's C++ port (envs/minigrid/crossing.h).
 
 This is our own re-implementation of Farama Minigrid's CrossingEnv._gen_grid (v3.x), written
-from the specification in shared/reference/minigrid_and_peers.md §1.2, but drawing from numpy's
-real `Generator(PCG64(SeedSequence(seed)))` exactly as Gymnasium's `reset(seed=...)` builds it.
+from the facts in docs/reference/minigrid.md §1.2 (upstream Farama-Foundation/Minigrid 9092872,
+`minigrid/envs/crossing.py`), but drawing from numpy's real `Generator(PCG64(SeedSequence(seed)))`
+exactly as Gymnasium's `reset(seed=...)` builds it.
 It prints, for each variant and seed, the layout as strings ('#' wall, 'L' lava, 'G' goal,
 '.' empty; row y, column x), then the layout of the *next* reset (Gymnasium: later resets
 continue the stream), as a C++ initialiser for src/neuromod/envs/minigrid/crossing_test.cc.

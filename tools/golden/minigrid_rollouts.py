@@ -2,9 +2,10 @@
 """Golden rollouts for neuromod's native Minigrid CrossingEnv (envs/minigrid/crossing.h).
 
 An independent, literal Python re-implementation of Farama Minigrid's CrossingEnv written from
-the specification in shared/reference/minigrid_and_peers.md §1 (layout, step, gen_obs_grid with
-slice / rotate_left / process_vis / encode), seeded like Gymnasium with numpy's
-Generator(PCG64(SeedSequence(seed))). Actions are drawn with
+the facts in docs/reference/minigrid.md §1 (layout, step, gen_obs_grid with slice / rotate_left /
+process_vis / encode; upstream Farama-Foundation/Minigrid 9092872, v3.1.0:
+`minigrid/envs/crossing.py`, `minigrid/minigrid_env.py`, `minigrid/core/grid.py`), seeded like
+Gymnasium with numpy's Generator(PCG64(SeedSequence(seed))). Actions are drawn with
 np.random.default_rng(action_seed).integers(0, num_actions), which the C++ test reproduces with
 its own numpy-compatible generator. After an episode ends, reset() continues the stream.
 Prints per rollout: the FNV-1a 64 hash of every observation byte (reset observations included),

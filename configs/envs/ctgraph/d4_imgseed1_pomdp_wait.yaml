@@ -1,6 +1,7 @@
-# Thesis Ch. 5 (masks): mask-lrl env_configs/ctgraph_env_config/d4_imgseed1_pomdp_wait.json, reference notes
-# ctgraph_and_masks.md §1.7, in neuromod's key layout. Wait states all show image 2; decision states
-# and leaves are unique. Curricula override `goal` per task.
+# Thesis Ch. 5 (masks): dlpbc/mask-lrl 584f785
+# env_configs/ctgraph_env_config/d4_imgseed1_pomdp_wait.json (docs/reference/ctgraph.md §1.7), in
+# neuromod's key layout. Wait states all show image 2; decision states and leaves are unique.
+# Curricula override `goal` per task.
 general_seed: 3
 graph_shape:
   depth: 4

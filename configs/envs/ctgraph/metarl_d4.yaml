@@ -1,6 +1,6 @@
-# Thesis Ch. 4 (neuromodulated meta-RL): the NM meta-RL repo's envs/ctgraph/ctgraph_d4.json, reference
-# notes nm_metarl.md §5.2: 1D one-hot observations (nr_of_images + 1 values), full MDP,
-# crash -0.01, general_seed 2. Meta-RL tasks override `goal`.
+# Thesis Ch. 4 (neuromodulated meta-RL): dlpbc/nm-metarl e90252a
+# nm_cavia/rl/envs/ctgraph/ctgraph_d4.json (docs/reference/ctgraph.md §2): 1D one-hot observations
+# (nr_of_images + 1 values), full MDP, crash -0.01, general_seed 2. Meta-RL tasks override `goal`.
 general_seed: 2
 graph_shape:
   depth: 4

@@ -1,7 +1,7 @@
-# Thesis Ch. 3 (PENN-A): envs_config/ctgraph/graph_depth3.json, reference notes penna.md §4.
-# Fully aliased POMDP: 5 images (0 home, 1 crash, 2 every wait, 3 every decision, 4 every
-# leaf), both MDP flags off, crash -0.4, image seed 1. The notes give no general_seed (it only
-# sets the default goal, which the PENN-A experiments override); 3 is kept.
+# Thesis Ch. 3 (PENN-A): dlpbc/penn-a 1f11e03 envs_config/ctgraph/graph_depth3.json
+# (docs/reference/ctgraph.md §3). Fully aliased POMDP: 5 images (0 home, 1 crash, 2 every wait, 3
+# every decision, 4 every leaf), both MDP flags off, crash -0.4, image seed 1. No general_seed is
+# recorded for it (it only sets the default goal, which the PENN-A experiments override); 3 is kept.
 general_seed: 3
 graph_shape:
   depth: 3

@@ -1,5 +1,6 @@
 // Lifelong-learning curricula and their protocol (thesis §5.5; reference: mask-lrl's
-// `run_iterations_w_oracle`, ctgraph_and_masks.md §2.6–2.7).
+// `run_iterations_w_oracle`, dlpbc/mask-lrl 584f785 `deep_rl/utils/trainer_ll.py`;
+// docs/reference/mask_lrl.md §6–7).
 //
 // A curriculum is a list of tasks — an environment, its config, task overrides (e.g. the CT-graph
 // goal leaf) and a one-hot label — learned one after another for `steps_per_task` environment

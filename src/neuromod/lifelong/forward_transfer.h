@@ -1,6 +1,7 @@
 // Forward transfer of a curriculum run against the single-task experts of the same seed
-// (thesis §5.5, Continual World's normalised FT; reference notes §2.8), attached to each run's
-// summary.json once the `ste` runs exist in the same run directory.
+// (thesis §5.5, Continual World's normalised FT: awarelab/continual_world 73f63bb,
+// `continualworld/results_processing/tables.py`; docs/reference/mask_lrl.md §8), attached to
+// each run's summary.json once the `ste` runs exist in the same run directory.
 #ifndef NEUROMOD_LIFELONG_FORWARD_TRANSFER_H_
 #define NEUROMOD_LIFELONG_FORWARD_TRANSFER_H_
 

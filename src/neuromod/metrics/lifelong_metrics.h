@@ -1,5 +1,6 @@
 // Lifelong-learning metrics computed from an evaluation matrix (thesis §5.5, Tables 5.1–5.6;
-// reference/ctgraph_and_masks.md §2.7–2.8).
+// dlpbc/mask-lrl 584f785 `deep_rl/utils/trainer_ll.py`, awarelab/continual_world 73f63bb
+// `continualworld/results_processing/tables.py`; docs/reference/mask_lrl.md §7–8).
 //
 // The evaluation matrix has one row per evaluation point of the lifelong run and one column per
 // task of the curriculum; each entry is the mean greedy return of that task at that point. The

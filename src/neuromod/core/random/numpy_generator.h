@@ -3,7 +3,8 @@
 // Gymnasium seeds an environment with `Generator(PCG64(SeedSequence(seed)))`
 // (gymnasium/utils/seeding.py); Farama Minigrid's CrossingEnv then draws its layout with
 // `shuffle` of a Python list and `choice(range(a, b))` (thesis §5.5.2 and §5.9.4: MG10 tasks are
-// Minigrid layouts identified by seeds 860/861; spec: shared/reference/minigrid_and_peers.md §1.2).
+// Minigrid layouts identified by seeds 860/861; Farama-Foundation/Minigrid 9092872,
+// `minigrid/envs/crossing.py`; facts in docs/reference/minigrid.md §1.2).
 // To reproduce those layouts bit for bit this file implements, after numpy 1.24:
 //   - SeedSequence: entropy words hashed into a 4-word pool, pool hashed into state words
 //     (numpy/random/bit_generator.pyx);

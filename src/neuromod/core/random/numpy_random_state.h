@@ -1,8 +1,9 @@
 // numpy's legacy `np.random.RandomState`, bit for bit, for integer seeds.
 //
-// The reference CT-graph (soltoggio/CT-graph, `gym_CTgraph/CTgraph_images.py`; spec
-// /work/shared/reference/ctgraph_and_masks.md §1.4-1.5) draws its image dataset and its default
-// goal path from `RandomState(seed)`, so reproducing those datasets exactly needs numpy's stream:
+// The reference CT-graph (soltoggio/CT-graph `dev` f370c19, `gym_CTgraph/CTgraph_images.py` and
+// `CTgraph_env.py`; docs/reference/ctgraph.md §1.4–1.5, §1.8) draws its image dataset and its
+// default goal path from `RandomState(seed)`, so reproducing those datasets exactly needs numpy's
+// stream:
 //   - seeding: MT19937 `init_genrand(seed)` (Matsumoto & Nishimura 2002), as numpy's
 //     `_legacy_seeding` does for an integer seed in [0, 2^32);
 //   - `randint(low, high)`: the range rng = high - low - 1 is drawn by masked rejection

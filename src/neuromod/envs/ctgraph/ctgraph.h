@@ -1,8 +1,8 @@
 // The Configurable Tree graph (CT-graph; Soltoggio, Ladosz, Ben-Iwhiwhu & Dick), a faithful
 // re-implementation of the reference's `dev` branch (soltoggio/CT-graph f370c19,
 // `gym_CTgraph/CTgraph_env.py`), which mask-lrl (thesis Ch. 5), the NM meta-RL work (Ch. 4) and
-// PENN-A (Ch. 3) use. Spec: /work/shared/reference/ctgraph_and_masks.md §1,
-// nm_metarl.md §5.2, penna.md §4.
+// PENN-A (Ch. 3) use. Facts used: docs/reference/ctgraph.md §1 (the environment), §2 (the
+// dlpbc/nm-metarl e90252a configs), §3 (the dlpbc/penn-a 1f11e03 configs).
 //
 // A tree of depth d and branching b: home → wait → decision point (DP) → b children (each a wait
 // state followed by a DP) ... after the d-th decision one more wait state, then a leaf. Actions:
@@ -13,11 +13,11 @@
 // 1D slot, set to high_value·r/high_r). The next action ends the episode (the reference resets
 // internally and returns the home image), unless `end_on_arrival` ends it on arrival.
 // Observations are dataset images (ctgraph_images.h) chosen per state by the reference's `X()`
-// index map (§1.4): with either MDP flag set, home → 0, crash → 1, and other states map their
-// base-b node code into their index range; states whose MDP flag is off draw a random image of
-// their range each visit (with both flags off every state does). For b > 2 that map aliases
-// some states of the shipped full-MDP configs (d2 b3: the third child's decision point shows the
-// root's image); this is reproduced as is.
+// index map (docs/reference/ctgraph.md §1.4): with either MDP flag set, home → 0, crash → 1,
+// and other states map their base-b node code into their index range; states whose MDP flag is
+// off draw a random image of their range each visit (with both flags off every state does). For
+// b > 2 that map aliases some states of the shipped full-MDP configs (d2 b3: the third child's
+// decision point shows the root's image); this is reproduced as is.
 //
 // Deliberate deviations (each documented in CTGraphSchema's help texts too):
 //  - invalid depth (< 1), branching (< 2) and wait_prob (outside [0, 1)) are rejected with a

@@ -1,5 +1,5 @@
-// The CT-graph observation datasets, as the reference builds them (soltoggio/CT-graph `dev`,
-// `gym_CTgraph/CTgraph_images.py`; spec /work/shared/reference/ctgraph_and_masks.md §1.4).
+// The CT-graph observation datasets, as the reference builds them (soltoggio/CT-graph `dev`
+// f370c19, `gym_CTgraph/CTgraph_images.py`; facts in docs/reference/ctgraph.md §1.4).
 //
 // 2D mode (`compute_random_set`): one `RandomState(seed)` draws, for each image in index order,
 // a 4×4 grid of {0,1,2} (`randint(0,3,16)`), upscales it ×3 (Kronecker) to 12×12, multiplies by

@@ -3,8 +3,9 @@
 // Thesis §5.5.2 and §5.9.4: the MG10 curriculum is two seeds (860, 861) of SimpleCrossingS9N1/N2/N3
 // and LavaCrossingS9N1/N2, observed through Minigrid's 7×7×3 grid encoding, with the action space
 // cut to left/right/forward, reward 1 − 0.9·steps/max_steps at the goal and 0 elsewhere, and lava
-// ending the episode. The specification followed is Farama Minigrid v3.x
-// (shared/reference/minigrid_and_peers.md §1):
+// ending the episode. The specification followed is Farama Minigrid v3.1.0
+// (Farama-Foundation/Minigrid 9092872, `minigrid/envs/crossing.py`, `minigrid/minigrid_env.py`;
+// the facts used are in docs/reference/minigrid.md §1):
 //   - Layout (crossing.py `_gen_grid`): 9×9 walled room, agent at (1, 1) facing right, goal at
 //     (7, 7); the six candidate rivers (vertical x = 2, 4, 6, then horizontal y = 2, 4, 6) are
 //     shuffled and the first N kept; one gap per river along a shuffled staircase path, the gap

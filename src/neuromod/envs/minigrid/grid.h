@@ -1,9 +1,10 @@
 // A small Minigrid-compatible grid-world engine: cells, the (object, colour, state) encoding and
 // the agent's egocentric, occluded 7×7 view.
 //
-// Follows Farama Minigrid (v3.x: core/constants.py, core/grid.py, minigrid_env.py), as summarised
-// in shared/reference/minigrid_and_peers.md §1.4; the thesis uses Minigrid's default 7×7×3 grid
-// encoding as the observation of every MG10 task (§5.5.2, §5.9.4).
+// Follows Farama Minigrid (Farama-Foundation/Minigrid 9092872, v3.1.0: core/constants.py,
+// core/grid.py, minigrid_env.py), as summarised in docs/reference/minigrid.md §1.3–1.4; the
+// thesis uses Minigrid's default 7×7×3 grid encoding as the observation of every MG10 task
+// (§5.5.2, §5.9.4).
 //   - A cell holds an object type, a colour and a state; an empty cell is Minigrid's `None` and is
 //     stored as (empty=1, 0, 0), which is exactly how Minigrid encodes a visible empty cell, so a
 //     cell's three bytes are its encoding.
