@@ -40,3 +40,9 @@ add_test(NAME install_consumer_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_consumer_test PROPERTIES TIMEOUT 600)
+
+# Code, configs, docs and tools cite upstream sources and docs/reference/, never paths users do
+# not have (the rule cannot regress).
+add_test(NAME source_citations_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/source_citations_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(source_citations_test PROPERTIES TIMEOUT 60)
