@@ -21,8 +21,8 @@
 namespace neuromod::evolution {
 
 struct EvaluationOptions {
-  int passes = 5;            // synchronous passes per environment step (CT-graph 5, T-maze 3)
-  float noise = 0.001f;      // transmission noise ν
+  int passes = 5;                // synchronous passes per environment step (CT-graph 5, T-maze 3)
+  float noise = 0.001f;          // transmission noise ν
   int max_episode_steps = 1000;  // safety bound; the shipped environments end far earlier
 };
 

@@ -8,8 +8,8 @@
 namespace neuromod::evolution {
 
 void LatentToInput(std::span<const float> latent, std::span<float> input) {
-  NEUROMOD_CHECK(latent.size() == input.size(), "latent of ", latent.size(), " for ",
-                 input.size(), " inputs");
+  NEUROMOD_CHECK(latent.size() == input.size(), "latent of ", latent.size(), " for ", input.size(),
+                 " inputs");
   constexpr float kEps = 1e-5f;
   float max = -INFINITY;
   for (size_t i = 0; i < latent.size(); ++i) {

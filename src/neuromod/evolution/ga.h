@@ -27,8 +27,8 @@ struct GaOptions {
   int segment_size = 5;
   double crossover_probability = 0.1;
   bool elitism = true;
-  double precision = 180.0;          // offspring mutation
-  double initial_precision = 10.0;   // generation 0 (mutation of the zero genome)
+  double precision = 180.0;         // offspring mutation
+  double initial_precision = 10.0;  // generation 0 (mutation of the zero genome)
   TopologyOptions topology;
   // The initial network (reference CT-graph: 3 standard + 3 modulatory; T-maze: 2 + 2).
   int num_inputs = 16;
@@ -57,8 +57,7 @@ struct ChildPlan {
 };
 // `segment_size` children per winner.
 std::vector<ChildPlan> PlanNextGeneration(const Selection& selection, int population,
-                                          int segment_size, double crossover_probability,
-                                          Rng& rng);
+                                          int segment_size, double crossover_probability, Rng& rng);
 
 // Builds the child of `plan` from `parents` with its own stream `seed`.
 Genome MakeChild(const ChildPlan& plan, const std::vector<Genome>& parents,

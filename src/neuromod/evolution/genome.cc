@@ -129,7 +129,8 @@ Genome CrossoverChild(const Genome& first, const Genome& second, Rng& rng) {
     for (int c = 0; c < cols; ++c) child.weight(r, c) = second.weight(r, c);
   }
   for (int i = 0; i < kRuleGenes; ++i) {
-    if (rng.Bernoulli(0.5)) child.rule[static_cast<size_t>(i)] = second.rule[static_cast<size_t>(i)];
+    if (rng.Bernoulli(0.5))
+      child.rule[static_cast<size_t>(i)] = second.rule[static_cast<size_t>(i)];
   }
   return child;
 }

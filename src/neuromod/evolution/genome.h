@@ -32,8 +32,8 @@ enum RuleGene { kRuleA = 0, kRuleB = 1, kRuleC = 2, kRuleD = 3, kRuleEta = 4 };
 inline constexpr int kRuleGenes = 5;
 
 struct Genome {
-  int num_inputs = 0;   // inputs without the bias
-  int num_outputs = 1;  // outputs are the first non-input neurons
+  int num_inputs = 0;             // inputs without the bias
+  int num_outputs = 1;            // outputs are the first non-input neurons
   std::vector<NeuronType> types;  // rows(): every neuron, inputs and bias included
   std::vector<double> weights;    // rows() × targets(), row-major
   std::array<double, kRuleGenes> rule{};
@@ -50,7 +50,9 @@ struct Genome {
                    static_cast<size_t>(target)];
   }
   // Type of non-input neuron `target` (0 = first output).
-  NeuronType target_type(int target) const { return types[static_cast<size_t>(input_rows() + target)]; }
+  NeuronType target_type(int target) const {
+    return types[static_cast<size_t>(input_rows() + target)];
+  }
   int CountType(NeuronType type) const;
   bool operator==(const Genome&) const = default;
 };

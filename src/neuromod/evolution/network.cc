@@ -37,11 +37,11 @@ NEUROMOD_INLINE float TanhInline(float x) {
   p = p * t2 - 1.0f / 3.0f;
   const float small = t + t * t2 * p;
 
-  const float y = -2.0f * t;                                            // in [−18, 0]
-  const int n = static_cast<int>(y * 1.44269504088896341f - 0.5f);       // round(y / ln2)
+  const float y = -2.0f * t;                                        // in [−18, 0]
+  const int n = static_cast<int>(y * 1.44269504088896341f - 0.5f);  // round(y / ln2)
   const float nf = static_cast<float>(n);
-  float r = y - nf * 0.693145751953125f;                                 // ln2, high part
-  r = r - nf * 1.428606765330187e-06f;                                   // ln2, low part
+  float r = y - nf * 0.693145751953125f;  // ln2, high part
+  r = r - nf * 1.428606765330187e-06f;    // ln2, low part
   float q = 1.0f / 5040.0f;
   q = q * r + 1.0f / 720.0f;
   q = q * r + 1.0f / 120.0f;
@@ -144,7 +144,8 @@ float RuleCoefficient(double gene) {
 
 float LearningRate(double gene) {
   const auto eta = static_cast<float>(kMaxLearningRate * gene * gene * gene);
-  return std::clamp(eta, static_cast<float>(-kMaxLearningRate), static_cast<float>(kMaxLearningRate));
+  return std::clamp(eta, static_cast<float>(-kMaxLearningRate),
+                    static_cast<float>(kMaxLearningRate));
 }
 
 Phenotype MakePhenotype(const Genome& genome, bool plasticity) {
@@ -161,11 +162,12 @@ Phenotype MakePhenotype(const Genome& genome, bool plasticity) {
     for (int c = 0; c < p.targets; ++c) {
       float w = PhenotypeWeight(genome.weight(r, c));
       // With several outputs the reference zeroes output→output links (non-competing outputs).
-      if (p.num_outputs > 1 && r >= genome.input_rows() && r < genome.input_rows() + p.num_outputs &&
-          c < p.num_outputs) {
+      if (p.num_outputs > 1 && r >= genome.input_rows() &&
+          r < genome.input_rows() + p.num_outputs && c < p.num_outputs) {
         w = 0.0f;
       }
-      const size_t at = static_cast<size_t>(r) * static_cast<size_t>(p.stride) + static_cast<size_t>(c);
+      const size_t at =
+          static_cast<size_t>(r) * static_cast<size_t>(p.stride) + static_cast<size_t>(c);
       p.weights[at] = w;
       p.active[at] = w != 0.0f ? 1.0f : 0.0f;
     }

@@ -35,19 +35,19 @@ inline constexpr double kMaxLearningRate = 100.0;
 inline constexpr float kActionThreshold = 0.33f;
 
 // The genotype→phenotype maps of one gene.
-float PhenotypeWeight(double gene);    // 10·g³, 0 when |10·g³| < 0.1
-float RuleCoefficient(double gene);    // g³, 0 when |g³| < 0.01
-float LearningRate(double gene);       // 100·g³ clipped to [−100, 100]
+float PhenotypeWeight(double gene);  // 10·g³, 0 when |10·g³| < 0.1
+float RuleCoefficient(double gene);  // g³, 0 when |g³| < 0.01
+float LearningRate(double gene);     // 100·g³ clipped to [−100, 100]
 
 struct Phenotype {
-  int num_inputs = 0;   // without the bias
-  int rows = 0;         // every neuron (source rows)
-  int targets = 0;      // non-input neurons
+  int num_inputs = 0;  // without the bias
+  int rows = 0;        // every neuron (source rows)
+  int targets = 0;     // non-input neurons
   int num_outputs = 1;
-  int stride = 0;       // targets rounded up to a multiple of 8 (padding columns are absent)
-  std::vector<float> weights;          // rows × stride, the born weights
-  std::vector<float> active;           // rows × stride, 1 for a connection, 0 for none
-  std::vector<float> standard_source;  // rows: 1 for standard sources, else 0
+  int stride = 0;              // targets rounded up to a multiple of 8 (padding columns are absent)
+  std::vector<float> weights;  // rows × stride, the born weights
+  std::vector<float> active;   // rows × stride, 1 for a connection, 0 for none
+  std::vector<float> standard_source;    // rows: 1 for standard sources, else 0
   std::vector<float> modulatory_source;  // rows: 1 − standard_source
   float a = 0, b = 0, c = 0, d = 0, eta = 0;
   bool plastic = false;

@@ -12,23 +12,23 @@ namespace {
 // rows [input, bias, out, mod], targets [out, mod].
 Genome ThreeNeuronGenome() {
   Genome g = ZeroGenome(/*num_inputs=*/1, /*num_outputs=*/1, /*standard=*/0, /*modulatory=*/1);
-  g.weight(0, 0) = 0.5;   // input → out: 10·0.5³ = 1.25
-  g.weight(1, 0) = -0.5;  // bias → out: −1.25
-  g.weight(1, 1) = 0.5;   // bias → mod: 1.25
-  g.weight(3, 0) = 0.5;   // mod → out: 1.25 (a modulatory connection)
+  g.weight(0, 0) = 0.5;                // input → out: 10·0.5³ = 1.25
+  g.weight(1, 0) = -0.5;               // bias → out: −1.25
+  g.weight(1, 1) = 0.5;                // bias → mod: 1.25
+  g.weight(3, 0) = 0.5;                // mod → out: 1.25 (a modulatory connection)
   g.rule = {1.0, 0.0, 0.5, 0.0, 0.5};  // A = 1, B = 0, C = 0.125, D = 0, η = 12.5
   return g;
 }
 
 TEST(Phenotype, CubicMappingAndThresholds) {
   // 10·g³ with |W| < 0.1 cut: the threshold gene is 0.01^(1/3) = 0.21544.
-  EXPECT_EQ(PhenotypeWeight(0.215), 0.0f);                    // 10·0.215³ = 0.09938
-  EXPECT_NEAR(PhenotypeWeight(0.216), 0.1007770, 1e-6);      // 10·0.216³
+  EXPECT_EQ(PhenotypeWeight(0.215), 0.0f);               // 10·0.215³ = 0.09938
+  EXPECT_NEAR(PhenotypeWeight(0.216), 0.1007770, 1e-6);  // 10·0.216³
   EXPECT_NEAR(PhenotypeWeight(-0.216), -0.1007770, 1e-6);
   EXPECT_FLOAT_EQ(PhenotypeWeight(1.0), 10.0f);
   EXPECT_FLOAT_EQ(PhenotypeWeight(-0.5), -1.25f);
   // A..D = g³ with |·| < 0.01 cut (the code's 0.01, not its comment's 0.1).
-  EXPECT_EQ(RuleCoefficient(0.215), 0.0f);                    // 0.009938
+  EXPECT_EQ(RuleCoefficient(0.215), 0.0f);  // 0.009938
   EXPECT_NEAR(RuleCoefficient(0.216), 0.01007770, 1e-7);
   EXPECT_FLOAT_EQ(RuleCoefficient(-1.0), -1.0f);
   // η = 100·g³, never zeroed, clipped to ±100.
@@ -149,7 +149,8 @@ TEST(Noise, UniformWithinAmplitude) {
 TEST(Tanh, WithinFourUlpOfLibm) {
   for (float x = -12.0f; x <= 12.0f; x += 0.000731f) {
     const float expected = std::tanh(x);
-    ASSERT_NEAR(Tanh(x), expected, 4.0f * std::abs(std::nextafter(expected, 2.0f) - expected) + 1e-30f)
+    ASSERT_NEAR(Tanh(x), expected,
+                4.0f * std::abs(std::nextafter(expected, 2.0f) - expected) + 1e-30f)
         << x;
   }
   EXPECT_EQ(Tanh(0.0f), 0.0f);

@@ -22,7 +22,8 @@ constexpr std::array<uint8_t, 3> kTeal{0, 150, 150};
 
 int GoalAt(int row, int col) {
   for (int g = 0; g < kNumGoals; ++g) {
-    if (kGoalCells[static_cast<size_t>(g)][0] == row && kGoalCells[static_cast<size_t>(g)][1] == col) {
+    if (kGoalCells[static_cast<size_t>(g)][0] == row &&
+        kGoalCells[static_cast<size_t>(g)][1] == col) {
       return g;
     }
   }
@@ -212,7 +213,8 @@ env::StepResult TMaze::Forward() {
   }
   int exits = 0;
   for (int o = 0; o < 4; ++o) {
-    exits += IsCorridor(row_ + kDeltaRow[static_cast<size_t>(o)], col_ + kDeltaCol[static_cast<size_t>(o)]);
+    exits += IsCorridor(row_ + kDeltaRow[static_cast<size_t>(o)],
+                        col_ + kDeltaCol[static_cast<size_t>(o)]);
   }
   state_ = exits >= 3 ? "junction" : "corridor";
   return r;
@@ -252,7 +254,8 @@ std::string_view TMaze::state_name() const { return state_; }
 
 nlohmann::json TMaze::Describe() const {
   return {{"goal", goal_},
-          {"goal_cell", {kGoalCells[static_cast<size_t>(goal_)][0], kGoalCells[static_cast<size_t>(goal_)][1]}},
+          {"goal_cell",
+           {kGoalCells[static_cast<size_t>(goal_)][0], kGoalCells[static_cast<size_t>(goal_)][1]}},
           {"start", {kStartCell[0], kStartCell[1]}},
           {"actions", {"forward", "turn left", "turn right"}},
           {"distinct_observations", num_observation_ids()}};
@@ -286,7 +289,7 @@ std::vector<env::RgbImage> TMaze::RenderImages() const {
     for (int x = 0; x < map.width; ++x) {
       const int r = y / kScale, c = x / kScale;
       std::array<uint8_t, 3> colour = IsCorridor(r, c) ? std::array<uint8_t, 3>{220, 220, 220}
-                                                        : std::array<uint8_t, 3>{40, 40, 40};
+                                                       : std::array<uint8_t, 3>{40, 40, 40};
       if (GoalAt(r, c) == goal_) colour = kTeal;
       if (r == kStartCell[0] && c == kStartCell[1]) colour = {230, 140, 30};
       std::memcpy(map.rgb.data() + static_cast<size_t>((y * map.width + x) * 3), colour.data(), 3);
@@ -301,11 +304,13 @@ std::vector<env::RgbImage> TMaze::RenderImages() const {
       if (!IsCorridor(r, c)) continue;
       for (int o = 0; o < 4; ++o) {
         // Only the orientations along a corridor (the views an agent can have).
-        if (!IsCorridor(r - kDeltaRow[static_cast<size_t>(o)], c - kDeltaCol[static_cast<size_t>(o)]) &&
+        if (!IsCorridor(r - kDeltaRow[static_cast<size_t>(o)],
+                        c - kDeltaCol[static_cast<size_t>(o)]) &&
             !(r == kStartCell[0] && c == kStartCell[1] && o == kSouth)) {
           continue;
         }
-        env::RgbImage img{Concat("(", r, ",", c, ")", kNames[static_cast<size_t>(o)]), size, size, {}};
+        env::RgbImage img{
+            Concat("(", r, ",", c, ")", kNames[static_cast<size_t>(o)]), size, size, {}};
         const auto v = view((static_cast<int>(goal_) * num_cells_ + CellIndex(r, c)) * 4 + o);
         img.rgb.assign(v.begin(), v.end());
         images.push_back(std::move(img));
@@ -316,9 +321,10 @@ std::vector<env::RgbImage> TMaze::RenderImages() const {
 }
 
 nlohmann::json TMaze::GetState() const {
-  return {{"goal", goal_},     {"row", row_},         {"col", col_},
-          {"orientation", orientation_}, {"turns", turns_}, {"steps", steps_},
-          {"crashed", crashed_}, {"episode_over", episode_over_}, {"state", state_}};
+  return {
+      {"goal", goal_},   {"row", row_},     {"col", col_},         {"orientation", orientation_},
+      {"turns", turns_}, {"steps", steps_}, {"crashed", crashed_}, {"episode_over", episode_over_},
+      {"state", state_}};
 }
 
 void TMaze::SetState(const nlohmann::json& state) {
@@ -350,8 +356,7 @@ env::EnvironmentType MakeTMazeType() {
       "tmaze",
       "first-person double T-maze, 32x32 RGB ray-cast views, 4 maze ends (thesis Ch. 3 Malmo "
       "stand-in)",
-      "discrete", TMazeSchema(),
-      {{"--goal", "goal", "rewarded maze end 0..3"}});
+      "discrete", TMazeSchema(), {{"--goal", "goal", "rewarded maze end 0..3"}});
   type.shipped_configs = {"penna.yaml"};
   return type;
 }

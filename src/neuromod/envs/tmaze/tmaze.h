@@ -34,13 +34,13 @@
 namespace neuromod::envs::tmaze {
 
 struct TMazeOptions {
-  int64_t goal = 0;           // maze end 0..3
+  int64_t goal = 0;  // maze end 0..3
   double goal_reward = 1.0;
   double crash_reward = -0.4;
-  int64_t max_turns = 7;      // 0: unlimited
+  int64_t max_turns = 7;  // 0: unlimited
   bool auto_forward = true;
   int64_t image_size = 32;
-  double field_of_view = 70.0;  // degrees
+  double field_of_view = 70.0;    // degrees
   int64_t max_episode_steps = 0;  // 0: no time limit
 };
 
@@ -100,7 +100,7 @@ class TMaze : public env::Environment {
   size_t view_bytes_;
   std::vector<int> cell_index_;  // kRows × kCols → corridor index or −1
   int num_cells_ = 0;
-  std::vector<uint8_t> views_;   // all distinct observations, then the crash screen
+  std::vector<uint8_t> views_;  // all distinct observations, then the crash screen
   int64_t goal_ = 0;
   int row_ = 0, col_ = 0, orientation_ = kSouth;
   int64_t turns_ = 0, steps_ = 0;
