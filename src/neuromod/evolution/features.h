@@ -15,6 +15,8 @@
 #define NEUROMOD_EVOLUTION_FEATURES_H_
 
 #include <cstdint>
+#include <functional>
+#include <iosfwd>
 #include <span>
 #include <vector>
 
@@ -43,6 +45,23 @@ class ObservationBuffer {
   std::vector<uint16_t> slots_;
   int64_t position_ = 0;
   int64_t level_ = 0;
+};
+
+// The feature extractor as the evolutionary loop sees it (the autoencoders of
+// systems/penna/autoencoders.h implement it with LibTorch).
+class FeatureExtractor {
+ public:
+  virtual ~FeatureExtractor() = default;
+  virtual int latent_size() const = 0;
+  // Latents of `n` uint8 observations laid out contiguously → n × latent_size() floats.
+  virtual void Encode(std::span<const uint8_t> observations, int n, std::span<float> latents) = 0;
+  // One generation's training (the reference: 20 epochs × 128 batches of 32) on buffer
+  // samples; `pixels(id)` gives the bytes of observation id.
+  using PixelLookup = std::function<std::span<const uint8_t>(int id)>;
+  virtual void Train(const ObservationBuffer& buffer, const PixelLookup& pixels, Rng& rng) = 0;
+  // Weights and optimiser state, for checkpoints.
+  virtual void Save(std::ostream& out) const = 0;
+  virtual void Load(std::istream& in) = 0;
 };
 
 }  // namespace neuromod::evolution

@@ -1,0 +1,73 @@
+#include "neuromod/systems/penna/penna.h"
+
+#include <torch/torch.h>
+
+#include "neuromod/rl/blas_threads.h"
+
+namespace neuromod::systems::penna {
+namespace {
+constexpr uint64_t kAutoencoderStream = 7;
+
+AutoencoderOptions AutoencoderFor(const evolution::TaskEnvironment& env, const std::string& kind) {
+  AutoencoderOptions a;
+  a.kind = kind;
+  a.observation_shape = env.observation_space().shape;
+  a.learning_rate = kind == "fc" ? 0.001 : 0.0005;
+  return a;
+}
+}  // namespace
+
+PennaOptions CtGraphPreset(int depth, Json env_config) {
+  PennaOptions o;
+  o.env_name = "ctgraph";
+  o.env_config = std::move(env_config);
+  auto& e = o.evolution;
+  e.ga.population = depth >= 3 ? 800 : 600;
+  e.ga.num_inputs = 16;
+  e.ga.standard_neurons = 3;
+  e.ga.modulatory_neurons = 3;
+  e.generations = 200;
+  e.seed = 1001;
+  e.schedule = {4, 100, 2, 1 << depth, evolution::SwitchRule::kCtGraph};
+  e.evaluation.passes = 5;
+  e.buffer_factor = 10;
+  o.autoencoder = AutoencoderFor(*evolution::MakeTaskEnvironment("ctgraph", o.env_config), "fc");
+  return o;
+}
+
+PennaOptions TMazePreset(Json env_config) {
+  PennaOptions o;
+  o.env_name = "tmaze";
+  o.env_config = std::move(env_config);
+  auto& e = o.evolution;
+  e.ga.population = 800;
+  e.ga.num_inputs = 8;
+  e.ga.standard_neurons = 2;
+  e.ga.modulatory_neurons = 2;
+  e.generations = 400;
+  e.seed = 1805;
+  e.schedule = {8, 50, 3, 4, evolution::SwitchRule::kSegments};
+  e.evaluation.passes = 3;
+  e.buffer_factor = 1;
+  o.autoencoder = AutoencoderFor(*evolution::MakeTaskEnvironment("tmaze", o.env_config), "conv");
+  return o;
+}
+
+namespace {
+// The autoencoder is small (batches of ≤ 32 rows); one intra-op thread keeps its arithmetic
+// independent of the machine's core count and leaves the cores to the population.
+int SingleThreadedTorch() {
+  torch::set_num_threads(1);
+  rl::SetBlasThreads(1);
+  return 1;
+}
+}  // namespace
+
+PennaRun::PennaRun(const PennaOptions& options, evolution::Communicator& comm)
+    : options_(options),
+      pool_((SingleThreadedTorch(), std::max(1, options.threads))),
+      autoencoder_(options.autoencoder, DeriveSeed(options.evolution.seed, kAutoencoderStream)),
+      evolution_(options.evolution, options.env_name, options.env_config, autoencoder_, pool_,
+                 comm) {}
+
+}  // namespace neuromod::systems::penna
