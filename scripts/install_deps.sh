@@ -11,6 +11,7 @@ PACKAGES=(
   libpng-dev libcairo2-dev fonts-dejavu-core   # PNG figures with text
   libssl-dev              # SHA-256 in the dataset tests
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin   # optional: PENN-A populations over MPI ranks (mpirun)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -48,6 +48,7 @@ target_link_libraries(neuromod PRIVATE neuromod_plain neuromod_torch ${_private_
 target_include_directories(neuromod PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(neuromod PUBLIC NEUROMOD_VERSION="${PROJECT_VERSION}")
+neuromod_use_mpi(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/evolution/communicator.cc neuromod)
 set_target_properties(neuromod PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 file(GLOB_RECURSE _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/*.cc)
