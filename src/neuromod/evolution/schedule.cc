@@ -18,10 +18,12 @@ void ValidateScheduleOptions(const ScheduleOptions& o) {
     throw UsageError(Concat("schedule: the CT-graph switch rule has one switch; ", o.tasks,
                             " tasks need the segment rule"));
   }
-  int previous = 0;
+  // Switch ranges must lie in [0, episodes] (a switch at 0 or at `episodes`, possible for short
+  // trials under the CT-graph rule as in the reference, skips a task) and must not overlap.
+  int previous = -1;
   for (int k = 0; k + 1 < o.tasks; ++k) {
     const auto [lo, hi] = SwitchRange(o, k);
-    if (lo <= previous || hi >= o.episodes || lo > hi) {
+    if (lo <= previous || lo < 0 || hi > o.episodes || lo > hi) {
       throw UsageError(Concat("schedule: ", o.episodes, " episodes are too few for ", o.tasks,
                               " tasks (switch ", k + 1, " would fall in [", lo, ", ", hi, "])"));
     }
@@ -77,12 +79,15 @@ double SearchThenExploit(int n, int c) {
 double OptimalTrialReward(const Trial& trial, int episodes, int num_goals, double reward) {
   double total = 0.0;
   int begin = 0;
+  bool first = true;
   for (size_t t = 0; t <= trial.switches.size(); ++t) {
     const int end = t < trial.switches.size() ? trial.switches[t] : episodes;
     const int n = end - begin;
-    // The first task: search over every goal; later: one failed visit of the old goal first.
-    total += t == 0 ? SearchThenExploit(n, num_goals) : SearchThenExploit(n - 1, num_goals - 1);
     begin = end;
+    if (n <= 0) continue;  // a task skipped by a switch at its first episode
+    // The first task: search over every goal; later: one failed visit of the old goal first.
+    total += first ? SearchThenExploit(n, num_goals) : SearchThenExploit(n - 1, num_goals - 1);
+    first = false;
   }
   return reward * total;
 }

@@ -48,6 +48,9 @@ TEST(Schedule, SegmentRuleForThreeTasks) {
   }
   EXPECT_THROW(ValidateScheduleOptions({4, 4, 3, 4, SwitchRule::kSegments}), UsageError);
   EXPECT_THROW(ValidateScheduleOptions({0, 100, 2, 4, SwitchRule::kCtGraph}), UsageError);
+  // 30 episodes under the CT-graph rule: m = 15, switches in [0, 30], as the reference.
+  EXPECT_EQ(SwitchRange({4, 30, 2, 4, SwitchRule::kCtGraph}, 0), std::make_pair(0, 30));
+  EXPECT_NO_THROW(ValidateScheduleOptions({4, 30, 2, 4, SwitchRule::kCtGraph}));
   EXPECT_NO_THROW(ValidateScheduleOptions(o));
 }
 
@@ -63,6 +66,9 @@ TEST(OptimalFitness, HandDerivedValues) {
   EXPECT_DOUBLE_EQ(OptimalTrialReward({{0, 1, 2}, {16, 33}}, 50, 4), 44.5);
   // A segment too short for the search: 2 episodes of 4 candidates: 0.25 + 0.5.
   EXPECT_DOUBLE_EQ(OptimalTrialReward({{0}, {}}, 2, 4), 0.75);
+  // A switch at episode 0 (short CT-graph trials allow it) leaves only the second task: 10
+  // episodes of a first search, 0.25 + 0.5 + 0.75 + 7 = 8.5.
+  EXPECT_DOUBLE_EQ(OptimalTrialReward({{0, 1}, {0}}, 10, 4), 8.5);
   // The mean over trials, scaled by the goal reward.
   EXPECT_DOUBLE_EQ(OptimalFitness({{{0, 1}, {50}}, {{0, 1}, {50}}}, 100, 8, 2.0), 185.0);
 }
