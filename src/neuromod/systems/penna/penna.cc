@@ -17,6 +17,42 @@ AutoencoderOptions AutoencoderFor(const evolution::TaskEnvironment& env, const s
 }
 }  // namespace
 
+Json CtGraphEnvConfig(int depth) {
+  // penna.md §4 / envs_config/ctgraph/graph_depth{2,3}.json: branching 2, fully aliased images
+  // (both MDP flags off, one image per state type), crash −0.4, image seed 1.
+  return Json{{"general_seed", 3},
+              {"graph_shape", {{"depth", depth}, {"branching_factor", 2}, {"wait_prob", 0.0}}},
+              {"reward",
+               {{"high_reward_value", 1.0},
+                {"crash_reward_value", -0.4},
+                {"stochastic_sampling", false},
+                {"reward_std", 0.1},
+                {"reward_distribution", "needle_in_haystack"},
+                {"min_static_reward_episodes", 0},
+                {"max_static_reward_episodes", 0}}},
+              {"observations",
+               {{"MDP_decision_s", false},
+                {"MDP_wait_s", false},
+                {"wait_states", {2, 2}},
+                {"decision_states", {3, 3}},
+                {"graph_ends", {4, 4}}}},
+              {"image_dataset",
+               {{"seed", 1},
+                {"nr_of_images", 5},
+                {"noise_on_images_on_read", 0},
+                {"small_rotation_on_read", 1}}},
+              {"observation", "image"},
+              {"goal", -1},
+              {"end_on_arrival", false},
+              {"max_episode_steps", 0}};
+}
+
+Json TMazeEnvConfig() {
+  return Json{{"goal", 0},          {"goal_reward", 1.0},     {"crash_reward", -0.4},
+              {"max_turns", 7},     {"auto_forward", true},   {"image_size", 32},
+              {"field_of_view", 70.0}, {"max_episode_steps", 0}};
+}
+
 PennaOptions CtGraphPreset(int depth, Json env_config) {
   PennaOptions o;
   o.env_name = "ctgraph";

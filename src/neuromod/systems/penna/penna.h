@@ -31,6 +31,10 @@ struct PennaOptions {
   int threads = 1;
 };
 
+// The environments' reference configs, the same as the shipped files (checked by a test).
+Json CtGraphEnvConfig(int depth);  // configs/envs/ctgraph/penna_d{2,3}.yaml
+Json TMazeEnvConfig();             // configs/envs/tmaze/penna.yaml
+
 // `env_config`: the environment's config (configs/envs/ctgraph/penna_d{2,3}.yaml,
 // configs/envs/tmaze/penna.yaml).
 PennaOptions CtGraphPreset(int depth, Json env_config);

@@ -5,6 +5,8 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
+#include "neuromod/envs/ctgraph/ctgraph.h"
+#include "neuromod/envs/tmaze/tmaze.h"
 
 namespace neuromod::systems::penna {
 namespace {
@@ -75,6 +77,19 @@ TEST(Penna, ShortTMazeRunWithTheConvAutoencoder) {
   EXPECT_EQ(stats[1].episodes, 10 * 2 * 36);
   EXPECT_GE(stats[1].worst, -0.4 * 36);
   EXPECT_LE(stats[1].best, stats[1].optimal);
+}
+
+TEST(Penna, ShippedEnvironmentConfigsAreTheReferenceOnes) {
+  for (int depth : {2, 3}) {
+    const std::string file = "ctgraph/penna_d" + std::to_string(depth) + ".yaml";
+    EXPECT_EQ(envs::ctgraph::CTGraphSchema().ToJson(
+                  envs::ctgraph::CTGraphSchema().Parse(EnvConfig(file))),
+              envs::ctgraph::CTGraphSchema().ToJson(
+                  envs::ctgraph::CTGraphSchema().Parse(CtGraphEnvConfig(depth))))
+        << file;
+  }
+  EXPECT_EQ(envs::tmaze::TMazeSchema().ToJson(envs::tmaze::TMazeSchema().Parse(EnvConfig("tmaze/penna.yaml"))),
+            envs::tmaze::TMazeSchema().ToJson(envs::tmaze::TMazeSchema().Parse(TMazeEnvConfig())));
 }
 
 TEST(Penna, BadOptionsAreUsageErrors) {
