@@ -16,33 +16,53 @@
 #define NEUROMOD_INLINE inline
 #endif
 
+// The 32-byte vector helpers below are always inlined into their callers, so the ABI note GCC
+// gives for passing them in the baseline (non-AVX) clone does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace neuromod::evolution {
 namespace {
 
 constexpr int kLanes = 8;
 
-// tanh in float without branches: |x| < 0.5 by the odd Taylor series to x¹⁵ (truncation error
-// below 1e-8 relative), otherwise (1 − e)/(1 + e) with e = exp(−2|x|), exp by Cody–Waite range
-// reduction to |r| ≤ ln2/2 and a degree-7 Taylor polynomial; |x| is capped at 9 (tanh 9 rounds
-// to 1 in float).
-NEUROMOD_INLINE float TanhInline(float x) {
-  const float t = std::min(std::fabs(x), 9.0f);
-  const float t2 = t * t;
-  float p = -929569.0f / 638512875.0f;
+// Eight floats (GCC vector extensions: one AVX register in the AVX2 clone, two SSE registers in
+// the baseline one; the same IEEE operations either way).
+using V8f = float __attribute__((vector_size(32)));
+using V8i = int32_t __attribute__((vector_size(32)));
+
+NEUROMOD_INLINE V8f Splat(float x) { return V8f{} + x; }
+NEUROMOD_INLINE V8f Load(const float* p) {
+  V8f v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+NEUROMOD_INLINE void Store(float* p, V8f v) { std::memcpy(p, &v, sizeof(v)); }
+
+// tanh of eight floats without branches: |x| < 0.5 by the odd Taylor series to x¹⁵ (truncation
+// error below 1e-8 relative), otherwise (1 − e)/(1 + e) with e = exp(−2|x|), exp by Cody–Waite
+// range reduction to |r| ≤ ln2/2 and a degree-7 Taylor polynomial; |x| is capped at 9 (tanh 9
+// rounds to 1 in float). The sign is copied back from x.
+NEUROMOD_INLINE V8f TanhV(V8f x) {
+  const V8i bits = std::bit_cast<V8i>(x);
+  const V8i sign = bits & static_cast<int32_t>(0x80000000u);
+  V8f t = std::bit_cast<V8f>(bits & 0x7fffffff);
+  t = t < 9.0f ? t : Splat(9.0f);
+  const V8f t2 = t * t;
+  V8f p = Splat(-929569.0f / 638512875.0f);
   p = p * t2 + 21844.0f / 6081075.0f;
   p = p * t2 - 1382.0f / 155925.0f;
   p = p * t2 + 62.0f / 2835.0f;
   p = p * t2 - 17.0f / 315.0f;
   p = p * t2 + 2.0f / 15.0f;
   p = p * t2 - 1.0f / 3.0f;
-  const float small = t + t * t2 * p;
+  const V8f small = t + t * t2 * p;
 
-  const float y = -2.0f * t;                                        // in [−18, 0]
-  const int n = static_cast<int>(y * 1.44269504088896341f - 0.5f);  // round(y / ln2)
-  const float nf = static_cast<float>(n);
-  float r = y - nf * 0.693145751953125f;  // ln2, high part
-  r = r - nf * 1.428606765330187e-06f;    // ln2, low part
-  float q = 1.0f / 5040.0f;
+  const V8f y = -2.0f * t;                                                      // in [−18, 0]
+  const V8i n = __builtin_convertvector(y * 1.44269504088896341f - 0.5f, V8i);  // round(y/ln2)
+  const V8f nf = __builtin_convertvector(n, V8f);
+  V8f r = y - nf * 0.693145751953125f;  // ln2, high part
+  r = r - nf * 1.428606765330187e-06f;  // ln2, low part
+  V8f q = Splat(1.0f / 5040.0f);
   q = q * r + 1.0f / 720.0f;
   q = q * r + 1.0f / 120.0f;
   q = q * r + 1.0f / 24.0f;
@@ -50,9 +70,10 @@ NEUROMOD_INLINE float TanhInline(float x) {
   q = q * r + 0.5f;
   q = q * r + 1.0f;
   q = q * r + 1.0f;
-  const float e = q * std::bit_cast<float>((n + 127) << 23);
-  const float large = (1.0f - e) / (1.0f + e);
-  return std::copysign(t < 0.5f ? small : large, x);
+  const V8f e = q * std::bit_cast<V8f>((n + 127) << 23);
+  const V8f large = (1.0f - e) / (1.0f + e);
+  const V8f result = t < 0.5f ? small : large;
+  return std::bit_cast<V8f>(std::bit_cast<V8i>(result) | sign);
 }
 
 struct KernelArgs {
@@ -65,72 +86,78 @@ struct KernelArgs {
   float a, b, c, d, eta;
   bool plastic;
   float* weights;
-  float* outputs;     // stride: o_prev in, o_new out
-  float* modulation;  // stride
-  float* acc_std;     // stride scratch
-  float* acc_mod;     // stride scratch
-  float* hebb_pre;    // stride scratch (u)
-  float* hebb_const;  // stride scratch (v)
+  float* outputs;       // stride: o_prev in, o_new out
+  float* modulation;    // stride
+  float* x_standard;    // rows scratch: noisy source values through standard sources
+  float* x_modulatory;  // rows scratch: ... through modulatory sources
+  float* pre;           // rows scratch: noise-free presynaptic values
 };
 
-// S > 0: the stride known at compile time; S == 0: args.stride.
-template <int S>
+// The pass in blocks of kLanes target columns: the accumulators of a block are registers, and
+// every source row contributes one broadcast multiply-add per block.
+template <int kBlocks>
 NEUROMOD_INLINE void PassKernel(const KernelArgs& k, const float* inputs, const float* noise) {
-  const int stride = S > 0 ? S : k.stride;
-  float* __restrict a = k.acc_std;
-  float* __restrict m = k.acc_mod;
-  float* __restrict o = k.outputs;
-  for (int i = 0; i < stride; ++i) a[i] = 0.0f;
-  for (int i = 0; i < stride; ++i) m[i] = 0.0f;
-  auto accumulate = [&](int row, float value) {
-    const float x = value + noise[row];
-    const float xs = x * k.standard_source[row];
-    const float xm = x * k.modulatory_source[row];
-    const float* __restrict w = k.weights + static_cast<ptrdiff_t>(row) * stride;
-    for (int i = 0; i < stride; ++i) a[i] += xs * w[i];
-    for (int i = 0; i < stride; ++i) m[i] += xm * w[i];
-  };
+  const int blocks = kBlocks > 0 ? kBlocks : k.stride / kLanes;
+  const int stride = blocks * kLanes;
   const int n_in = k.num_inputs;
-  for (int j = 0; j < n_in; ++j) accumulate(j, inputs[j]);
-  accumulate(n_in, 1.0f);
-  for (int j = n_in + 1; j < k.rows; ++j) accumulate(j, o[j - n_in - 1]);
-  // Every source has been read: the new outputs replace the previous ones.
-  for (int i = 0; i < stride; ++i) o[i] = TanhInline(a[i] * 0.5f);
-  if (!k.plastic) return;
-  float* __restrict mod = k.modulation;
-  float* __restrict u = k.hebb_pre;
-  float* __restrict v = k.hebb_const;
-  for (int i = 0; i < stride; ++i) mod[i] = TanhInline(m[i] * 0.5f);
-  // ΔW_ji = mod_i·η·(A·p_j·o_i + B·p_j + C·o_i + D) = p_j·u_i + v_i.
-  for (int i = 0; i < stride; ++i) u[i] = mod[i] * k.eta * (k.a * o[i] + k.b);
-  for (int i = 0; i < stride; ++i) v[i] = mod[i] * k.eta * (k.c * o[i] + k.d);
-  auto update = [&](int row, float pre) {
-    if (k.standard_source[row] == 0.0f) return;  // outgoing links of modulatory neurons are fixed
-    float* __restrict w = k.weights + static_cast<ptrdiff_t>(row) * stride;
-    const float* __restrict on = k.active + static_cast<ptrdiff_t>(row) * stride;
-    for (int i = 0; i < stride; ++i) {
-      const float updated = std::clamp(w[i] + (pre * u[i] + v[i]), -10.0f, 10.0f);
-      w[i] = updated * on[i];
+  const int rows = k.rows;
+  float* __restrict xs = k.x_standard;
+  float* __restrict xm = k.x_modulatory;
+  float* __restrict pre = k.pre;
+  float* __restrict o = k.outputs;
+  // Source values: [input, 1, o_prev] + noise, split by source type; noise-free copies for the
+  // Hebbian term (its non-input part is replaced by o_new below).
+  for (int j = 0; j < n_in; ++j) pre[j] = inputs[j];
+  pre[n_in] = 1.0f;
+  for (int j = n_in + 1; j < rows; ++j) pre[j] = o[j - n_in - 1];
+  for (int j = 0; j < rows; ++j) {
+    const float x = pre[j] + noise[j];
+    xs[j] = x * k.standard_source[j];
+    xm[j] = x * k.modulatory_source[j];
+  }
+  for (int blk = 0; blk < blocks; ++blk) {
+    V8f acc_std{}, acc_mod{};
+    const float* w = k.weights + blk * kLanes;
+    for (int j = 0; j < rows; ++j) {
+      const V8f row = Load(w + static_cast<ptrdiff_t>(j) * stride);
+      acc_std += xs[j] * row;
+      acc_mod += xm[j] * row;
     }
-  };
-  for (int j = 0; j < n_in; ++j) update(j, inputs[j]);
-  update(n_in, 1.0f);
-  for (int j = n_in + 1; j < k.rows; ++j) update(j, o[j - n_in - 1]);
+    Store(o + blk * kLanes, TanhV(acc_std * 0.5f));
+    if (k.plastic) Store(k.modulation + blk * kLanes, TanhV(acc_mod * 0.5f));
+  }
+  if (!k.plastic) return;
+  for (int j = n_in + 1; j < rows; ++j) pre[j] = o[j - n_in - 1];
+  // ΔW_ji = mod_i·η·(A·p_j·o_i + B·p_j + C·o_i + D) = p_j·u_i + v_i for standard sources j.
+  for (int blk = 0; blk < blocks; ++blk) {
+    const V8f out = Load(o + blk * kLanes);
+    const V8f mod = Load(k.modulation + blk * kLanes);
+    const V8f u = mod * k.eta * (k.a * out + k.b);
+    const V8f v = mod * k.eta * (k.c * out + k.d);
+    for (int j = 0; j < rows; ++j) {
+      if (k.standard_source[j] == 0.0f) continue;  // modulatory neurons' outgoing links are fixed
+      const ptrdiff_t at = static_cast<ptrdiff_t>(j) * stride + blk * kLanes;
+      V8f w = Load(k.weights + at) + (pre[j] * u + v);
+      w = w < -10.0f ? Splat(-10.0f) : w;
+      w = w > 10.0f ? Splat(10.0f) : w;
+      Store(k.weights + at, w * Load(k.active + at));
+    }
+  }
 }
 
-NEUROMOD_CLONES void PassStride8(const KernelArgs& k, const float* in, const float* noise) {
-  PassKernel<8>(k, in, noise);
+NEUROMOD_CLONES void PassOneBlock(const KernelArgs& k, const float* in, const float* noise) {
+  PassKernel<1>(k, in, noise);
 }
-NEUROMOD_CLONES void PassStride16(const KernelArgs& k, const float* in, const float* noise) {
-  PassKernel<16>(k, in, noise);
+NEUROMOD_CLONES void PassTwoBlocks(const KernelArgs& k, const float* in, const float* noise) {
+  PassKernel<2>(k, in, noise);
 }
-NEUROMOD_CLONES void PassAnyStride(const KernelArgs& k, const float* in, const float* noise) {
+NEUROMOD_CLONES void PassAnyBlocks(const KernelArgs& k, const float* in, const float* noise) {
   PassKernel<0>(k, in, noise);
 }
 
 }  // namespace
 
-float Tanh(float x) { return TanhInline(x); }
+float Tanh(float x) { return TanhV(Splat(x))[0]; }
 
 float PhenotypeWeight(double gene) {
   const auto w = static_cast<float>(kMaxWeight * gene * gene * gene);
@@ -196,9 +223,11 @@ void Network::Reserve(int rows, int stride) {
   if (outputs_.size() < static_cast<size_t>(stride)) {
     outputs_.resize(static_cast<size_t>(stride));
     modulation_.resize(static_cast<size_t>(stride));
-    scratch_.resize(4 * static_cast<size_t>(stride));
   }
-  if (noise_.size() < static_cast<size_t>(rows) + 1) noise_.resize(static_cast<size_t>(rows) + 1);
+  if (noise_.size() < static_cast<size_t>(rows) + 1) {
+    noise_.resize(static_cast<size_t>(rows) + 1);
+    scratch_.resize(3 * static_cast<size_t>(rows));
+  }
 }
 
 void Network::Reset(const Phenotype& phenotype) {
@@ -212,7 +241,7 @@ void Network::Reset(const Phenotype& phenotype) {
 void Network::Pass(const float* inputs, const float* noise) {
   NEUROMOD_CHECK(p_ != nullptr, "Network::Pass before Reset");
   const Phenotype& p = *p_;
-  const size_t s = static_cast<size_t>(p.stride);
+  const size_t rows = static_cast<size_t>(p.rows);
   const KernelArgs k{p.num_inputs,
                      p.rows,
                      p.stride,
@@ -229,15 +258,14 @@ void Network::Pass(const float* inputs, const float* noise) {
                      outputs_.data(),
                      modulation_.data(),
                      scratch_.data(),
-                     scratch_.data() + s,
-                     scratch_.data() + 2 * s,
-                     scratch_.data() + 3 * s};
-  if (p.stride == 8) {
-    PassStride8(k, inputs, noise);
-  } else if (p.stride == 16) {
-    PassStride16(k, inputs, noise);
+                     scratch_.data() + rows,
+                     scratch_.data() + 2 * rows};
+  if (p.stride == kLanes) {
+    PassOneBlock(k, inputs, noise);
+  } else if (p.stride == 2 * kLanes) {
+    PassTwoBlocks(k, inputs, noise);
   } else {
-    PassAnyStride(k, inputs, noise);
+    PassAnyBlocks(k, inputs, noise);
   }
 }
 

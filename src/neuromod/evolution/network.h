@@ -99,7 +99,7 @@ class Network {
   std::vector<float> outputs_;     // stride
   std::vector<float> modulation_;  // stride
   std::vector<float> noise_;       // rows
-  std::vector<float> scratch_;     // 4 × stride + rows
+  std::vector<float> scratch_;     // 3 × rows
 };
 
 // Fills `out` with U(−amplitude, amplitude) floats, two per 64-bit draw (24 bits each).

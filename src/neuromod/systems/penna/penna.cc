@@ -48,9 +48,14 @@ Json CtGraphEnvConfig(int depth) {
 }
 
 Json TMazeEnvConfig() {
-  return Json{{"goal", 0},          {"goal_reward", 1.0},     {"crash_reward", -0.4},
-              {"max_turns", 7},     {"auto_forward", true},   {"image_size", 32},
-              {"field_of_view", 70.0}, {"max_episode_steps", 0}};
+  return Json{{"goal", 0},
+              {"goal_reward", 1.0},
+              {"crash_reward", -0.4},
+              {"max_turns", 7},
+              {"auto_forward", true},
+              {"image_size", 32},
+              {"field_of_view", 70.0},
+              {"max_episode_steps", 0}};
 }
 
 PennaOptions CtGraphPreset(int depth, Json env_config) {

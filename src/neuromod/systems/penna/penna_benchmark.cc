@@ -62,7 +62,8 @@ void BM_PennaEvaluateIndividual(benchmark::State& state) {
     episodes += r.episodes;
   }
   state.counters["steps_per_episode"] = static_cast<double>(steps) / static_cast<double>(episodes);
-  state.counters["episodes/s"] = benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
+  state.counters["episodes/s"] =
+      benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PennaEvaluateIndividual)->Unit(benchmark::kMicrosecond);
 
@@ -92,13 +93,20 @@ void BM_PennaAutoencoderGeneration(benchmark::State& state) {
   evolution::ObservationBuffer buffer(600000);
   std::vector<uint16_t> ids;
   const uint16_t episode[] = {0, 6, 9, 6, 9, 6, 13};
-  for (int i = 0; i < 600000 / 7; ++i) ids.insert(ids.end(), std::begin(episode), std::end(episode));
+  for (int i = 0; i < 600000 / 7; ++i)
+    ids.insert(ids.end(), std::begin(episode), std::end(episode));
   buffer.Push(ids);
   Rng rng(3);
-  for (auto _ : state) ae.Train(buffer, [&](int id) { return env->observation(id); }, rng);
+  for (auto _ : state)
+    ae.Train(
+        buffer, [&](int id) { return env->observation(id); }, rng);
   state.SetItemsProcessed(state.iterations() * 20 * 128);  // SGD steps
 }
-BENCHMARK(BM_PennaAutoencoderGeneration)->Arg(1)->Arg(0)->ArgName("dedup")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PennaAutoencoderGeneration)
+    ->Arg(1)
+    ->Arg(0)
+    ->ArgName("dedup")
+    ->Unit(benchmark::kMillisecond);
 
 void BM_PennaReproduce(benchmark::State& state) {
   evolution::GaOptions o;
@@ -111,7 +119,8 @@ void BM_PennaReproduce(benchmark::State& state) {
     const auto plan = evolution::PlanNextGeneration(selection, 600, 5, 0.1, rng);
     std::vector<evolution::Genome> next;
     next.reserve(plan.size());
-    for (size_t c = 0; c < plan.size(); ++c) next.push_back(evolution::MakeChild(plan[c], parents, o, c));
+    for (size_t c = 0; c < plan.size(); ++c)
+      next.push_back(evolution::MakeChild(plan[c], parents, o, c));
     benchmark::DoNotOptimize(next.data());
   }
 }
@@ -143,7 +152,8 @@ void BM_PennaCtD2Generations(benchmark::State& state) {
   state.counters["evaluate_s/gen"] = evaluate / n;
   state.counters["reproduce_s/gen"] = reproduce / n;
   state.counters["train_s/gen"] = train / n;
-  state.counters["episodes/s"] = benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
+  state.counters["episodes/s"] =
+      benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PennaCtD2Generations)->Arg(3)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 

@@ -61,8 +61,8 @@ TEST(PennaMpi, TwoRanksMatchOneProcess) {
   if (std::getenv("NEUROMOD_PENNA_MPI_OUT") != nullptr) GTEST_SKIP();
   evolution::Communicator single;
   const std::string expected = Transcript(single);
-  const auto out = std::filesystem::temp_directory_path() /
-                   ("penna_mpi_" + std::to_string(::getpid()) + ".txt");
+  const auto out =
+      std::filesystem::temp_directory_path() / ("penna_mpi_" + std::to_string(::getpid()) + ".txt");
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   const std::string command =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 NEUROMOD_PENNA_MPI_OUT=" +

@@ -88,7 +88,8 @@ TEST(Penna, ShippedEnvironmentConfigsAreTheReferenceOnes) {
                   envs::ctgraph::CTGraphSchema().Parse(CtGraphEnvConfig(depth))))
         << file;
   }
-  EXPECT_EQ(envs::tmaze::TMazeSchema().ToJson(envs::tmaze::TMazeSchema().Parse(EnvConfig("tmaze/penna.yaml"))),
+  EXPECT_EQ(envs::tmaze::TMazeSchema().ToJson(
+                envs::tmaze::TMazeSchema().Parse(EnvConfig("tmaze/penna.yaml"))),
             envs::tmaze::TMazeSchema().ToJson(envs::tmaze::TMazeSchema().Parse(TMazeEnvConfig())));
 }
 
