@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/blas.h"
 
 namespace neuromod::systems::penna {
 namespace {
@@ -49,6 +50,8 @@ Autoencoder::Autoencoder(const AutoencoderOptions& options, uint64_t seed) : opt
     std::vector<torch::Tensor> params = parameters();
     optimizer_ = std::make_unique<torch::optim::SGD>(
         params, torch::optim::SGDOptions(options.learning_rate).momentum(options.momentum));
+    for (const auto& p : params) momentum_.push_back(torch::zeros_like(p));
+    CacheParameters();
   } else if (options.kind == "conv") {
     const auto& s = options.observation_shape;
     if (s.size() != 3 || s[0] != 32 || s[1] != 32 || s[2] != 3) {
@@ -77,6 +80,19 @@ Autoencoder::Autoencoder(const AutoencoderOptions& options, uint64_t seed) : opt
 
 Autoencoder::~Autoencoder() = default;
 
+void Autoencoder::CacheParameters() {
+  param_data_.clear();
+  momentum_data_.clear();
+  param_numel_.clear();
+  const auto params = parameters();
+  for (size_t i = 0; i < params.size(); ++i) {
+    NEUROMOD_CHECK(params[i].is_contiguous() && momentum_[i].is_contiguous(), "parameter ", i);
+    param_data_.push_back(params[i].data_ptr<float>());
+    momentum_data_.push_back(momentum_[i].data_ptr<float>());
+    param_numel_.push_back(params[i].numel());
+  }
+}
+
 std::vector<torch::Tensor> Autoencoder::parameters() const {
   std::vector<torch::Tensor> params = encoder_->parameters();
   for (auto& p : decoder_->parameters()) params.push_back(p);
@@ -101,6 +117,102 @@ torch::Tensor Autoencoder::Loss(const torch::Tensor& reconstruction,
                                 const torch::Tensor& target) const {
   if (options_.kind == "fc") return torch::mse_loss(reconstruction, target);
   return torch::binary_cross_entropy(reconstruction, target);
+}
+
+namespace {
+// y[rows × out] = relu(x[rows × in] · Wᵀ + b).
+void LinearRelu(const float* x, int rows, int in, const float* w, const float* b, int out,
+                float* y) {
+  nn::blas::Gemm(false, true, rows, out, in, 1.0f, x, in, w, in, 0.0f, y, out);
+  for (int r = 0; r < rows; ++r) {
+    float* row = y + static_cast<ptrdiff_t>(r) * out;
+    for (int j = 0; j < out; ++j) {
+      const float v = row[j] + b[j];
+      row[j] = v > 0.0f ? v : 0.0f;
+    }
+  }
+}
+
+// Backward through y = relu(x·Wᵀ + b): dy ← dy ⊙ 1[y > 0]; dW += dyᵀ·x; db += Σ dy; and, if dx,
+// dx = dy·W.
+void LinearReluBackward(const float* x, int rows, int in, const float* w, int out, const float* y,
+                        float* dy, float* dw, float* db, float* dx) {
+  for (int r = 0; r < rows; ++r) {
+    for (int j = 0; j < out; ++j) {
+      const auto at = static_cast<ptrdiff_t>(r) * out + j;
+      dy[at] = y[at] > 0.0f ? dy[at] : 0.0f;
+    }
+  }
+  nn::blas::Gemm(true, false, out, in, rows, 1.0f, dy, out, x, in, 0.0f, dw, in);
+  for (int j = 0; j < out; ++j) db[j] = 0.0f;
+  for (int r = 0; r < rows; ++r) {
+    for (int j = 0; j < out; ++j) db[j] += dy[static_cast<ptrdiff_t>(r) * out + j];
+  }
+  if (dx != nullptr)
+    nn::blas::Gemm(false, false, rows, in, out, 1.0f, dy, out, w, in, 0.0f, dx, in);
+}
+}  // namespace
+
+double Autoencoder::FusedStep(const float* x, const float* row_weights, int rows) {
+  NEUROMOD_CHECK(options_.kind == "fc", "the fused step is the fc autoencoder's");
+  const int p = static_cast<int>(pixels_);  // parameters: W1 b1 W2 b2 W3 b3 W4 b4
+  const int sizes[5] = {p, 64, 16, 64, p};
+  // Activations h0 = x, h1..h4 and their gradients; parameter gradients.
+  size_t need = 0;
+  for (int l = 1; l <= 4; ++l) need += 2 * static_cast<size_t>(rows * sizes[l]);
+  size_t grads = 0;
+  for (int64_t n : param_numel_) grads += static_cast<size_t>(n);
+  if (scratch_.size() < need + grads) scratch_.resize(need + grads);
+  float* h[5];
+  float* dh[5];
+  h[0] = const_cast<float*>(x);
+  dh[0] = nullptr;
+  float* cursor = scratch_.data();
+  for (int l = 1; l <= 4; ++l) {
+    h[l] = cursor;
+    cursor += rows * sizes[l];
+    dh[l] = cursor;
+    cursor += rows * sizes[l];
+  }
+  float* gparam[8];
+  for (int i = 0; i < 8; ++i) {
+    gparam[i] = cursor;
+    cursor += param_numel_[static_cast<size_t>(i)];
+  }
+  auto ptr = [&](int i) { return param_data_[static_cast<size_t>(i)]; };
+  for (int l = 0; l < 4; ++l) {
+    LinearRelu(h[l], rows, sizes[l], ptr(2 * l), ptr(2 * l + 1), sizes[l + 1], h[l + 1]);
+  }
+  // L = Σ_r w_r Σ_p (y − x)²; dL/dy = 2 w_r (y − x).
+  double loss = 0.0;
+  for (int r = 0; r < rows; ++r) {
+    double row_loss = 0.0;
+    for (int j = 0; j < p; ++j) {
+      const auto at = static_cast<ptrdiff_t>(r) * p + j;
+      const float d = h[4][at] - x[at];
+      row_loss += static_cast<double>(d) * d;
+      dh[4][at] = 2.0f * row_weights[r] * d;
+    }
+    loss += row_weights[r] * row_loss;
+  }
+  for (int l = 3; l >= 0; --l) {
+    LinearReluBackward(h[l], rows, sizes[l], ptr(2 * l), sizes[l + 1], h[l + 1], dh[l + 1],
+                       gparam[2 * l], gparam[2 * l + 1], l > 0 ? dh[l] : nullptr);
+  }
+  // PyTorch's SGD with momentum (dampening 0): buf ← μ·buf + g (buf = g on the first step,
+  // which a zero buffer gives too); θ ← θ − lr·buf.
+  const auto mu = static_cast<float>(options_.momentum);
+  const auto lr = static_cast<float>(options_.learning_rate);
+  for (int i = 0; i < 8; ++i) {
+    float* theta = ptr(i);
+    float* buf = momentum_data_[static_cast<size_t>(i)];
+    const int64_t n = param_numel_[static_cast<size_t>(i)];
+    for (int64_t e = 0; e < n; ++e) {
+      buf[e] = mu * buf[e] + gparam[i][e];
+      theta[e] -= lr * buf[e];
+    }
+  }
+  return loss;
 }
 
 void Autoencoder::Encode(std::span<const uint8_t> observations, int n, std::span<float> latents) {
@@ -130,6 +242,7 @@ void Autoencoder::Train(const evolution::ObservationBuffer& buffer, const PixelL
   std::vector<uint16_t> rows;
   std::vector<double> counts;
   std::vector<uint8_t> bytes;
+  std::vector<float> inputs, row_weights;
   for (int epoch = 0; epoch < options_.epochs; ++epoch) {
     for (int b = 0; b < options_.batches_per_epoch; ++b) {
       buffer.SampleIds(options_.batch_size, rng, ids);
@@ -156,6 +269,16 @@ void Autoencoder::Train(const evolution::ObservationBuffer& buffer, const PixelL
       }
       // Mean over the batch's elements: weight count / (batch × pixels) per row.
       const double scale = 1.0 / (static_cast<double>(ids.size()) * static_cast<double>(pixels_));
+      if (options_.kind == "fc" && options_.fused) {
+        inputs.resize(bytes.size());
+        for (size_t e = 0; e < bytes.size(); ++e) inputs[e] = static_cast<float>(bytes[e]) / 255.0f;
+        row_weights.resize(counts.size());
+        for (size_t r = 0; r < counts.size(); ++r) {
+          row_weights[r] = static_cast<float>(counts[r] * scale);
+        }
+        FusedStep(inputs.data(), row_weights.data(), static_cast<int>(rows.size()));
+        continue;
+      }
       torch::Tensor weights =
           torch::tensor(counts, torch::kFloat64).mul_(scale).to(torch::kFloat32);
       TrainStep(ToInput(bytes, static_cast<int>(rows.size())), weights);
@@ -172,6 +295,9 @@ void Autoencoder::Save(std::ostream& out) const {
   torch::serialize::OutputArchive optimizer;
   optimizer_->save(optimizer);
   archive.write("optimizer", optimizer);
+  for (size_t i = 0; i < momentum_.size(); ++i) {
+    archive.write("momentum." + std::to_string(i), momentum_[i], /*is_buffer=*/true);
+  }
   archive.save_to(out);
 }
 
@@ -185,6 +311,13 @@ void Autoencoder::Load(std::istream& in) {
   torch::serialize::InputArchive optimizer;
   archive.read("optimizer", optimizer);
   optimizer_->load(optimizer);
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < momentum_.size(); ++i) {
+    torch::Tensor t;
+    archive.read("momentum." + std::to_string(i), t, /*is_buffer=*/true);
+    momentum_[i].copy_(t);
+  }
+  if (!momentum_.empty()) CacheParameters();
 }
 
 }  // namespace neuromod::systems::penna

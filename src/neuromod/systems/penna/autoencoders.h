@@ -17,7 +17,9 @@
 // steps per generation. Observations are deterministic and few, so a batch holds few distinct
 // observations: with `deduplicate_batches` (default) the forward/backward pass runs once per
 // distinct observation with the loss weighted by its count — the same loss and gradient as the
-// reference's full batch, up to float summation order.
+// reference's full batch, up to float summation order. The fc training step is hand-differentiated
+// by default (`fused`; equal to the autograd step to float rounding, tested): LibTorch's per-op
+// overhead, not arithmetic, dominated its 2,560 steps per generation.
 #ifndef NEUROMOD_SYSTEMS_PENNA_AUTOENCODERS_H_
 #define NEUROMOD_SYSTEMS_PENNA_AUTOENCODERS_H_
 
@@ -43,6 +45,10 @@ struct AutoencoderOptions {
   int batches_per_epoch = 128;
   int batch_size = 32;
   bool deduplicate_batches = true;
+  // fc only: a hand-differentiated forward/backward and SGD step over the same parameters
+  // (BLAS GEMMs, no autograd graph); false runs LibTorch's autograd and optim::SGD, the
+  // reference the fused path is tested against.
+  bool fused = true;
 };
 
 class Autoencoder : public evolution::FeatureExtractor {
@@ -64,6 +70,9 @@ class Autoencoder : public evolution::FeatureExtractor {
   torch::Tensor Reconstruct(const torch::Tensor& inputs);
   // uint8 observations → model input tensor (n, ...) in [0, 1].
   torch::Tensor ToInput(std::span<const uint8_t> observations, int n) const;
+  // The fused fc step on `rows` observations as floats in [0, 1] (row-major, pixels each) with
+  // loss weights per row; returns the loss. Used by Train when options().fused.
+  double FusedStep(const float* inputs, const float* row_weights, int rows);
   // The reconstruction loss the reference minimises, mean over the batch.
   torch::Tensor Loss(const torch::Tensor& reconstruction, const torch::Tensor& target) const;
   const AutoencoderOptions& options() const { return options_; }
@@ -76,6 +85,14 @@ class Autoencoder : public evolution::FeatureExtractor {
   torch::nn::Sequential encoder_{nullptr};
   torch::nn::Sequential decoder_{nullptr};
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
+  // Fused fc path: momentum buffers (one per parameter) and activation scratch.
+  std::vector<torch::Tensor> momentum_;
+  std::vector<float> scratch_;
+  // Raw parameter and momentum pointers with their sizes (Module::parameters() walks the module
+  // tree and builds a dictionary; far too slow per step). Refreshed after Load.
+  void CacheParameters();
+  std::vector<float*> param_data_, momentum_data_;
+  std::vector<int64_t> param_numel_;
 };
 
 }  // namespace neuromod::systems::penna

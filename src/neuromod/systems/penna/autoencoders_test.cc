@@ -96,6 +96,28 @@ TEST(Autoencoder, DeduplicatedBatchMatchesTheFullBatch) {
   for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::allclose(a[i], b[i], 1e-5, 1e-7));
 }
 
+// The hand-differentiated fc step equals LibTorch's autograd + optim::SGD (momentum 0.9) over
+// many steps, from the same initial weights.
+TEST(Autoencoder, FusedFcStepMatchesAutograd) {
+  AutoencoderOptions slow_options;
+  slow_options.fused = false;
+  Autoencoder fused({}, 11), autograd(slow_options, 11);
+  for (int step = 0; step < 40; ++step) {
+    const int rows = 1 + step % 5;
+    const auto images = Images(rows, 144, 100 + static_cast<uint64_t>(step));
+    std::vector<float> x(images.size()), w(static_cast<size_t>(rows));
+    for (size_t e = 0; e < x.size(); ++e) x[e] = images[e] / 255.0f;
+    for (int r = 0; r < rows; ++r) w[static_cast<size_t>(r)] = (r + 1.0f) / (rows * 144.0f);
+    const double lf = fused.FusedStep(x.data(), w.data(), rows);
+    const double la = autograd.TrainStep(autograd.ToInput(images, rows), torch::tensor(w));
+    ASSERT_NEAR(lf, la, 1e-6 * std::max(1.0, std::abs(la))) << "step " << step;
+  }
+  const auto a = fused.parameters(), b = autograd.parameters();
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_TRUE(torch::allclose(a[i], b[i], 1e-4, 1e-6)) << "parameter " << i;
+  }
+}
+
 TEST(Autoencoder, TrainingOnTheBufferReducesTheLossAndSaveLoadRoundTrips) {
   AutoencoderOptions o;
   o.epochs = 5;
@@ -119,6 +141,12 @@ TEST(Autoencoder, TrainingOnTheBufferReducesTheLossAndSaveLoadRoundTrips) {
   Autoencoder restored(o, 99);
   restored.Load(stream);
   EXPECT_NEAR(restored.Loss(restored.Reconstruct(x), x).item<double>(), after, 1e-9);
+  // The momentum buffers come back too: one more generation of training from both is equal.
+  Rng r1(5), r2(5);
+  ae.Train(buffer, pixels, r1);
+  restored.Train(buffer, pixels, r2);
+  const auto p = ae.parameters(), q = restored.parameters();
+  for (size_t i = 0; i < p.size(); ++i) EXPECT_TRUE(torch::equal(p[i], q[i])) << i;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "neuromod/evolution/evaluate.h"
 #include "neuromod/evolution/ga.h"
+#include "neuromod/rl/blas_threads.h"
 #include "neuromod/systems/penna/penna.h"
 
 namespace neuromod::systems::penna {
@@ -85,9 +86,11 @@ BENCHMARK(BM_PennaEncodeDistinctObservations)->Unit(benchmark::kMicrosecond);
 
 void BM_PennaAutoencoderGeneration(benchmark::State& state) {
   torch::set_num_threads(1);
+  rl::SetBlasThreads(1);  // as PennaRun: OpenBLAS's idle pool spins between tiny GEMMs
   auto env = evolution::MakeTaskEnvironment("ctgraph", D2Config());
   AutoencoderOptions o;
   o.deduplicate_batches = state.range(0) != 0;
+  o.fused = state.range(1) != 0;
   Autoencoder ae(o, 1);
   // A full buffer of the d2 observation mix (home, wait, decision, leaves).
   evolution::ObservationBuffer buffer(600000);
@@ -103,9 +106,11 @@ void BM_PennaAutoencoderGeneration(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 20 * 128);  // SGD steps
 }
 BENCHMARK(BM_PennaAutoencoderGeneration)
-    ->Arg(1)
-    ->Arg(0)
-    ->ArgName("dedup")
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->ArgNames({"dedup", "fused"})
     ->Unit(benchmark::kMillisecond);
 
 void BM_PennaReproduce(benchmark::State& state) {

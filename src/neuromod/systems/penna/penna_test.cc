@@ -50,7 +50,9 @@ TEST(Penna, ShortCtGraphRunIsSaneAndIndependentOfThreads) {
     EXPECT_GE(one[g].worst, -0.4 * 40);  // a crash in every episode at worst
     // 40 episodes, 4 leaves, one switch: 40 − 4 + 0.5 when both searches fit.
     EXPECT_DOUBLE_EQ(one[g].optimal, 36.5);
-    EXPECT_LE(one[g].best, one[g].optimal + 1e-9);
+    // The optimum is an expectation (a lucky search can beat it), but the episode after the
+    // switch always misses: at most 39 per trial.
+    EXPECT_LE(one[g].best, 39.0);
   }
 }
 
@@ -76,7 +78,7 @@ TEST(Penna, ShortTMazeRunWithTheConvAutoencoder) {
   ASSERT_EQ(stats.size(), 2u);
   EXPECT_EQ(stats[1].episodes, 10 * 2 * 36);
   EXPECT_GE(stats[1].worst, -0.4 * 36);
-  EXPECT_LE(stats[1].best, stats[1].optimal);
+  EXPECT_LE(stats[1].best, 36.0 - 2.0);  // two switches, each followed by a miss
 }
 
 TEST(Penna, ShippedEnvironmentConfigsAreTheReferenceOnes) {
