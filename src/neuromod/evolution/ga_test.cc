@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "neuromod/core/error.h"
+#include "neuromod/evolution/communicator.h"
 
 namespace neuromod::evolution {
 namespace {
@@ -85,6 +86,33 @@ TEST(Options, PopulationSmallerThanASegmentIsRejected) {
   }
   o.population = 5;
   EXPECT_NO_THROW(ValidateGaOptions(o));
+}
+
+// Rank blocks cover the population contiguously, in rank order, sizes differing by at most 1.
+TEST(Communicator, BlocksPartitionThePopulation) {
+  class Fake : public Communicator {
+   public:
+    explicit Fake(int size) : size_(size) {}
+    int size() const override { return size_; }
+
+   private:
+    int size_;
+  };
+  for (int ranks = 1; ranks <= 4; ++ranks) {
+    Fake comm(ranks);
+    for (int n : {1, 5, 23, 600}) {
+      int next = 0;
+      for (int r = 0; r < ranks; ++r) {
+        const auto [begin, end] = comm.BlockOf(r, n);
+        EXPECT_EQ(begin, next);
+        EXPECT_LE(end - begin, n / ranks + 1);
+        EXPECT_GE(end - begin, n / ranks);
+        next = end;
+      }
+      EXPECT_EQ(next, n);
+    }
+  }
+  EXPECT_EQ(Fake(2).BlockOf(0, 23), std::make_pair(0, 11));  // 23·0/2, 23·1/2
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <sstream>
+
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
 #include "neuromod/envs/ctgraph/ctgraph.h"
@@ -64,6 +66,33 @@ TEST(Penna, ElitismKeepsTheBestGenome) {
   const evolution::Genome best = run.evolution().best_genome();
   const auto& next = run.evolution().population();
   EXPECT_NE(std::find(next.begin(), next.end(), best), next.end());
+}
+
+// The state a checkpoint needs: the evolution's (generation, population, best, buffer) and the
+// autoencoder's (weights, optimiser state). Restored into a fresh run, the next generations
+// are bit-identical to the uninterrupted run's.
+TEST(Penna, RestoredStateContinuesBitIdentically) {
+  PennaOptions o = ShortCtGraph(2);
+  evolution::Communicator single;
+  PennaRun original(o, single);
+  original.RunGeneration();
+  original.RunGeneration();
+  const auto state = original.evolution().GetState();
+  std::stringstream weights;
+  original.autoencoder().Save(weights);
+  PennaRun resumed(o, single);
+  resumed.evolution().SetState(state);
+  resumed.autoencoder().Load(weights);
+  while (!original.done()) {
+    const auto a = original.RunGeneration();
+    const auto b = resumed.RunGeneration();
+    EXPECT_EQ(a.generation, b.generation);
+    EXPECT_EQ(a.best, b.best);
+    EXPECT_EQ(a.mean, b.mean);
+    EXPECT_EQ(a.steps, b.steps);
+  }
+  EXPECT_TRUE(resumed.done());
+  EXPECT_EQ(original.evolution().population(), resumed.evolution().population());
 }
 
 TEST(Penna, ShortTMazeRunWithTheConvAutoencoder) {
