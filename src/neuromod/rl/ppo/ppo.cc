@@ -27,6 +27,25 @@ double LogSumExp(const float* x, int64_t n) {
   return top + std::log(z);
 }
 
+// An inverse-CDF draw from softmax(logits) with uniform u ∈ [0, 1); writes log π(chosen).
+int64_t SampleCategorical(const float* logits, int64_t num_actions, float u, double* log_prob) {
+  const double lse = LogSumExp(logits, num_actions);
+  double total = 0.0;
+  for (int64_t a = 0; a < num_actions; ++a) total += std::exp(logits[a] - lse);
+  const double target = static_cast<double>(u) * total;
+  double cumulative = 0.0;
+  int64_t chosen = num_actions - 1;
+  for (int64_t a = 0; a < num_actions; ++a) {
+    cumulative += std::exp(logits[a] - lse);
+    if (target < cumulative) {
+      chosen = a;
+      break;
+    }
+  }
+  *log_prob = logits[chosen] - lse;
+  return chosen;
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -46,20 +65,32 @@ const Schema<PpoOptions>& PpoSchema() {
            .Add("learning_rate", &PpoOptions::learning_rate, "RMSprop learning rate", AtLeast(0.0))
            .Add("rmsprop_alpha", &PpoOptions::rmsprop_alpha, "RMSprop smoothing constant",
                 InRange(0.0, 1.0))
-           .Add("rmsprop_eps", &PpoOptions::rmsprop_eps, "RMSprop epsilon", AtLeast(0.0))
+           .Add("rmsprop_eps", &PpoOptions::rmsprop_eps, "RMSprop epsilon", InRange(0.0, 1.0))
            .Add("rollout_length", &PpoOptions::rollout_length, "steps per worker per iteration",
-                AtLeast(1))
+                InRange(1, 1 << 20))
            .Add("num_mini_batches", &PpoOptions::num_mini_batches,
-                "minibatches per epoch (batch = samples / this)", AtLeast(1))
-           .Add("optimization_epochs", &PpoOptions::optimization_epochs, "PPO epochs", AtLeast(1))
+                "minibatches per epoch (batch = samples / this)", InRange(1, 1 << 20))
+           .Add("optimization_epochs", &PpoOptions::optimization_epochs, "PPO epochs",
+                InRange(1, 10000))
            .Add("reference_batcher", &PpoOptions::reference_batcher,
                 "reproduce the never-reset Batcher (one effective epoch)")
            .Add("gradient_clip", &PpoOptions::gradient_clip, "global gradient-norm clip",
                 AtLeast(0.0))
-           .Add("hidden_sizes", &PpoOptions::hidden_sizes, "trunk hidden layer sizes")
+           .Add("hidden_sizes", &PpoOptions::hidden_sizes, "trunk hidden layer sizes",
+                Check<std::vector<int64_t>>(
+                    [](const std::vector<int64_t>& sizes) -> std::optional<std::string> {
+                      const bool ok = !sizes.empty() && sizes.size() <= 64 &&
+                                      std::all_of(sizes.begin(), sizes.end(),
+                                                  [](int64_t n) { return n >= 1 && n <= 65536; });
+                      if (ok) return std::nullopt;
+                      return "a non-empty list of at most 64 layer sizes, each in [1, 65536]";
+                    }))
            .Add("observation_scale", &PpoOptions::observation_scale,
                 "factor applied to uint8 observations (1/255: CT-graph; 1: MiniGrid indices)",
-                InRange(0.0, 1.0));
+                InRange(0.0, 1.0))
+           .Add("bootstrap_on_truncation", &PpoOptions::bootstrap_on_truncation,
+                "bootstrap from V(final observation) when a time limit cuts an episode (the "
+                "reference treats truncation as termination)");
   return *schema;
 }
 
@@ -103,7 +134,8 @@ torch::Tensor ObservationEncoder::Encode(std::span<const std::byte> obs, int bat
 ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
                                                  const torch::Tensor& masks,
                                                  const torch::Tensor& values, double gamma,
-                                                 double gae_tau, bool use_gae) {
+                                                 double gae_tau, bool use_gae,
+                                                 const torch::Tensor& truncation_values) {
   const int64_t steps = rewards.size(0);
   const int64_t workers = rewards.size(1);
   NEUROMOD_CHECK(values.size(0) == steps + 1, "values must hold V(s_T) as the last row");
@@ -116,6 +148,12 @@ ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
   in.rewards = r.data_ptr<float>();
   in.continues = m.data_ptr<float>();
   in.values = v.data_ptr<float>();
+  torch::Tensor u;
+  if (truncation_values.defined()) {
+    u = truncation_values.contiguous();
+    NEUROMOD_CHECK(u.numel() == steps * workers, "truncation values must be [T, N]");
+    in.truncation_values = u.data_ptr<float>();
+  }
   AdvantageOptions o;
   o.gamma = gamma;
   o.tau = gae_tau;
@@ -126,6 +164,16 @@ ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
 
 torch::Tensor NormalizeAdvantages(const torch::Tensor& advantages) {
   return (advantages - advantages.mean()) / (advantages.std() + 1e-6);
+}
+
+const std::vector<std::string>& PpoIterationStats::Names() {
+  static const std::vector<std::string> names = {"policy_loss", "value_loss", "entropy", "penalty",
+                                                 "grad_norm"};
+  return names;
+}
+
+std::vector<double> PpoIterationStats::Values() const {
+  return {policy_loss, value_loss, entropy, penalty, grad_norm};
 }
 
 PpoSamples PpoSamples::IndexSelect(const torch::Tensor& index) const {
@@ -283,14 +331,16 @@ RolloutStorage::RolloutStorage(int64_t steps, int64_t workers, int64_t obs_dim)
       log_probs(torch::zeros({steps, workers})),
       values(torch::zeros({steps + 1, workers})),
       rewards(torch::zeros({steps, workers})),
-      masks(torch::zeros({steps, workers})) {}
+      masks(torch::zeros({steps, workers})),
+      truncation_values(torch::zeros({steps, workers})) {}
 
 Ppo::Ppo(const PpoOptions& options, std::shared_ptr<ActorCriticImpl> network,
          std::vector<torch::Tensor> trainable, at::Generator generator, ObservationEncoder encoder)
     : options_(options),
       network_(std::move(network)),
       generator_(std::move(generator)),
-      encoder_(encoder) {
+      encoder_(encoder),
+      act_rng_(DeriveSeed(generator_.current_seed(), 0xAC7)) {
   SetTrainable(std::move(trainable));
 }
 
@@ -303,7 +353,7 @@ void Ppo::SetTrainable(std::vector<torch::Tensor> trainable) {
   optimizer_ = std::move(next);
 }
 
-void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationStats& stats) {
+void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& stats) {
   const int64_t steps = options_.rollout_length;
   const int workers = envs.num_envs();
   if (!storage_ || storage_->states.size(1) != workers) {
@@ -320,6 +370,8 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
   float* values = s.values.data_ptr<float>();
   float* rewards = s.rewards.data_ptr<float>();
   float* masks = s.masks.data_ptr<float>();
+  float* truncation =
+      options_.bootstrap_on_truncation ? s.truncation_values.data_ptr<float>() : nullptr;
   double seconds_env = 0.0, seconds_inference = 0.0;
   for (int64_t t = 0; t <= steps; ++t) {
     auto start = std::chrono::steady_clock::now();
@@ -334,24 +386,12 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
     const torch::Tensor u = torch::rand({workers}, generator_);
     const float* up = u.data_ptr<float>();
     for (int w = 0; w < workers; ++w) {
-      // log-softmax, then an inverse-CDF sample from the categorical distribution.
       const float* logits = logits_.data() + w * num_actions;
-      const double lse = LogSumExp(logits, num_actions);
-      double total = 0.0;
-      for (int64_t a = 0; a < num_actions; ++a) total += std::exp(logits[a] - lse);
-      const double target = static_cast<double>(up[w]) * total;
-      double cumulative = 0.0;
-      int64_t chosen = num_actions - 1;
-      for (int64_t a = 0; a < num_actions; ++a) {
-        cumulative += std::exp(logits[a] - lse);
-        if (target < cumulative) {
-          chosen = a;
-          break;
-        }
-      }
+      double log_prob = 0.0;
+      const int64_t chosen = SampleCategorical(logits, num_actions, up[w], &log_prob);
       action_buffer_[static_cast<size_t>(w)] = chosen;
       actions[t * workers + w] = chosen;
-      log_probs[t * workers + w] = static_cast<float>(logits[chosen] - lse);
+      log_probs[t * workers + w] = static_cast<float>(log_prob);
       values[t * workers + w] = values_[static_cast<size_t>(w)];
     }
     seconds_inference += Seconds(start);
@@ -360,13 +400,19 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationSta
     const auto r = envs.rewards();
     const auto term = envs.terminated();
     const auto trunc = envs.truncated();
+    int truncated = 0;
     for (int w = 0; w < workers; ++w) {
       rewards[t * workers + w] = static_cast<float>(r[static_cast<size_t>(w)]);
       const bool done = term[static_cast<size_t>(w)] || trunc[static_cast<size_t>(w)];
       masks[t * workers + w] = done ? 0.0f : 1.0f;
       if (done) stats.episode_returns.push_back(envs.episode_returns()[static_cast<size_t>(w)]);
+      if (options_.bootstrap_on_truncation) {
+        truncation[t * workers + w] = 0.0f;
+        truncated += trunc[static_cast<size_t>(w)] && !term[static_cast<size_t>(w)];
+      }
     }
     seconds_env += Seconds(start);
+    if (truncated > 0) BootstrapTruncated(envs, label, truncation + t * workers);
   }
   stats.env_steps += steps * workers;
   stats.seconds_env += seconds_env;
@@ -377,7 +423,8 @@ PpoSamples Ppo::ProcessRollout() const {
   NEUROMOD_CHECK(storage_ != nullptr, "no rollout collected");
   const RolloutStorage& s = *storage_;
   const ReturnsAndAdvantages ra = ComputeReturnsAndAdvantages(
-      s.rewards, s.masks, s.values, options_.gamma, options_.gae_tau, options_.use_gae);
+      s.rewards, s.masks, s.values, options_.gamma, options_.gae_tau, options_.use_gae,
+      options_.bootstrap_on_truncation ? s.truncation_values : torch::Tensor());
   const int64_t m = s.actions.numel();
   return {s.states.reshape({m, -1}).clone(), s.actions.reshape({m}).clone(),
           s.log_probs.reshape({m}).clone(), ra.returns.reshape({m}), ra.advantages.reshape({m})};
@@ -431,8 +478,7 @@ int64_t Ppo::InferenceForward(const float* encoded, int64_t batch) {
   return num_actions;
 }
 
-void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
-                 lifelong::IterationStats& stats) {
+void Ppo::Update(const PpoSamples& samples, const Penalty& penalty, PpoIterationStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   PpoSamples data = samples;
   data.advantages = NormalizeAdvantages(samples.advantages);
@@ -461,14 +507,9 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
           std::isfinite(f.total) && std::isfinite(pen) ? optimizer_->GradNorm() : f.total + pen;
       // A finite loss can still have a non-finite gradient; neither may reach the parameters.
       if (!std::isfinite(norm)) {
-        torch::NoGradGuard no_grad;
-        optimizer_->flat_params().copy_(params_before);
-        optimizer_->square_avg().copy_(square_avg_before);
-        optimizer_->MarkParamsModified();
-        optimizer_->ZeroGrad();
-        throw RuntimeFailure(internal::Concat("PPO loss or gradient is not finite (loss ",
-                                              f.total + pen, ", gradient norm ", norm,
-                                              ") at update ", updates, "; parameters restored"));
+        RestoreAndFail(params_before, square_avg_before,
+                       internal::Concat("PPO loss or gradient is not finite (loss ", f.total + pen,
+                                        ", gradient norm ", norm, ") at update ", updates));
       }
       optimizer_->ClipGradNorm(options_.gradient_clip, norm);
       sum_norm += norm;
@@ -481,6 +522,17 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty,
     }
   }
   NEUROMOD_CHECK(optimizer_->GradientsBound(), "gradients left the flat buffer");
+  // Finite losses and gradients can still step the parameters (or RMSprop's averages) to
+  // infinity, e.g. with a huge learning rate: such an update is undone too.
+  {
+    torch::NoGradGuard no_grad;
+    if (!optimizer_->flat_params().isfinite().all().item<bool>() ||
+        !optimizer_->square_avg().isfinite().all().item<bool>()) {
+      RestoreAndFail(params_before, square_avg_before,
+                     "PPO update produced non-finite parameters (learning rate " +
+                         std::to_string(options_.learning_rate) + ")");
+    }
+  }
   const double n = std::max<int64_t>(1, updates);
   stats.policy_loss = sum_policy / n;
   stats.value_loss = sum_value / n;
@@ -504,6 +556,50 @@ void Ppo::ActGreedy(std::span<const std::byte> observations, int batch, int labe
       if (l[a] > l[best]) best = a;
     }
     actions[static_cast<size_t>(i)] = best;
+  }
+}
+
+void Ppo::RestoreAndFail(const torch::Tensor& params, const torch::Tensor& square_avg,
+                         const std::string& what) {
+  {
+    torch::NoGradGuard no_grad;
+    optimizer_->flat_params().copy_(params);
+    optimizer_->square_avg().copy_(square_avg);
+    optimizer_->MarkParamsModified();
+    optimizer_->ZeroGrad();
+  }
+  throw RuntimeFailure(what + "; parameters restored to before the update");
+}
+
+void Ppo::BootstrapTruncated(const env::VectorEnv& envs, int label, float* out) {
+  const int workers = envs.num_envs();
+  const int64_t width = encoder_.encoded_dim();
+  const size_t bytes = envs.observation_bytes();
+  Grow(truncated_rows_, workers * width);
+  std::vector<int>& rows = truncated_workers_;
+  rows.clear();
+  for (int w = 0; w < workers; ++w) {
+    if (envs.truncated()[static_cast<size_t>(w)] && !envs.terminated()[static_cast<size_t>(w)]) {
+      encoder_.Encode(envs.final_observations().subspan(static_cast<size_t>(w) * bytes, bytes), 1,
+                      label, truncated_rows_.data() + static_cast<int64_t>(rows.size()) * width);
+      rows.push_back(w);
+    }
+  }
+  InferenceForward(truncated_rows_.data(), static_cast<int64_t>(rows.size()));
+  for (size_t k = 0; k < rows.size(); ++k) out[rows[k]] = values_[k];
+}
+
+void Ppo::ActSample(std::span<const std::byte> observations, int batch, int label,
+                    std::span<int64_t> actions) {
+  NEUROMOD_CHECK(static_cast<int>(actions.size()) >= batch, "action buffer too small");
+  Grow(eval_rows_, batch * encoder_.encoded_dim());
+  encoder_.Encode(observations, batch, label, eval_rows_.data());
+  const int64_t num_actions = InferenceForward(eval_rows_.data(), batch);
+  for (int i = 0; i < batch; ++i) {
+    double log_prob = 0.0;
+    actions[static_cast<size_t>(i)] =
+        SampleCategorical(logits_.data() + i * num_actions, num_actions,
+                          static_cast<float>(act_rng_.Uniform()), &log_prob);
   }
 }
 

@@ -23,12 +23,13 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "neuromod/core/config.h"
+#include "neuromod/core/rng.h"
 #include "neuromod/env/space.h"
 #include "neuromod/env/vector_env.h"
-#include "neuromod/lifelong/agent.h"
 #include "neuromod/rl/actor_critic.h"
 #include "neuromod/rl/flat_rmsprop.h"
 
@@ -54,12 +55,31 @@ struct PpoOptions {
   // `ImageNormalizer` (CT-graph); MiniGrid's 0–10 object/colour/state indices go in unscaled
   // (DeepRL's `RescaleNormalizer(1)`), see configs/experiments/mg10.yaml.
   double observation_scale = 1.0 / 255.0;
+  // The reference's `done` includes the time limit (MG10's episodes end at 324 steps), so GAE
+  // and the returns stop at a truncation as at a termination: the default. True bootstraps from
+  // V(final observation) instead (rl/advantages.h's truncation values).
+  bool bootstrap_on_truncation = false;
 };
 
 // Keys: gamma, use_gae, gae_tau, entropy_weight, value_loss_weight, ppo_ratio_clip,
 // learning_rate, rmsprop_alpha, rmsprop_eps, rollout_length, num_mini_batches,
-// optimization_epochs, reference_batcher, gradient_clip, hidden_sizes, observation_scale.
+// optimization_epochs, reference_batcher, gradient_clip, hidden_sizes, observation_scale,
+// bootstrap_on_truncation.
 const Schema<PpoOptions>& PpoSchema();
+
+// What one PPO iteration (rollout + update) measured; losses are means over the minibatch
+// updates, grad_norm the mean global norm before clipping.
+struct PpoIterationStats {
+  int64_t env_steps = 0;                // environment steps of the rollout
+  std::vector<double> episode_returns;  // returns of the training episodes that ended
+  double policy_loss = 0.0, value_loss = 0.0, entropy = 0.0, penalty = 0.0, grad_norm = 0.0;
+  // Seconds in environment stepping, rollout inference and the update.
+  double seconds_env = 0.0, seconds_inference = 0.0, seconds_update = 0.0;
+
+  // train.csv's statistic columns: policy_loss, value_loss, entropy, penalty, grad_norm.
+  static const std::vector<std::string>& Names();
+  std::vector<double> Values() const;  // in the order of Names()
+};
 
 // obs (uint8 × scale, or float32 as is) ++ one-hot(label, label_dim).
 class ObservationEncoder {
@@ -82,11 +102,13 @@ struct ReturnsAndAdvantages {
   torch::Tensor returns;     // [T, N]
   torch::Tensor advantages;  // [T, N], not normalised
 };
-// rewards, masks (1 − done): [T, N]; values: [T + 1, N] with V(s_T) last. float32.
-ReturnsAndAdvantages ComputeReturnsAndAdvantages(const torch::Tensor& rewards,
-                                                 const torch::Tensor& masks,
-                                                 const torch::Tensor& values, double gamma,
-                                                 double gae_tau, bool use_gae);
+// rewards, masks (1 − done): [T, N]; values: [T + 1, N] with V(s_T) last; truncation_values
+// (optional, [T, N]): V(final observation) where a time limit cut the episode. float32. Calls
+// rl/advantages.h.
+ReturnsAndAdvantages ComputeReturnsAndAdvantages(
+    const torch::Tensor& rewards, const torch::Tensor& masks, const torch::Tensor& values,
+    double gamma, double gae_tau, bool use_gae,
+    const torch::Tensor& truncation_values = torch::Tensor());
 // (a − mean) / (std + 1e-6), unbiased std over all entries.
 torch::Tensor NormalizeAdvantages(const torch::Tensor& advantages);
 
@@ -142,12 +164,13 @@ MinibatchPlan PlanMinibatches(int64_t num_samples, const PpoOptions& options,
 // Rollout buffers for N workers × T steps, allocated once.
 struct RolloutStorage {
   RolloutStorage(int64_t steps, int64_t workers, int64_t obs_dim);
-  torch::Tensor states;     // [T, N, D]
-  torch::Tensor actions;    // [T, N] int64
-  torch::Tensor log_probs;  // [T, N]
-  torch::Tensor values;     // [T + 1, N]
-  torch::Tensor rewards;    // [T, N]
-  torch::Tensor masks;      // [T, N]  1 − done
+  torch::Tensor states;             // [T, N, D]
+  torch::Tensor actions;            // [T, N] int64
+  torch::Tensor log_probs;          // [T, N]
+  torch::Tensor values;             // [T + 1, N]
+  torch::Tensor rewards;            // [T, N]
+  torch::Tensor masks;              // [T, N]  1 − done
+  torch::Tensor truncation_values;  // [T, N]  V(final obs) of truncated steps, else 0
 };
 
 class Ppo {
@@ -157,20 +180,25 @@ class Ppo {
       std::vector<torch::Tensor> trainable, at::Generator generator, ObservationEncoder encoder);
 
   // Steps `envs` rollout_length times, sampling actions from the network (label `label`).
-  void CollectRollout(env::VectorEnv& envs, int label, lifelong::IterationStats& stats);
+  void CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& stats);
   // Returns, raw advantages and the flattened samples of the last rollout.
   PpoSamples ProcessRollout() const;
   // A regulariser added to every minibatch loss before clipping (EWC): given the optimiser's
   // flat parameters, adds its gradient into the flat gradient and returns its value.
   using Penalty = std::function<double(const torch::Tensor& flat_params, torch::Tensor& flat_grad)>;
   // PPO update on `samples` (advantages are normalised here). Throws RuntimeFailure on a NaN/Inf
-  // loss, restoring the parameters and optimiser state from before the update.
-  void Update(const PpoSamples& samples, const Penalty& penalty, lifelong::IterationStats& stats);
+  // loss, gradient or resulting parameter, restoring the parameters and optimiser state from
+  // before the update.
+  void Update(const PpoSamples& samples, const Penalty& penalty, PpoIterationStats& stats);
   // Rebinds the optimiser to another parameter set, keeping the running averages of shared ones.
   void SetTrainable(std::vector<torch::Tensor> trainable);
 
   // Greedy actions (argmax of logits) for raw observations.
   void ActGreedy(std::span<const std::byte> observations, int batch, int label,
+                 std::span<int64_t> actions);
+  // Actions drawn from the policy with a generator of their own (seeded from the training
+  // generator's initial seed), so acting outside training never shifts the training stream.
+  void ActSample(std::span<const std::byte> observations, int batch, int label,
                  std::span<int64_t> actions);
   std::vector<float> ActionProbabilities(std::span<const std::byte> observation, int label);
 
@@ -193,11 +221,19 @@ class Ppo {
   PpoLossValues MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin, int64_t length);
   // logits_ / values_ of `batch` encoded rows; returns the number of actions.
   int64_t InferenceForward(const float* encoded, int64_t batch);
+  // Puts the parameters and RMSprop state back and throws RuntimeFailure(what).
+  [[noreturn]] void RestoreAndFail(const torch::Tensor& params, const torch::Tensor& square_avg,
+                                   const std::string& what);
+  // V(final observation) of the workers a time limit just cut, written to out[worker].
+  void BootstrapTruncated(const env::VectorEnv& envs, int label, float* out);
 
+  Rng act_rng_;
   std::vector<int64_t> action_buffer_;
   // Scratch reused across steps and minibatches (grown, never shrunk).
   std::vector<float> bootstrap_rows_, eval_rows_;
   std::vector<float> logits_, values_, grad_logits_, grad_values_;
+  std::vector<float> truncated_rows_;
+  std::vector<int> truncated_workers_;
 };
 
 }  // namespace neuromod::rl

@@ -1,18 +1,19 @@
+#include "neuromod/agents/ewc_agent.h"
+
 #include <torch/torch.h>
 
 #include <string>
 
 #include "neuromod/core/error.h"
-#include "neuromod/systems/masks/agents.h"
 
-namespace neuromod::systems::masks {
+namespace neuromod::agents {
 
 EwcAgent::EwcAgent(const EwcMethodOptions& options, bool multi_head,
                    const lifelong::AgentContext& context)
     : PpoAgent(options.ppo, context), options_(options) {
   const rl::ObservationEncoder encoder(context.observation_space, context.label_dim);
   Init(std::make_shared<rl::CategoricalActorCriticNetImpl>(
-      rl::ActorCriticNetOptions(encoder.encoded_dim(), context.num_actions)
+      rl::ActorCriticNetOptions(encoder.encoded_dim(), context.num_actions())
           .hidden_sizes(options.ppo.hidden_sizes)
           .num_heads(multi_head ? std::max(context.num_tasks, 1) : 1),
       generator()));
@@ -67,6 +68,9 @@ torch::Tensor EwcAgent::EstimateFisher() {
 void EwcAgent::BeforeEndTask() {
   const torch::Tensor fisher_task = EstimateFisher();
   torch::NoGradGuard no_grad;
+  if (!fisher_task.isfinite().all().item<bool>()) {
+    throw RuntimeFailure("EWC Fisher information of the task is not finite");
+  }
   fisher_ = OnlineFisher(fisher_, fisher_task, options_.ewc_alpha);
   anchor_ = ppo().optimizer().flat_params().clone();
   rollouts_.clear();
@@ -120,4 +124,4 @@ void EwcAgent::LoadExtra(torch::serialize::InputArchive& archive) {
   }
 }
 
-}  // namespace neuromod::systems::masks
+}  // namespace neuromod::agents
