@@ -11,6 +11,8 @@
 // 4. Run through the kind with Ctrl-C/SIGTERM handled (the runs checkpoint and stop), record
 //    each run's status (DIR/<method>/seed<k>/status.json for runs that did not finish), report
 //    through the kind, and exit 0 (all finished), 1 (some failed), 130/143 (stopped).
+// Under mpirun (evolution kinds distribute a population over the ranks) only rank 0 prepares
+// the run directory, writes experiment.yaml and statuses and prints the report; every rank runs.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -23,6 +25,7 @@
 #include "neuromod/core/files.h"
 #include "neuromod/core/parallel.h"
 #include "neuromod/core/strings.h"
+#include "neuromod/evolution/communicator.h"
 #include "neuromod/experiment/experiment.h"
 #include "neuromod/experiment/interrupt.h"
 #include "neuromod/nn/runtime.h"
@@ -237,12 +240,21 @@ int RunCommand(const Args& args) {
   if (resume || eval_only) {
     CheckResumedConfig(request.out_dir, resolved, allow_change || eval_only, written);
   }
-  experiment::PrepareRunDirectory(request.out_dir, request.existing);
-  if (!eval_only) WriteFileAtomic(request.out_dir + "/experiment.yaml", ToYaml(written));
+  const bool primary = evolution::WorldCommunicator().rank() == 0;
+  if (primary) {
+    experiment::PrepareRunDirectory(request.out_dir, request.existing);
+    if (!eval_only) WriteFileAtomic(request.out_dir + "/experiment.yaml", ToYaml(written));
+  }
 
   nn::SetTorchThreads(1);  // one compute thread per run; runs go side by side
   experiment::InstallStopHandlers();
   const experiment::RunResults results = kind.run(to_run, request);
+  if (!primary) {
+    if (results.any_interrupted() || experiment::StopRequested()) {
+      return experiment::StopExitStatus();
+    }
+    return results.all_completed() ? 0 : 1;
+  }
   if (!eval_only) RecordStatuses(request.out_dir, results);
   for (const auto& r : results.runs) {
     if (r.status == experiment::RunStatus::kCompleted) continue;

@@ -177,8 +177,11 @@ GenerationStats Evolution::RunGeneration() {
   if (options_.train_extractor) {
     Rng extractor_rng(GenerationSeed(options_.seed, kExtractorStream, g));
     TaskEnvironment& env = *envs_[0];
-    extractor_.Train(
+    stats.extractor_loss = extractor_.Train(
         buffer_, [&env](int id) { return env.observation(id); }, extractor_rng);
+    if (buffer_.size() > 0 && !std::isfinite(stats.extractor_loss)) {
+      throw RuntimeFailure("evolution: the feature extractor's loss is not finite");
+    }
   }
   stats.seconds_train = Seconds(t);
   return stats;

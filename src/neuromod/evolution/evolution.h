@@ -15,6 +15,7 @@
 #define NEUROMOD_EVOLUTION_EVOLUTION_H_
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ struct GenerationStats {
   int generation = 0;
   double best = 0, mean = 0, worst = 0, std = 0;  // population fitness (std: population sd)
   double optimal = 0;                             // optimal fitness under this schedule
+  // Mean feature-extractor loss of the training after this generation (NaN: no training, e.g.
+  // after the last generation or with train_extractor off).
+  double extractor_loss = std::numeric_limits<double>::quiet_NaN();
   int best_index = 0;
   int64_t episodes = 0, steps = 0;
   // Wall-clock seconds of each part on this rank.

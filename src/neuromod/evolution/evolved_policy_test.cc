@@ -26,7 +26,7 @@ class BlockMeans : public FeatureExtractor {
       }
     }
   }
-  void Train(const ObservationBuffer&, const PixelLookup&, Rng&) override {}
+  double Train(const ObservationBuffer&, const PixelLookup&, Rng&) override { return 0.0; }
   void Save(std::ostream&) const override {}
   void Load(std::istream&) override {}
 };

@@ -56,9 +56,10 @@ class FeatureExtractor {
   // Latents of `n` uint8 observations laid out contiguously → n × latent_size() floats.
   virtual void Encode(std::span<const uint8_t> observations, int n, std::span<float> latents) = 0;
   // One generation's training (the reference: 20 epochs × 128 batches of 32) on buffer
-  // samples; `pixels(id)` gives the bytes of observation id.
+  // samples; `pixels(id)` gives the bytes of observation id. Returns the mean training loss over
+  // the generation's steps (NaN if there was no step).
   using PixelLookup = std::function<std::span<const uint8_t>(int id)>;
-  virtual void Train(const ObservationBuffer& buffer, const PixelLookup& pixels, Rng& rng) = 0;
+  virtual double Train(const ObservationBuffer& buffer, const PixelLookup& pixels, Rng& rng) = 0;
   // Weights and optimiser state, for checkpoints.
   virtual void Save(std::ostream& out) const = 0;
   virtual void Load(std::istream& in) = 0;

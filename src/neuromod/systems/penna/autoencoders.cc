@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "neuromod/core/error.h"
 #include "neuromod/nn/blas.h"
@@ -235,9 +236,11 @@ double Autoencoder::TrainStep(const torch::Tensor& inputs, const torch::Tensor& 
   return loss.item<double>();
 }
 
-void Autoencoder::Train(const evolution::ObservationBuffer& buffer, const PixelLookup& pixels,
-                        Rng& rng) {
-  if (buffer.size() == 0) return;
+double Autoencoder::Train(const evolution::ObservationBuffer& buffer, const PixelLookup& pixels,
+                          Rng& rng) {
+  if (buffer.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+  double loss_sum = 0.0;
+  int64_t steps = 0;
   std::vector<uint16_t> ids;
   std::vector<uint16_t> rows;
   std::vector<double> counts;
@@ -276,14 +279,18 @@ void Autoencoder::Train(const evolution::ObservationBuffer& buffer, const PixelL
         for (size_t r = 0; r < counts.size(); ++r) {
           row_weights[r] = static_cast<float>(counts[r] * scale);
         }
-        FusedStep(inputs.data(), row_weights.data(), static_cast<int>(rows.size()));
+        loss_sum += FusedStep(inputs.data(), row_weights.data(), static_cast<int>(rows.size()));
+        ++steps;
         continue;
       }
       torch::Tensor weights =
           torch::tensor(counts, torch::kFloat64).mul_(scale).to(torch::kFloat32);
-      TrainStep(ToInput(bytes, static_cast<int>(rows.size())), weights);
+      loss_sum += TrainStep(ToInput(bytes, static_cast<int>(rows.size())), weights);
+      ++steps;
     }
   }
+  return steps > 0 ? loss_sum / static_cast<double>(steps)
+                   : std::numeric_limits<double>::quiet_NaN();
 }
 
 void Autoencoder::Save(std::ostream& out) const {

@@ -2,7 +2,7 @@
 
 #include <torch/torch.h>
 
-#include "neuromod/rl/blas_threads.h"
+#include "neuromod/nn/runtime.h"
 
 namespace neuromod::systems::penna {
 namespace {
@@ -99,7 +99,7 @@ namespace {
 // independent of the machine's core count and leaves the cores to the population.
 int SingleThreadedTorch() {
   torch::set_num_threads(1);
-  rl::SetBlasThreads(1);
+  nn::SetBlasThreads(1);
   return 1;
 }
 }  // namespace

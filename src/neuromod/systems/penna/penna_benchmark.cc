@@ -11,7 +11,7 @@
 
 #include "neuromod/evolution/evaluate.h"
 #include "neuromod/evolution/ga.h"
-#include "neuromod/rl/blas_threads.h"
+#include "neuromod/nn/runtime.h"
 #include "neuromod/systems/penna/penna.h"
 
 namespace neuromod::systems::penna {
@@ -86,7 +86,7 @@ BENCHMARK(BM_PennaEncodeDistinctObservations)->Unit(benchmark::kMicrosecond);
 
 void BM_PennaAutoencoderGeneration(benchmark::State& state) {
   torch::set_num_threads(1);
-  rl::SetBlasThreads(1);  // as PennaRun: OpenBLAS's idle pool spins between tiny GEMMs
+  nn::SetBlasThreads(1);  // as PennaRun: OpenBLAS's idle pool spins between tiny GEMMs
   auto env = evolution::MakeTaskEnvironment("ctgraph", D2Config());
   AutoencoderOptions o;
   o.deduplicate_batches = state.range(0) != 0;
