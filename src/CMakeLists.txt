@@ -43,6 +43,8 @@ set_target_properties(neuromod_core PROPERTIES VERSION ${PROJECT_VERSION}
                                                SOVERSION ${PROJECT_VERSION_MAJOR}
                                                EXPORT_NAME core)
 neuromod_target_options(neuromod_core)
+# evolution/ (PENN-A) is torch-free; only its communicator sees MPI.
+neuromod_use_mpi(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/evolution/communicator.cc neuromod_core)
 
 # neuromod: the LibTorch layer (nn, rl, agents, systems) over neuromod_core. `neuromod::neuromod`
 # is everything.
