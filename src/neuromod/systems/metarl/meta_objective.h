@@ -1,0 +1,97 @@
+// CAVIA's and MAML's inner step and TRPO meta-objective on the hand-differentiated engine
+// (thesis §4.3.2 Eqs. 4.2–4.3, §4.5.1, Table 4.2; cavia 91f093a `rl/metalearner.py`: `adapt`,
+// `surrogate_loss`, `kl_divergence`, `hessian_vector_product`).
+//
+// Inner step (per task, from the pre-update rows at θ): CAVIA φ' = φ − α ∇_φ L_in(θ, φ) with φ = 0,
+// on the context only; MAML θ' = θ − α ∇_θ L_in(θ). The meta-objective differentiates through it
+// (second order, as the reference always does for the meta-update):
+//   L(θ)  = Σ_i Σ_r c'_r exp(log π(a_r | o_r; θ, φ'_i(θ)) − log π_old)      (θ'_i(θ) for MAML)
+//   KL(θ) = Σ_i Σ_r κ_r KL(π(·; θ, φ'_i(θ)) ‖ π_old)
+//   ∇L    = J_θᵀ δ + (∂φ'/∂θ)ᵀ u with ∂φ'/∂θᵀ u = −α D_u ∇_θ L_in  (MAML: (I − α H_in) ∇_θ' L)
+//   H v   = Jᵀ F J v  — the KL's Hessian at θ_old, exact because ∂KL/∂π vanishes there — with
+//           J v = J_θ v + J_φ (−α D_v ∇_φ L_in), every D_· one forward-over-reverse pass.
+// The reference computes the same Hessian-vector product by double backpropagation through the
+// whole inner adaptation; `HvpMode::kFiniteDifference` is the thesis text's variant (§4.5.1):
+// (∇KL(θ + εv) − ∇KL(θ − εv)) / 2ε with ε = 1e-5 / (‖θ‖ + 1e-8) (rllab's FiniteDifferenceHvp).
+// Activations at θ_old are computed once per step and reused by every product.
+#ifndef NEUROMOD_SYSTEMS_METARL_META_OBJECTIVE_H_
+#define NEUROMOD_SYSTEMS_METARL_META_OBJECTIVE_H_
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "neuromod/rl/trpo.h"
+#include "neuromod/systems/metarl/mlp_engine.h"
+#include "neuromod/systems/metarl/policy_head.h"
+#include "neuromod/systems/metarl/task_pass.h"
+
+namespace neuromod::metarl {
+
+enum class MetaAlgorithm { kCavia, kMaml };
+MetaAlgorithm ParseMetaAlgorithm(const std::string& name);  // "cavia" | "maml"
+std::string MetaAlgorithmName(MetaAlgorithm algorithm);
+
+enum class HvpMode { kExact, kFiniteDifference };
+HvpMode ParseHvpMode(const std::string& name);  // "exact" | "finite-difference"
+std::string HvpModeName(HvpMode mode);
+
+struct MetaObjectiveOptions {
+  MetaAlgorithm algorithm = MetaAlgorithm::kCavia;
+  double fast_lr = 0.5;
+  HvpMode hvp = HvpMode::kExact;
+  double finite_difference_eps = 1e-5;
+};
+
+// The inner step of one task at parameters θ (and context `context` for CAVIA; first order):
+// forward on the packed pre-update rows into `act` (deltas kept), and the adapted context (CAVIA,
+// context − lr·∇_φ L_in) or parameters (MAML, θ − lr·∇_θ L_in) into `adapted`. Returns L_in.
+double InnerStep(MlpEngine& engine, const PolicyHead& head, const float* theta,
+                 const float* context, const PackedRows& rows, MetaAlgorithm algorithm, double lr,
+                 MlpActivations& act, std::vector<float>& adapted);
+
+class MetaObjective : public rl::TrpoObjective {
+ public:
+  // `tasks` (with pre_act/adapted from InnerStep at θ_old = `theta`, post rows packed) must
+  // outlive the objective; θ_old is copied (the line search overwrites the caller's vector).
+  MetaObjective(MlpEngine& engine, const PolicyHead& head, std::span<const float> theta,
+                std::vector<TaskPass>& tasks, const MetaObjectiveOptions& options);
+
+  int64_t num_parameters() const override { return static_cast<int64_t>(theta_.size()); }
+  double LossAndGradient(std::span<float> gradient) override;
+  void KlHessianVectorProduct(std::span<const float> v, std::span<float> out) override;
+  rl::TrpoEvaluation Evaluate(std::span<const float> theta) override;
+
+  int hessian_products() const { return hessian_products_; }
+
+ private:
+  bool cavia() const { return options_.algorithm == MetaAlgorithm::kCavia; }
+  // The adapted point of task i at θ_old.
+  const float* PostTheta(size_t i) const;
+  const float* PostContext(size_t i) const;
+  // out += (∂(adapted)/∂θ)ᵀ w given the adapted-space gradient w: CAVIA w = u (context),
+  // MAML w [P]. Uses the pre-update activations of `act`.
+  void AddInnerTranspose(const float* theta, const MlpActivations& act, const PackedRows& rows,
+                         const float* w, float* out);
+  // ∇_θ KL(θ ‖ θ_old) through the inner step (finite-difference products).
+  void KlGradient(const float* theta, float* out);
+  void ExactProduct(std::span<const float> v, std::span<float> out);
+
+  MlpEngine& engine_;
+  const PolicyHead& head_;
+  std::vector<float> theta_;  // θ_old
+  std::vector<TaskPass>& tasks_;
+  MetaObjectiveOptions options_;
+  int64_t context_dim_;
+  int hessian_products_ = 0;
+  // Scratch.
+  MlpTangents tan_;
+  MlpActivations pre_scratch_, post_scratch_;
+  std::vector<float> d_out_, dd_out_, u_, dphi_, pvec_, pvec2_, adapted_scratch_;
+  std::vector<double> log_prob_;
+  std::vector<float> fd_plus_, fd_minus_, fd_theta_;
+};
+
+}  // namespace neuromod::metarl
+
+#endif  // NEUROMOD_SYSTEMS_METARL_META_OBJECTIVE_H_
