@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/rl/conjugate_gradient.h"
 
 namespace neuromod::metarl {
 
@@ -28,21 +29,44 @@ std::string HvpModeName(HvpMode mode) {
   return mode == HvpMode::kExact ? "exact" : "finite-difference";
 }
 
+MixedTerm ParseMixedTerm(const std::string& name) {
+  if (name == "auto") return MixedTerm::kAuto;
+  if (name == "explicit") return MixedTerm::kExplicit;
+  if (name == "operator") return MixedTerm::kOperator;
+  throw UsageError("unknown mixed-term mode '" + name + "'; allowed: auto, explicit, operator");
+}
+
+std::string MixedTermName(MixedTerm mode) {
+  switch (mode) {
+    case MixedTerm::kAuto:
+      return "auto";
+    case MixedTerm::kExplicit:
+      return "explicit";
+    case MixedTerm::kOperator:
+      return "operator";
+  }
+  return "?";
+}
+
 double InnerStep(MlpEngine& engine, const PolicyHead& head, const float* theta,
                  const float* context, const PackedRows& rows, MetaAlgorithm algorithm, double lr,
-                 MlpActivations& act, std::vector<float>& adapted) {
+                 MlpActivations& act, std::vector<float>& adapted, InnerWorkspace& workspace,
+                 bool keep_deltas) {
   const MlpLayout& layout = engine.layout();
   const int64_t p = layout.size(), ctx = layout.spec().context_dim;
   const bool cavia = algorithm == MetaAlgorithm::kCavia;
   NEUROMOD_CHECK(!cavia || ctx > 0, "CAVIA needs a policy with context parameters");
   engine.Forward(theta, cavia ? context : nullptr, rows.obs.data(), rows.rows, act);
-  std::vector<float> d_out(static_cast<size_t>(rows.rows * layout.out_dim()));
-  std::vector<float> grad(static_cast<size_t>(cavia ? ctx : p), 0.0f);
+  std::vector<float>& d_out = workspace.d_out;
+  std::vector<float>& grad = workspace.grad;
+  std::vector<double>& log_prob = workspace.log_prob;
+  d_out.resize(static_cast<size_t>(rows.rows * layout.out_dim()));
+  grad.assign(static_cast<size_t>(cavia ? ctx : p), 0.0f);
   head.LogProbGradient(act.out.data(), rows.actions.data(), rows.coef.data(), rows.rows, theta,
                        d_out.data(), cavia ? nullptr : grad.data());
   engine.Backward(theta, act, d_out.data(), cavia ? nullptr : grad.data(),
-                  cavia ? grad.data() : nullptr);
-  std::vector<double> log_prob(static_cast<size_t>(rows.rows));
+                  cavia ? grad.data() : nullptr, keep_deltas);
+  log_prob.resize(static_cast<size_t>(rows.rows));
   head.LogProb(act.out.data(), rows.actions.data(), rows.rows, theta, log_prob.data());
   double loss = 0.0;
   for (int64_t r = 0; r < rows.rows; ++r) loss += rows.coef[static_cast<size_t>(r)] * log_prob[r];
@@ -58,12 +82,58 @@ MetaObjective::MetaObjective(MlpEngine& engine, const PolicyHead& head,
                              const MetaObjectiveOptions& options)
     : engine_(engine),
       head_(head),
-      theta_(theta.begin(), theta.end()),
       tasks_(tasks),
       options_(options),
       context_dim_(engine.layout().spec().context_dim) {
-  NEUROMOD_CHECK(static_cast<int64_t>(theta.size()) == engine.layout().size(),
+  Reset(theta);
+}
+
+void MetaObjective::Reset(std::span<const float> theta) {
+  NEUROMOD_CHECK(static_cast<int64_t>(theta.size()) == engine_.layout().size(),
                  "meta-objective: theta does not match the layout");
+  theta_.assign(theta.begin(), theta.end());
+  jacobians_ready_ = false;
+  hessian_products_ = 0;
+  const auto& tasks = tasks_;
+  const auto& options = options_;
+  explicit_ = false;
+  if (cavia()) {
+    // Forming the Jacobians costs ~context_dim forward-over-reverse passes; applying the operator
+    // costs two per product (cg_iterations + 1 products) and one for the gradient.
+    const double bytes = 4.0 * static_cast<double>(tasks.size()) *
+                         static_cast<double>(context_dim_) * static_cast<double>(theta.size());
+    const bool cheaper = context_dim_ < 2 * (options.cg_iterations + 1) + 1;
+    explicit_ = options.hvp == HvpMode::kExact &&
+                (options.mixed_term == MixedTerm::kExplicit ||
+                 (options.mixed_term == MixedTerm::kAuto && cheaper && bytes <= 256e6));
+  }
+}
+
+void MetaObjective::BuildJacobians() {
+  if (jacobians_ready_) return;
+  jacobians_ready_ = true;
+  const auto alpha = static_cast<float>(options_.fast_lr);
+  const size_t p = theta_.size();
+  jacobians_.resize(tasks_.size());
+  std::vector<float> direction(static_cast<size_t>(context_dim_));
+  for (size_t i = 0; i < tasks_.size(); ++i) {
+    const TaskPass& t = tasks_[i];
+    std::vector<float>& jac = jacobians_[i];
+    jac.assign(static_cast<size_t>(context_dim_) * p, 0.0f);
+    dd_out_.resize(static_cast<size_t>(t.pre_rows.rows * engine_.layout().out_dim()));
+    for (int64_t k = 0; k < context_dim_; ++k) {
+      // Row k: ∂φ'_k/∂θ = −α ∂²L_in/∂θ∂φ_k = −α D_{e_k} ∇_θ L_in.
+      std::fill(direction.begin(), direction.end(), 0.0f);
+      direction[static_cast<size_t>(k)] = -alpha;
+      float* row = jac.data() + static_cast<size_t>(k) * p;
+      engine_.TangentForward(theta_.data(), t.pre_act, nullptr, direction.data(), tan_);
+      head_.LogProbGradientTangent(t.pre_act.out.data(), tan_.out.data(), t.pre_rows.actions.data(),
+                                   t.pre_rows.coef.data(), t.pre_rows.rows, theta_.data(), nullptr,
+                                   dd_out_.data(), row);
+      engine_.TangentBackward(theta_.data(), t.pre_act, tan_, dd_out_.data(), nullptr,
+                              direction.data(), row, nullptr);
+    }
+  }
 }
 
 const float* MetaObjective::PostTheta(size_t i) const {
@@ -74,9 +144,20 @@ const float* MetaObjective::PostContext(size_t i) const {
   return cavia() ? tasks_[i].adapted.data() : nullptr;
 }
 
-void MetaObjective::AddInnerTranspose(const float* theta, const MlpActivations& act,
-                                      const PackedRows& rows, const float* w, float* out) {
+void MetaObjective::AddInnerTranspose(const float* jacobian, const float* theta,
+                                      const MlpActivations& act, const PackedRows& rows,
+                                      const float* w, float* out) {
   const auto alpha = static_cast<float>(options_.fast_lr);
+  if (jacobian != nullptr) {
+    // (∂φ'/∂θ)ᵀ w with the task's Jacobian rows.
+    const size_t p = theta_.size();
+    for (int64_t k = 0; k < context_dim_; ++k) {
+      const float wk = w[k];
+      const float* row = jacobian + static_cast<size_t>(k) * p;
+      for (size_t j = 0; j < p; ++j) out[j] += wk * row[j];
+    }
+    return;
+  }
   dd_out_.resize(static_cast<size_t>(rows.rows * engine_.layout().out_dim()));
   if (cavia()) {
     dphi_.resize(static_cast<size_t>(context_dim_));
@@ -96,7 +177,12 @@ void MetaObjective::AddInnerTranspose(const float* theta, const MlpActivations& 
   engine_.TangentBackward(theta, act, tan_, dd_out_.data(), pvec2_.data(), nullptr, out, nullptr);
 }
 
+const float* MetaObjective::Jacobian(size_t task) const {
+  return explicit_ ? jacobians_[task].data() : nullptr;
+}
+
 double MetaObjective::LossAndGradient(std::span<float> gradient) {
+  if (explicit_) BuildJacobians();
   std::fill(gradient.begin(), gradient.end(), 0.0f);
   const float* theta = theta_.data();
   double loss = 0.0;
@@ -112,15 +198,15 @@ double MetaObjective::LossAndGradient(std::span<float> gradient) {
       u_.assign(static_cast<size_t>(context_dim_), 0.0f);
       head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(), rows.rows,
                             theta, d_out_.data(), gradient.data());
-      engine_.Backward(theta, t.post_act, d_out_.data(), gradient.data(), u_.data());
-      AddInnerTranspose(theta, t.pre_act, t.pre_rows, u_.data(), gradient.data());
+      engine_.Backward(theta, t.post_act, d_out_.data(), gradient.data(), u_.data(), false);
+      AddInnerTranspose(Jacobian(i), theta, t.pre_act, t.pre_rows, u_.data(), gradient.data());
     } else {
       pvec_.assign(theta_.size(), 0.0f);
       head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(), rows.rows,
                             PostTheta(i), d_out_.data(), pvec_.data());
-      engine_.Backward(PostTheta(i), t.post_act, d_out_.data(), pvec_.data(), nullptr);
+      engine_.Backward(PostTheta(i), t.post_act, d_out_.data(), pvec_.data(), nullptr, false);
       for (size_t k = 0; k < theta_.size(); ++k) gradient[k] += pvec_[k];
-      AddInnerTranspose(theta, t.pre_act, t.pre_rows, pvec_.data(), gradient.data());
+      AddInnerTranspose(nullptr, theta, t.pre_act, t.pre_rows, pvec_.data(), gradient.data());
     }
   }
   return loss;
@@ -137,23 +223,32 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
     dd_out_.resize(static_cast<size_t>(pre.rows * out_dim));
     d_out_.resize(static_cast<size_t>(post.rows * out_dim));
     // The adapted point's tangent: dφ' = −α D_v ∇_φ L_in (CAVIA), dθ' = v − α D_v ∇_θ L_in (MAML).
-    engine_.TangentForward(theta, t.pre_act, v.data(), nullptr, tan_);
     if (cavia()) {
       dphi_.resize(static_cast<size_t>(context_dim_));
-      head_.LogProbGradientTangent(t.pre_act.out.data(), tan_.out.data(), pre.actions.data(),
-                                   pre.coef.data(), pre.rows, theta, v.data(), dd_out_.data(),
-                                   nullptr);
-      engine_.TangentBackward(theta, t.pre_act, tan_, dd_out_.data(), v.data(), nullptr, nullptr,
-                              dphi_.data());
-      for (float& d : dphi_) d *= -alpha;
+      if (explicit_) {
+        const float* jac = Jacobian(i);
+        for (int64_t k = 0; k < context_dim_; ++k) {
+          dphi_[static_cast<size_t>(k)] =
+              static_cast<float>(rl::Dot({jac + static_cast<size_t>(k) * v.size(), v.size()}, v));
+        }
+      } else {
+        engine_.TangentForward(theta, t.pre_act, v.data(), nullptr, tan_);
+        head_.LogProbGradientTangent(t.pre_act.out.data(), tan_.out.data(), pre.actions.data(),
+                                     pre.coef.data(), pre.rows, theta, v.data(), dd_out_.data(),
+                                     nullptr);
+        engine_.TangentBackward(theta, t.pre_act, tan_, dd_out_.data(), v.data(), nullptr, nullptr,
+                                dphi_.data());
+        for (float& d : dphi_) d *= -alpha;
+      }
       engine_.TangentForward(theta, t.post_act, v.data(), dphi_.data(), tan_);
       head_.KlFisherProduct(t.post_act.out.data(), tan_.out.data(), post.kappa.data(), post.rows,
                             theta, v.data(), d_out_.data(), out.data());
       u_.assign(static_cast<size_t>(context_dim_), 0.0f);
-      engine_.Backward(theta, t.post_act, d_out_.data(), out.data(), u_.data());
-      AddInnerTranspose(theta, t.pre_act, pre, u_.data(), out.data());
+      engine_.Backward(theta, t.post_act, d_out_.data(), out.data(), u_.data(), false);
+      AddInnerTranspose(Jacobian(i), theta, t.pre_act, pre, u_.data(), out.data());
       continue;
     }
+    engine_.TangentForward(theta, t.pre_act, v.data(), nullptr, tan_);
     pvec_.assign(theta_.size(), 0.0f);
     head_.LogProbGradientTangent(t.pre_act.out.data(), tan_.out.data(), pre.actions.data(),
                                  pre.coef.data(), pre.rows, theta, v.data(), dd_out_.data(),
@@ -166,20 +261,20 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
     adapted_scratch_.assign(theta_.size(), 0.0f);
     head_.KlFisherProduct(t.post_act.out.data(), tan_.out.data(), post.kappa.data(), post.rows,
                           adapted, pvec_.data(), d_out_.data(), adapted_scratch_.data());
-    engine_.Backward(adapted, t.post_act, d_out_.data(), adapted_scratch_.data(), nullptr);
+    engine_.Backward(adapted, t.post_act, d_out_.data(), adapted_scratch_.data(), nullptr, false);
     for (size_t k = 0; k < theta_.size(); ++k) out[k] += adapted_scratch_[k];
-    AddInnerTranspose(theta, t.pre_act, pre, adapted_scratch_.data(), out.data());
+    AddInnerTranspose(nullptr, theta, t.pre_act, pre, adapted_scratch_.data(), out.data());
   }
 }
 
 void MetaObjective::KlGradient(const float* theta, float* out) {
   std::fill(out, out + theta_.size(), 0.0f);
-  std::vector<float> adapted;
+  std::vector<float>& adapted = fd_adapted_;
   for (size_t i = 0; i < tasks_.size(); ++i) {
     TaskPass& t = tasks_[i];
     const PackedRows& post = t.post_rows;
     InnerStep(engine_, head_, theta, cavia() ? t.context.data() : nullptr, t.pre_rows,
-              options_.algorithm, options_.fast_lr, pre_scratch_, adapted);
+              options_.algorithm, options_.fast_lr, pre_scratch_, adapted, inner_);
     const float* post_theta = cavia() ? theta : adapted.data();
     engine_.Forward(post_theta, cavia() ? adapted.data() : nullptr, post.obs.data(), post.rows,
                     post_scratch_);
@@ -188,15 +283,15 @@ void MetaObjective::KlGradient(const float* theta, float* out) {
       head_.KlGradient(post_scratch_.out.data(), t.post_act.out.data(), post.kappa.data(),
                        post.rows, theta, theta_.data(), d_out_.data(), out);
       u_.assign(static_cast<size_t>(context_dim_), 0.0f);
-      engine_.Backward(theta, post_scratch_, d_out_.data(), out, u_.data());
-      AddInnerTranspose(theta, pre_scratch_, t.pre_rows, u_.data(), out);
+      engine_.Backward(theta, post_scratch_, d_out_.data(), out, u_.data(), false);
+      AddInnerTranspose(nullptr, theta, pre_scratch_, t.pre_rows, u_.data(), out);
     } else {
       pvec_.assign(theta_.size(), 0.0f);
       head_.KlGradient(post_scratch_.out.data(), t.post_act.out.data(), post.kappa.data(),
                        post.rows, post_theta, PostTheta(i), d_out_.data(), pvec_.data());
-      engine_.Backward(post_theta, post_scratch_, d_out_.data(), pvec_.data(), nullptr);
+      engine_.Backward(post_theta, post_scratch_, d_out_.data(), pvec_.data(), nullptr, false);
       for (size_t k = 0; k < theta_.size(); ++k) out[k] += pvec_[k];
-      AddInnerTranspose(theta, pre_scratch_, t.pre_rows, pvec_.data(), out);
+      AddInnerTranspose(nullptr, theta, pre_scratch_, t.pre_rows, pvec_.data(), out);
     }
   }
 }
@@ -230,7 +325,8 @@ rl::TrpoEvaluation MetaObjective::Evaluate(std::span<const float> theta) {
     TaskPass& t = tasks_[i];
     const PackedRows& post = t.post_rows;
     InnerStep(engine_, head_, theta.data(), cavia() ? t.context.data() : nullptr, t.pre_rows,
-              options_.algorithm, options_.fast_lr, pre_scratch_, adapted_scratch_);
+              options_.algorithm, options_.fast_lr, pre_scratch_, adapted_scratch_, inner_,
+              /*keep_deltas=*/false);
     const float* post_theta = cavia() ? theta.data() : adapted_scratch_.data();
     engine_.Forward(post_theta, cavia() ? adapted_scratch_.data() : nullptr, post.obs.data(),
                     post.rows, post_scratch_);

@@ -33,6 +33,14 @@ MetaAlgorithm ParseMetaAlgorithm(const std::string& name);  // "cavia" | "maml"
 std::string MetaAlgorithmName(MetaAlgorithm algorithm);
 
 enum class HvpMode { kExact, kFiniteDifference };
+// How CAVIA's mixed second derivatives ∂φ'/∂θ enter the products: `kExplicit` forms the Jacobian
+// ∂φ'_i/∂θ [context_dim × P] of every task once per step (context_dim forward-over-reverse passes)
+// so that each product needs only matrix–vector products with it; `kOperator` applies it with two
+// forward-over-reverse passes per product; `kAuto` picks the cheaper of the two within a memory
+// budget (the Jacobians of all tasks ≤ 256 MB). The results are the same up to rounding.
+enum class MixedTerm { kAuto, kExplicit, kOperator };
+MixedTerm ParseMixedTerm(const std::string& name);  // "auto" | "explicit" | "operator"
+std::string MixedTermName(MixedTerm mode);
 HvpMode ParseHvpMode(const std::string& name);  // "exact" | "finite-difference"
 std::string HvpModeName(HvpMode mode);
 
@@ -41,14 +49,24 @@ struct MetaObjectiveOptions {
   double fast_lr = 0.5;
   HvpMode hvp = HvpMode::kExact;
   double finite_difference_eps = 1e-5;
+  MixedTerm mixed_term = MixedTerm::kAuto;
+  int cg_iterations = 10;  // for kAuto's cost comparison
+};
+
+// Scratch of InnerStep (reused across calls).
+struct InnerWorkspace {
+  std::vector<float> d_out, grad;
+  std::vector<double> log_prob;
 };
 
 // The inner step of one task at parameters θ (and context `context` for CAVIA; first order):
-// forward on the packed pre-update rows into `act` (deltas kept), and the adapted context (CAVIA,
-// context − lr·∇_φ L_in) or parameters (MAML, θ − lr·∇_θ L_in) into `adapted`. Returns L_in.
+// forward on the packed pre-update rows into `act` (deltas kept when `keep_deltas`, for the
+// second-order terms), and the adapted context (CAVIA, context − lr·∇_φ L_in) or parameters
+// (MAML, θ − lr·∇_θ L_in) into `adapted`. Returns L_in.
 double InnerStep(MlpEngine& engine, const PolicyHead& head, const float* theta,
                  const float* context, const PackedRows& rows, MetaAlgorithm algorithm, double lr,
-                 MlpActivations& act, std::vector<float>& adapted);
+                 MlpActivations& act, std::vector<float>& adapted, InnerWorkspace& workspace,
+                 bool keep_deltas = true);
 
 class MetaObjective : public rl::TrpoObjective {
  public:
@@ -56,6 +74,8 @@ class MetaObjective : public rl::TrpoObjective {
   // outlive the objective; θ_old is copied (the line search overwrites the caller's vector).
   MetaObjective(MlpEngine& engine, const PolicyHead& head, std::span<const float> theta,
                 std::vector<TaskPass>& tasks, const MetaObjectiveOptions& options);
+  // A new step from θ_old = theta (the tasks re-prepared); scratch buffers are kept.
+  void Reset(std::span<const float> theta);
 
   int64_t num_parameters() const override { return static_cast<int64_t>(theta_.size()); }
   double LossAndGradient(std::span<float> gradient) override;
@@ -63,6 +83,7 @@ class MetaObjective : public rl::TrpoObjective {
   rl::TrpoEvaluation Evaluate(std::span<const float> theta) override;
 
   int hessian_products() const { return hessian_products_; }
+  bool explicit_jacobians() const { return explicit_; }
 
  private:
   bool cavia() const { return options_.algorithm == MetaAlgorithm::kCavia; }
@@ -70,12 +91,15 @@ class MetaObjective : public rl::TrpoObjective {
   const float* PostTheta(size_t i) const;
   const float* PostContext(size_t i) const;
   // out += (∂(adapted)/∂θ)ᵀ w given the adapted-space gradient w: CAVIA w = u (context),
-  // MAML w [P]. Uses the pre-update activations of `act`.
-  void AddInnerTranspose(const float* theta, const MlpActivations& act, const PackedRows& rows,
-                         const float* w, float* out);
+  // MAML w [P]. Uses the task's Jacobian when given, else the pre-update activations `act`.
+  void AddInnerTranspose(const float* jacobian, const float* theta, const MlpActivations& act,
+                         const PackedRows& rows, const float* w, float* out);
+  const float* Jacobian(size_t task) const;  // null unless explicit
   // ∇_θ KL(θ ‖ θ_old) through the inner step (finite-difference products).
   void KlGradient(const float* theta, float* out);
   void ExactProduct(std::span<const float> v, std::span<float> out);
+  // CAVIA, kExplicit: ∂φ'_i/∂θ of every task, [context_dim × P] each.
+  void BuildJacobians();
 
   MlpEngine& engine_;
   const PolicyHead& head_;
@@ -84,10 +108,14 @@ class MetaObjective : public rl::TrpoObjective {
   MetaObjectiveOptions options_;
   int64_t context_dim_;
   int hessian_products_ = 0;
+  bool explicit_ = false;
+  std::vector<std::vector<float>> jacobians_;  // storage reused across steps
+  bool jacobians_ready_ = false;
   // Scratch.
   MlpTangents tan_;
   MlpActivations pre_scratch_, post_scratch_;
-  std::vector<float> d_out_, dd_out_, u_, dphi_, pvec_, pvec2_, adapted_scratch_;
+  InnerWorkspace inner_;
+  std::vector<float> d_out_, dd_out_, u_, dphi_, pvec_, pvec2_, adapted_scratch_, fd_adapted_;
   std::vector<double> log_prob_;
   std::vector<float> fd_plus_, fd_minus_, fd_theta_;
 };

@@ -96,40 +96,46 @@ TEST(MetaObjective, EngineMatchesTheReferenceAutogradComputation) {
     Prepared run(s);
     auto& trainer = *run.trainer;
     const std::vector<float> theta(trainer.theta().begin(), trainer.theta().end());
-    MetaObjective engine(trainer.engine(), trainer.head(), theta, trainer.tasks(),
-                         run.options.objective);
-    AutogradMetaObjective reference(run.policy, theta, trainer.tasks(), run.options.objective,
-                                    torch::kFloat64);
-    // The inner losses agree with the reference's inner_loss.
-    for (size_t i = 0; i < trainer.tasks().size(); ++i) {
-      const auto adapted =
-          reference.Adapt(torch::tensor(theta, torch::kFloat64).requires_grad_(true), i);
-      EXPECT_NEAR(trainer.tasks()[i].inner_loss, adapted.inner_loss.item<double>(),
-                  1e-5 * (1 + std::abs(adapted.inner_loss.item<double>())));
+    for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator}) {
+      SCOPED_TRACE(MixedTermName(mixed));
+      MetaObjectiveOptions options = run.options.objective;
+      options.mixed_term = mixed;
+      MetaObjective engine(trainer.engine(), trainer.head(), theta, trainer.tasks(), options);
+      EXPECT_EQ(engine.explicit_jacobians(),
+                s.algorithm == MetaAlgorithm::kCavia && mixed == MixedTerm::kExplicit);
+      AutogradMetaObjective reference(run.policy, theta, trainer.tasks(), run.options.objective,
+                                      torch::kFloat64);
+      // The inner losses agree with the reference's inner_loss.
+      for (size_t i = 0; i < trainer.tasks().size(); ++i) {
+        const auto adapted =
+            reference.Adapt(torch::tensor(theta, torch::kFloat64).requires_grad_(true), i);
+        EXPECT_NEAR(trainer.tasks()[i].inner_loss, adapted.inner_loss.item<double>(),
+                    1e-5 * (1 + std::abs(adapted.inner_loss.item<double>())));
+      }
+      const size_t n = theta.size();
+      std::vector<float> g1(n), g2(n);
+      const double l1 = engine.LossAndGradient(g1);
+      const double l2 = reference.LossAndGradient(g2);
+      EXPECT_NEAR(l1, l2, 1e-6 * (1 + std::abs(l2)));
+      ExpectVectorsClose(g1, g2, "meta-gradient", 2e-4);
+      std::vector<float> v(n);
+      Rng rng(5);
+      for (float& x : v) x = static_cast<float>(rng.Normal());
+      std::vector<float> h1(n), h2(n);
+      engine.KlHessianVectorProduct(v, h1);
+      reference.KlHessianVectorProduct(v, h2);
+      ExpectVectorsClose(h1, h2, "Hessian-vector product", 2e-4);
+      // The line search's evaluation at θ − 0.05·g/‖g‖.
+      const double norm = std::sqrt(rl::Dot(g1, g1));
+      std::vector<float> moved(theta);
+      for (size_t k = 0; k < n; ++k) moved[k] -= static_cast<float>(0.05 * g1[k] / norm);
+      const auto e1 = engine.Evaluate(moved);
+      const auto e2 = reference.Evaluate(moved);
+      EXPECT_NEAR(e1.loss, e2.loss, 1e-5 * (1 + std::abs(e2.loss)));
+      EXPECT_NEAR(e1.kl, e2.kl, 1e-4 * e2.kl + 1e-9);
+      EXPECT_GT(e1.kl, 0.0);
+      EXPECT_LT(e1.loss, l1);  // a small step against the gradient improves the surrogate
     }
-    const size_t n = theta.size();
-    std::vector<float> g1(n), g2(n);
-    const double l1 = engine.LossAndGradient(g1);
-    const double l2 = reference.LossAndGradient(g2);
-    EXPECT_NEAR(l1, l2, 1e-6 * (1 + std::abs(l2)));
-    ExpectVectorsClose(g1, g2, "meta-gradient", 2e-4);
-    std::vector<float> v(n);
-    Rng rng(5);
-    for (float& x : v) x = static_cast<float>(rng.Normal());
-    std::vector<float> h1(n), h2(n);
-    engine.KlHessianVectorProduct(v, h1);
-    reference.KlHessianVectorProduct(v, h2);
-    ExpectVectorsClose(h1, h2, "Hessian-vector product", 2e-4);
-    // The line search's evaluation at θ − 0.05·g/‖g‖.
-    const double norm = std::sqrt(rl::Dot(g1, g1));
-    std::vector<float> moved(theta);
-    for (size_t k = 0; k < n; ++k) moved[k] -= static_cast<float>(0.05 * g1[k] / norm);
-    const auto e1 = engine.Evaluate(moved);
-    const auto e2 = reference.Evaluate(moved);
-    EXPECT_NEAR(e1.loss, e2.loss, 1e-5 * (1 + std::abs(e2.loss)));
-    EXPECT_NEAR(e1.kl, e2.kl, 1e-4 * e2.kl + 1e-9);
-    EXPECT_GT(e1.kl, 0.0);
-    EXPECT_LT(e1.loss, l1);  // a small step against the gradient improves the surrogate
   }
 }
 

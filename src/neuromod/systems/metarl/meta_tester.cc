@@ -97,7 +97,8 @@ MetaTestResult MetaTester::Run(std::span<const float> theta, const std::vector<M
       PackRows(r, advantages, -1.0 / b, 0.0, rows);
       float* context = cavia ? contexts.data() + i * ctx : nullptr;
       const float* point = cavia ? theta.data() : params[static_cast<size_t>(i)].data();
-      InnerStep(engine_, head_, point, context, rows, options_.algorithm, lr, act, adapted);
+      InnerStep(engine_, head_, point, context, rows, options_.algorithm, lr, act, adapted, inner_,
+                /*keep_deltas=*/false);
       if (cavia) {
         std::copy(adapted.begin(), adapted.end(), context);
       } else {

@@ -69,6 +69,7 @@ class MetaTester {
   MlpEngine engine_;
   PolicyHead head_;
   std::vector<TaskRollouts> rollouts_;
+  InnerWorkspace inner_;
 };
 
 }  // namespace neuromod::metarl

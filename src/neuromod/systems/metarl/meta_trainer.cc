@@ -81,9 +81,9 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
     stats.baseline_seconds += Since(start);
     start = std::chrono::steady_clock::now();
     t.context.assign(static_cast<size_t>(ctx), 0.0f);
-    t.inner_loss =
-        InnerStep(engine_, head_, theta_.data(), t.context.data(), t.pre_rows,
-                  options_.objective.algorithm, options_.objective.fast_lr, t.pre_act, t.adapted);
+    t.inner_loss = InnerStep(engine_, head_, theta_.data(), t.context.data(), t.pre_rows,
+                             options_.objective.algorithm, options_.objective.fast_lr, t.pre_act,
+                             t.adapted, inner_);
     stats.inner_loss += t.inner_loss / static_cast<double>(n);
     stats.inner_seconds += Since(start);
   }
@@ -126,8 +126,14 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
 }
 
 void MetaTrainer::MetaUpdate(IterationStats& stats) {
-  MetaObjective objective(engine_, head_, theta_, tasks_, options_.objective);
-  stats.trpo = rl::TrpoStep(objective, theta_, options_.trpo);
+  if (objective_ == nullptr) {
+    MetaObjectiveOptions o = options_.objective;
+    o.cg_iterations = options_.trpo.cg_iterations;
+    objective_ = std::make_unique<MetaObjective>(engine_, head_, theta_, tasks_, o);
+  } else {
+    objective_->Reset(theta_);
+  }
+  stats.trpo = rl::TrpoStep(*objective_, theta_, options_.trpo);
 }
 
 IterationStats MetaTrainer::Iterate(int64_t iteration) {

@@ -87,6 +87,8 @@ class MetaTrainer {
   std::vector<TaskPass> tasks_;
   std::vector<TaskRollouts> rollouts_;
   std::vector<float> contexts_;
+  InnerWorkspace inner_;
+  std::unique_ptr<MetaObjective> objective_;  // kept across iterations for its buffers
 };
 
 // N environment copies from a factory.

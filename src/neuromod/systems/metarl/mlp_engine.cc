@@ -88,7 +88,7 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
       float* y = Grow(L.y, n);
       Mm(false, true, rows, h.out, xw, x, xw, w, h.in, 0.0f, y, h.out);
       AddGroupBias(y, h.out, w, h.in, xw, ctx, theta + h.std_bias, contexts, group_end, bias_);
-      for (int64_t i = 0; i < n; ++i) y[i] = y[i] > 0.0f ? y[i] : 0.0f;
+      kernels::ReluInPlace(y, n);
       continue;
     }
     float* a = differentiable_gate_ ? Grow(L.a, n) : Grow(L.y, n);
@@ -98,7 +98,7 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
     const float* wg = theta + h.in_nm_weight;
     Mm(false, true, rows, h.nm, xw, x, xw, wg, h.in, 0.0f, m, h.nm);
     AddGroupBias(m, h.nm, wg, h.in, xw, ctx, theta + h.in_nm_bias, contexts, group_end, bias_);
-    for (int64_t i = 0; i < rows * h.nm; ++i) m[i] = m[i] > 0.0f ? m[i] : 0.0f;
+    kernels::ReluInPlace(m, rows * h.nm);
     float* u = differentiable_gate_ ? Grow(L.s, n) : Grow(L.g, n);
     Mm(false, true, rows, h.out, h.nm, m, h.nm, theta + h.out_nm_weight, h.nm, 0.0f, u, h.out);
     AddRowBias(u, rows, h.out, theta + h.out_nm_bias);
@@ -107,17 +107,14 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
       for (int64_t i = 0; i < n; ++i) u[i] = std::tanh(u[i]);
       if (!soft) {
         float* g = Grow(L.g, n);
-        for (int64_t i = 0; i < n; ++i) g[i] = nn::HardGateValue(u[i]);
+        kernels::HardGate(u, n, g);  // sign(tanh u) with sign(0) = 1, as nn::HardGateValue
         gate = g;
       }
     } else {
-      for (int64_t i = 0; i < n; ++i) u[i] = nn::HardGateValue(u[i]);
+      kernels::HardGate(u, n, u);
     }
     float* y = Grow(L.y, n);  // may alias `a` (hard gate, zero gradient)
-    for (int64_t i = 0; i < n; ++i) {
-      const float z = a[i] * gate[i];
-      y[i] = z > 0.0f ? z : 0.0f;
-    }
+    kernels::ReluProduct(a, gate, n, y);
   }
   const int64_t last = layout_.hidden().back().out, out_dim = layout_.out_dim();
   float* out = Grow(act.out, rows * out_dim);
@@ -127,12 +124,17 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
 }
 
 void MlpEngine::Backward(const float* theta, MlpActivations& act, const float* d_out,
-                         float* grad_theta, float* grad_context) {
+                         float* grad_theta, float* grad_context, bool keep_deltas) {
   const MlpSpec& s = layout_.spec();
   const int64_t rows = act.rows, out_dim = layout_.out_dim();
   const bool soft = s.gate == nn::NMGate::kSoft;
-  float* kept = Grow(act.d_out, rows * out_dim);
-  if (kept != d_out) std::memcpy(kept, d_out, sizeof(float) * static_cast<size_t>(rows * out_dim));
+  if (keep_deltas) {
+    float* kept = Grow(act.d_out, rows * out_dim);
+    if (kept != d_out) {
+      std::memcpy(kept, d_out, sizeof(float) * static_cast<size_t>(rows * out_dim));
+    }
+  }
+  act.has_deltas = false;
   const size_t depth = layout_.hidden().size();
   const int64_t last = layout_.hidden().back().out;
   float* dy = Grow(delta_y_, rows * last);
@@ -151,20 +153,31 @@ void MlpEngine::Backward(const float* theta, MlpActivations& act, const float* d
     const int64_t ctx = l == 0 ? s.context_dim : 0;
     const bool need_input = l > 0;
     const bool need_context = l == 0 && ctx > 0 && grad_context != nullptr;
-    float* dz = Grow(L.delta, n);
-    for (int64_t i = 0; i < n; ++i) dz[i] = L.y[static_cast<size_t>(i)] > 0.0f ? dy[i] : 0.0f;
-    const float* da = dz;
+    // δa (kept in act, or in place of δy), and δz for differentiable gates.
+    float* da = keep_deltas ? Grow(L.delta, n) : dy;
+    const float* dz = nullptr;
     const float* dq = nullptr;
-    if (s.neuromodulated()) {
+    if (!s.neuromodulated()) {
+      if (da == dy) {
+        kernels::MaskPositiveInPlace(dy, L.y.data(), n);
+      } else {
+        kernels::MaskPositive(dy, L.y.data(), n, da);
+      }
+    } else {
       const float* gate = soft ? L.s.data() : L.g.data();
-      for (int64_t i = 0; i < n; ++i) dy[i] = dz[i] * gate[i];  // δa (δy is free now)
-      da = dy;
+      if (differentiable_gate_) {
+        float* z = keep_deltas ? Grow(L.delta_z, n) : Grow(nm_scratch_, n);
+        kernels::MaskPositive(dy, L.y.data(), n, z);
+        kernels::Multiply(z, gate, n, da);
+        dz = z;
+      } else {
+        kernels::MaskMultiply(dy, L.y.data(), gate, n, da);
+      }
       if (differentiable_gate_) {
         float* du = Grow(nm_delta_u_, n);
-        for (int64_t i = 0; i < n; ++i) {
-          const float sv = L.s[static_cast<size_t>(i)];
-          du[i] = dz[i] * L.a[static_cast<size_t>(i)] * (1.0f - sv * sv);
-        }
+        const float* sv = L.s.data();
+        const float* av = L.a.data();
+        for (int64_t i = 0; i < n; ++i) du[i] = dz[i] * av[i] * (1.0f - sv[i] * sv[i]);
         float* q = Grow(nm_delta_q_, rows * h.nm);
         Mm(false, false, rows, h.nm, h.out, du, h.out, theta + h.out_nm_weight, h.nm, 0.0f, q,
            h.nm);
@@ -220,7 +233,7 @@ void MlpEngine::Backward(const float* theta, MlpActivations& act, const float* d
       dy = delta_y_.data();
     }
   }
-  act.has_deltas = true;
+  act.has_deltas = keep_deltas;
 }
 
 int64_t MlpEngine::ForwardMultiplyAdds(int64_t rows) const {

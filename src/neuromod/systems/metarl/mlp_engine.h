@@ -38,12 +38,13 @@ namespace neuromod::metarl {
 // What Forward keeps for one chunk (and Backward's deltas, for TangentBackward).
 struct MlpActivations {
   struct Layer {
-    std::vector<float> a;      // NM: W_s x + b_s (kept when the gate is differentiable)
-    std::vector<float> y;      // layer output
-    std::vector<float> h;      // NM: modulators ReLU(W_g x + b_g)
-    std::vector<float> s;      // NM: tanh(W_m h + b_m) (differentiable gates)
-    std::vector<float> g;      // NM: the gate as applied
-    std::vector<float> delta;  // ∂L/∂(a ⊙ g) (or ∂L/∂a for plain layers), kept by Backward
+    std::vector<float> a;        // NM: W_s x + b_s (kept when the gate is differentiable)
+    std::vector<float> y;        // layer output
+    std::vector<float> h;        // NM: modulators ReLU(W_g x + b_g)
+    std::vector<float> s;        // NM: tanh(W_m h + b_m) (differentiable gates)
+    std::vector<float> g;        // NM: the gate as applied
+    std::vector<float> delta;    // ∂L/∂a, kept by Backward
+    std::vector<float> delta_z;  // NM with a differentiable gate: ∂L/∂(a ⊙ g)
   };
   int64_t rows = 0;
   const float* obs = nullptr;  // the chunk's observations (not owned; must outlive the chunk)
@@ -78,10 +79,10 @@ class MlpEngine {
                      const std::vector<int64_t>& group_end, const float* obs, int64_t rows,
                      MlpActivations& act);
   // d_out = ∂L/∂o [rows, A]. Adds ∂L/∂θ into grad_theta (skipped when null; the head's log-std
-  // entry is untouched) and writes ∂L/∂c into grad_context (when not null). Keeps d_out and the
-  // deltas in `act` for TangentBackward.
+  // entry is untouched) and writes ∂L/∂c into grad_context (when not null). With keep_deltas it
+  // keeps d_out and the deltas in `act` for TangentBackward.
   void Backward(const float* theta, MlpActivations& act, const float* d_out, float* grad_theta,
-                float* grad_context);
+                float* grad_context, bool keep_deltas = true);
   // ∂o along (d_theta, d_context), either null for zero. Keeps the layer tangents in `tan`.
   void TangentForward(const float* theta, const MlpActivations& act, const float* d_theta,
                       const float* d_context, MlpTangents& tan);

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "neuromod/core/error.h"
+#include "neuromod/systems/metarl/engine_kernels.h"
 #include "neuromod/systems/metarl/mlp_engine.h"
 #include "neuromod/systems/metarl/mlp_engine_internal.h"
 
@@ -78,11 +79,19 @@ void MlpEngine::TangentForward(const float* theta, const MlpActivations& act, co
       dx = dy;
       continue;
     }
+    const float* gate = soft ? L.s.data() : L.g.data();
+    if (!differentiable_gate_) {
+      // ∂y = 1[y > 0] ⊙ ∂a ⊙ g (∂a is not needed afterwards).
+      LinearTangent(rows, h.out, h.in, xw, ctx, x, dx, theta + h.std_weight, param(h.std_weight),
+                    param(h.std_bias), act.context, dc, bias_, dy);
+      kernels::MaskMultiply(dy, L.y.data(), gate, n, dy);
+      dx = dy;
+      continue;
+    }
     float* da = Grow(T.da, n);
     LinearTangent(rows, h.out, h.in, xw, ctx, x, dx, theta + h.std_weight, param(h.std_weight),
                   param(h.std_bias), act.context, dc, bias_, da);
-    const float* gate = soft ? L.s.data() : L.g.data();
-    if (differentiable_gate_) {
+    {
       float* dh = Grow(T.dh, rows * h.nm);
       LinearTangent(rows, h.nm, h.in, xw, ctx, x, dx, theta + h.in_nm_weight, param(h.in_nm_weight),
                     param(h.in_nm_bias), act.context, dc, bias_, dh);
@@ -90,15 +99,10 @@ void MlpEngine::TangentForward(const float* theta, const MlpActivations& act, co
       float* ds = Grow(T.ds, n);
       LinearTangent(rows, h.out, h.nm, h.nm, 0, L.h.data(), dh, theta + h.out_nm_weight,
                     param(h.out_nm_weight), param(h.out_nm_bias), nullptr, nullptr, bias_, ds);
-      for (int64_t i = 0; i < n; ++i) {
-        const float sv = L.s[static_cast<size_t>(i)];
-        ds[i] *= 1.0f - sv * sv;
-        dy[i] = da[i] * gate[i] + L.a[static_cast<size_t>(i)] * ds[i];
-      }
-    } else {
-      for (int64_t i = 0; i < n; ++i) dy[i] = da[i] * gate[i];
+      const float* sv = L.s.data();
+      for (int64_t i = 0; i < n; ++i) ds[i] *= 1.0f - sv[i] * sv[i];
+      kernels::MaskMultiplyAdd(da, gate, L.a.data(), ds, L.y.data(), n, dy);
     }
-    MaskPositive(dy, L.y.data(), n);
     dx = dy;
   }
   const int64_t last = layout_.hidden().back().out, out_dim = layout_.out_dim();
@@ -142,17 +146,18 @@ void MlpEngine::TangentBackward(const float* theta, const MlpActivations& act,
     const float* dx = l > 0 ? tan.layers[l - 1].dy.data() : nullptr;
     const int64_t xw = InputWidth(l), n = rows * h.out;
     const int64_t ctx = l == 0 ? s.context_dim : 0;
-    const float* dz = L.delta.data();
-    MaskPositive(tdy, L.y.data(), n);  // ∂δz
-    const float* da = dz;              // δa
+    const float* da = L.delta.data();  // δa
     const float* q = nullptr;          // δq
     const float* tq = nullptr;         // ∂δq
-    if (s.neuromodulated()) {
+    if (!s.neuromodulated()) {
+      MaskPositive(tdy, L.y.data(), n);  // ∂δa = ∂δz
+    } else {
       const float* gate = soft ? L.s.data() : L.g.data();
-      float* delta_a = Grow(tangent_scratch_, n);
-      for (int64_t i = 0; i < n; ++i) delta_a[i] = dz[i] * gate[i];
-      da = delta_a;
-      if (differentiable_gate_) {
+      if (!differentiable_gate_) {
+        kernels::MaskMultiply(tdy, L.y.data(), gate, n, tdy);  // ∂δa = ∂δz ⊙ g
+      } else {
+        MaskPositive(tdy, L.y.data(), n);  // ∂δz
+        const float* dz = L.delta_z.data();
         // δu = δz ⊙ a ⊙ (1 − s²); ∂δu = (∂δz ⊙ a + δz ⊙ ∂a)(1 − s²) − 2 δz ⊙ a ⊙ s ⊙ ∂s.
         float* du = Grow(nm_delta_u_, n);
         float* tdu = Grow(tangent_scratch2_, n);
@@ -190,11 +195,7 @@ void MlpEngine::TangentBackward(const float* theta, const MlpActivations& act,
           ColumnSums(tq, rows, h.nm, dgrad_theta + h.in_nm_bias, true);
         }
         // ∂δa = ∂δz ⊙ g + δz ⊙ ∂s.
-        for (int64_t i = 0; i < n; ++i) {
-          tdy[i] = tdy[i] * gate[i] + dz[i] * T.ds[static_cast<size_t>(i)];
-        }
-      } else {
-        for (int64_t i = 0; i < n; ++i) tdy[i] *= gate[i];
+        kernels::MultiplyAdd(tdy, gate, dz, T.ds.data(), n, tdy);
       }
     }
     const float* tda = tdy;
