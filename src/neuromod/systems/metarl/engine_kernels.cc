@@ -13,11 +13,6 @@ NEUROMOD_CLONES void MaskPositive(const float* __restrict x, const float* __rest
   for (int64_t i = 0; i < n; ++i) out[i] = mask[i] > 0.0f ? x[i] : 0.0f;
 }
 
-NEUROMOD_CLONES void MaskPositiveInPlace(float* __restrict x, const float* __restrict mask,
-                                         int64_t n) {
-  for (int64_t i = 0; i < n; ++i) x[i] = mask[i] > 0.0f ? x[i] : 0.0f;
-}
-
 NEUROMOD_CLONES void MaskMultiply(const float* x, const float* mask, const float* g, int64_t n,
                                   float* out) {
   for (int64_t i = 0; i < n; ++i) out[i] = (mask[i] > 0.0f ? x[i] : 0.0f) * g[i];
@@ -45,10 +40,6 @@ NEUROMOD_CLONES void ReluProduct(const float* a, const float* g, int64_t n, floa
     const float z = a[i] * g[i];
     y[i] = z > 0.0f ? z : 0.0f;
   }
-}
-
-NEUROMOD_CLONES void ReluInPlace(float* x, int64_t n) {
-  for (int64_t i = 0; i < n; ++i) x[i] = x[i] > 0.0f ? x[i] : 0.0f;
 }
 
 NEUROMOD_CLONES void HardGate(const float* u, int64_t n, float* g) {

@@ -16,17 +16,16 @@
 #include "neuromod/core/config_io.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/nn/blas.h"
-#include "neuromod/rl/blas_threads.h"
+#include "neuromod/nn/runtime.h"
 #include "neuromod/systems/metarl/meta_trainer.h"
 #include "neuromod/systems/metarl/mlp_engine_internal.h"
 #include "neuromod/systems/metarl/policy.h"
-#include "neuromod/systems/runtime/compute.h"
 
 namespace neuromod::metarl {
 namespace {
 
 const bool kSingleThread = [] {
-  runtime::SetTorchThreads(1);
+  nn::SetTorchThreads(1);
   return true;
 }();
 

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/kernels.h"
 #include "neuromod/systems/metarl/mlp_engine_internal.h"
 
 namespace neuromod::metarl {
@@ -88,7 +89,7 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
       float* y = Grow(L.y, n);
       Mm(false, true, rows, h.out, xw, x, xw, w, h.in, 0.0f, y, h.out);
       AddGroupBias(y, h.out, w, h.in, xw, ctx, theta + h.std_bias, contexts, group_end, bias_);
-      kernels::ReluInPlace(y, n);
+      nn::kernels::ReluInPlace(y, n);
       continue;
     }
     float* a = differentiable_gate_ ? Grow(L.a, n) : Grow(L.y, n);
@@ -98,7 +99,7 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
     const float* wg = theta + h.in_nm_weight;
     Mm(false, true, rows, h.nm, xw, x, xw, wg, h.in, 0.0f, m, h.nm);
     AddGroupBias(m, h.nm, wg, h.in, xw, ctx, theta + h.in_nm_bias, contexts, group_end, bias_);
-    kernels::ReluInPlace(m, rows * h.nm);
+    nn::kernels::ReluInPlace(m, rows * h.nm);
     float* u = differentiable_gate_ ? Grow(L.s, n) : Grow(L.g, n);
     Mm(false, true, rows, h.out, h.nm, m, h.nm, theta + h.out_nm_weight, h.nm, 0.0f, u, h.out);
     AddRowBias(u, rows, h.out, theta + h.out_nm_bias);
@@ -159,7 +160,7 @@ void MlpEngine::Backward(const float* theta, MlpActivations& act, const float* d
     const float* dq = nullptr;
     if (!s.neuromodulated()) {
       if (da == dy) {
-        kernels::MaskPositiveInPlace(dy, L.y.data(), n);
+        nn::kernels::ReluBackwardInPlace(L.y.data(), dy, n);
       } else {
         kernels::MaskPositive(dy, L.y.data(), n, da);
       }

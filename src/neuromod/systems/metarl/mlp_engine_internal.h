@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "neuromod/nn/blas.h"
+#include "neuromod/nn/kernels.h"
 #include "neuromod/systems/metarl/engine_kernels.h"
 
 namespace neuromod::metarl::engine_internal {
@@ -54,7 +55,7 @@ inline void ColumnSums(const float* x, int64_t rows, int64_t cols, float* out, b
 
 // x ← x ⊙ 1[mask > 0].
 inline void MaskPositive(float* x, const float* mask, int64_t n) {
-  kernels::MaskPositiveInPlace(x, mask, n);
+  nn::kernels::ReluBackwardInPlace(mask, x, n);
 }
 
 }  // namespace neuromod::metarl::engine_internal
