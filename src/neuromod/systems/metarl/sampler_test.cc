@@ -17,6 +17,7 @@
 #include "neuromod/systems/metarl/meta_tester.h"
 #include "neuromod/systems/metarl/meta_trainer.h"
 #include "neuromod/systems/metarl/policy.h"
+#include "neuromod/systems/metarl/representations.h"
 
 namespace neuromod::metarl {
 namespace {
@@ -249,6 +250,63 @@ TEST(MetaTrainer, SameSeedSameParameters) {
   c.Iterate(0);
   c.Iterate(1);
   EXPECT_FALSE(std::equal(a.theta().begin(), a.theta().end(), c.theta().begin()));
+}
+
+}  // namespace
+}  // namespace neuromod::metarl
+
+namespace neuromod::metarl {
+namespace {
+
+TEST(Representations, CkaMatricesPerUpdateLayerAndActivity) {
+  const EnvironmentFactory make = [] {
+    return env::MakeEnvironment("ctgraph", CtConfig("metarl_d2"));
+  };
+  MlpSpec spec;
+  spec.obs_dim = 17;
+  spec.context_dim = 3;
+  spec.hidden = {12, 10};
+  spec.nm_size = 3;
+  spec.action_dim = 3;
+  const MlpLayout layout(spec);
+  MetaTestOptions options;
+  options.num_tasks = 4;
+  options.batch = 6;
+  options.updates = 2;
+  options.keep_rollouts = true;
+  MetaTester tester(layout, make, options);
+  Rng rng(1);
+  const auto tasks = tester.task_family().AnalysisTasks(0, rng);
+  ASSERT_EQ(tasks.size(), 4u);
+  const auto theta = Theta(spec, 5);
+  const auto result = tester.Run(theta, tasks, 3);
+  const auto sim = AnalyseRepresentations(layout, theta, result, 4);
+  EXPECT_EQ(sim.updates, 3);
+  EXPECT_EQ(sim.layers, 2);
+  EXPECT_EQ(sim.kinds, (std::vector<std::string>{"output", "modulators", "gate"}));
+  for (int64_t k = 0; k < 3; ++k) {
+    for (int64_t l = 0; l < 2; ++l) {
+      for (size_t kind = 0; kind < 3; ++kind) {
+        const auto& m = sim.Matrix(k, l, kind);
+        ASSERT_EQ(m.size(), 16u);
+        for (size_t i = 0; i < 4; ++i) {
+          if (!std::isnan(m[i * 4 + i])) {
+            EXPECT_NEAR(m[i * 4 + i], 1.0, 1e-9);
+          }
+          for (size_t j = 0; j < 4; ++j) {
+            if (std::isnan(m[i * 4 + j])) continue;
+            EXPECT_GE(m[i * 4 + j], -1e-9);
+            EXPECT_LE(m[i * 4 + j], 1.0 + 1e-9);
+          }
+        }
+      }
+    }
+  }
+  // Before any update every task runs the same policy on the same start state: the first step's
+  // representations coincide, so the tasks are similar (not all rows, as trajectories diverge).
+  const auto& first = sim.Matrix(0, 0, 0);
+  EXPECT_GT(first[1], 0.3);
+  EXPECT_TRUE(sim.ToJson().contains("cka"));
 }
 
 }  // namespace
