@@ -1,6 +1,6 @@
 // One CAVIA meta-training iteration at the reference settings of `metarl-nav2d` and
-// `metarl-ct-d2` (Table 4.1 / nm-metarl's train_*.sh: 20 tasks × 20 trajectories, context 5,
-// hidden 100 resp. 200 × 2, NM 4 resp. 8, hard gate), with the per-phase split as counters
+// `metarl-ct-d2/d3/d4` (nm-metarl's train_*.sh, docs/metarl.md: e.g. nav2d 20 tasks × 20
+// trajectories, context 5, hidden 100 × 2, NM 4, hard gate), with the per-phase split as counters
 // (seconds per iteration): sampling (pre and post, batched inference and environment steps),
 // baseline fit (with GAE and packing), inner step, TRPO gradient, Hessian products + CG, line
 // search. `BM_MatmulFloor` replays the exact GEMM shapes of one iteration (recorded from the
@@ -17,6 +17,7 @@
 #include "neuromod/env/registry.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/runtime.h"
+#include "neuromod/systems/metarl/meta_tester.h"
 #include "neuromod/systems/metarl/meta_trainer.h"
 #include "neuromod/systems/metarl/mlp_engine_internal.h"
 #include "neuromod/systems/metarl/policy.h"
@@ -32,52 +33,76 @@ const bool kSingleThread = [] {
 struct Setting {
   EnvironmentFactory make_env;
   MlpSpec spec;
+  int64_t meta_batch = 20, batch = 20, test_batch = 40;
 };
 
-Setting MakeSetting(bool navigation, bool neuromodulated) {
+// The reference settings (nm-metarl's train_*.sh): 0 2D navigation, 1–3 CT-graph depth 2–4.
+Setting MakeSetting(int which, bool neuromodulated) {
   Setting s;
-  s.spec.context_dim = 5;
-  s.spec.nm_size = neuromodulated ? (navigation ? 4 : 8) : 0;
-  if (navigation) {
+  if (which == 0) {
     s.make_env = [] { return env::MakeEnvironment("nav2d", Json::object()); };
     s.spec.obs_dim = 2;
+    s.spec.context_dim = 5;
     s.spec.hidden = {100, 100};
+    s.spec.nm_size = neuromodulated ? 4 : 0;
     s.spec.head = HeadKind::kGaussian;
     s.spec.action_dim = 2;
-  } else {
-    // configs/envs/ctgraph/metarl_d2.yaml (nm-metarl's ctgraph.json).
-    const Json config = ParseYaml(R"(
-general_seed: 2
-graph_shape: {depth: 2, branching_factor: 2, wait_prob: 0.0}
-reward: {high_reward_value: 1.0, crash_reward_value: -0.01, reward_distribution: needle_in_haystack}
-observations: {MDP_decision_s: true, MDP_wait_s: true, wait_states: [2, 8], decision_states: [9, 11],
-               graph_ends: [12, 15]}
-image_dataset: {seed: 1, nr_of_images: 16, noise_on_images_on_read: 0, small_rotation_on_read: 1}
-observation: onehot
-)");
-    s.make_env = [config] { return env::MakeEnvironment("ctgraph", config); };
-    s.spec.obs_dim = 17;
-    s.spec.hidden = {200, 200};
-    s.spec.head = HeadKind::kCategorical;
-    s.spec.action_dim = 3;
+    return s;
   }
+  // configs/envs/ctgraph/metarl_d{2,3,4}.yaml (nm-metarl's ctgraph*.json).
+  const int depth = which + 1;
+  const int images = 1 << (depth + 2);
+  const int waits_end = (1 << (depth + 1)), decisions_end = waits_end + (1 << depth) - 1;
+  const Json config = ParseYaml(
+      "general_seed: 2\n"
+      "graph_shape: {depth: " +
+      std::to_string(depth) +
+      ", branching_factor: 2, wait_prob: 0.0}\n"
+      "reward: {crash_reward_value: -0.01}\n"
+      "observations: {MDP_decision_s: true, MDP_wait_s: true, "
+      "wait_states: [2, " +
+      std::to_string(waits_end) + "], decision_states: [" + std::to_string(waits_end + 1) + ", " +
+      std::to_string(decisions_end) + "], graph_ends: [" + std::to_string(decisions_end + 1) +
+      ", " + std::to_string(images - 1) +
+      "]}\n"
+      "image_dataset: {seed: 1, nr_of_images: " +
+      std::to_string(images) + "}\nobservation: onehot\n");
+  s.make_env = [config] { return env::MakeEnvironment("ctgraph", config); };
+  s.spec.obs_dim = images + 1;
+  s.spec.head = HeadKind::kCategorical;
+  s.spec.action_dim = 3;
+  const int64_t hidden[] = {200, 300, 600}, nm[] = {8, 16, 32}, context[] = {5, 10, 20};
+  const int64_t meta[] = {20, 40, 20}, batch[] = {20, 25, 60}, test[] = {40, 40, 100};
+  s.spec.hidden.assign(2, hidden[which - 1]);
+  s.spec.context_dim = context[which - 1];
+  s.spec.nm_size = neuromodulated ? nm[which - 1] : 0;
+  s.meta_batch = meta[which - 1];
+  s.batch = batch[which - 1];
+  s.test_batch = test[which - 1];
   return s;
 }
 
-std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup) {
+std::vector<float> InitialTheta(const Setting& s) {
   MetaPolicy policy(s.spec, at::make_generator<at::CPUGeneratorImpl>(42));
   std::vector<float> theta(static_cast<size_t>(policy->num_parameters()));
   policy->CopyParametersTo(theta.data());
-  MetaTrainerOptions options;  // 20 tasks × 20 trajectories, fast lr 0.5, TRPO defaults
-  auto trainer = std::make_unique<MetaTrainer>(MlpLayout(s.spec), theta, s.make_env, options, 42);
+  return theta;
+}
+
+std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup) {
+  MetaTrainerOptions options;  // fast lr 0.5, TRPO defaults
+  options.meta_batch = s.meta_batch;
+  options.batch = s.batch;
+  auto trainer =
+      std::make_unique<MetaTrainer>(MlpLayout(s.spec), InitialTheta(s), s.make_env, options, 42);
   for (int i = 0; i < warmup; ++i) trainer->Iterate(i);
   return trainer;
 }
 
-// state.range(0): 1 navigation, 0 CT-graph d2; range(1): 1 NPN, 0 SPN.
+// state.range(0): 0 navigation, 1–3 CT-graph depth 2–4; range(1): 1 NPN, 0 SPN.
 void BM_CaviaIteration(benchmark::State& state) {
   (void)kSingleThread;
-  const Setting s = MakeSetting(state.range(0) == 1, state.range(1) == 1);
+  const Setting s = MakeSetting(static_cast<int>(state.range(0)), state.range(1) == 1);
   auto trainer = MakeTrainer(s, 5);
   int64_t it = 5;
   double sampling = 0, baseline = 0, inner = 0, gradient = 0, cg = 0, line = 0, steps = 0,
@@ -104,15 +129,15 @@ void BM_CaviaIteration(benchmark::State& state) {
   state.counters["env_steps"] = steps / n;
 }
 BENCHMARK(BM_CaviaIteration)
-    ->ArgsProduct({{1, 0}, {1, 0}})
-    ->ArgNames({"nav", "npn"})
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}})
+    ->ArgNames({"setting", "npn"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 void BM_MatmulFloor(benchmark::State& state) {
   (void)kSingleThread;
-  const Setting s = MakeSetting(state.range(0) == 1, state.range(1) == 1);
+  const Setting s = MakeSetting(static_cast<int>(state.range(0)), state.range(1) == 1);
   auto trainer = MakeTrainer(s, 5);
   engine_internal::GemmShapeRecorder recorder;
   engine_internal::GemmShapeRecorder::active = &recorder;
@@ -139,8 +164,27 @@ void BM_MatmulFloor(benchmark::State& state) {
       2.0 * macs, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }
 BENCHMARK(BM_MatmulFloor)
-    ->ArgsProduct({{1, 0}, {1, 0}})
-    ->ArgNames({"nav", "npn"})
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}})
+    ->ArgNames({"setting", "npn"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// One meta-test (20 tasks × test_batch trajectories, 4 inner updates) of the setting's NPN at
+// its initial parameters; runs every 10 iterations during training.
+void BM_MetaTest(benchmark::State& state) {
+  (void)kSingleThread;
+  const Setting s = MakeSetting(static_cast<int>(state.range(0)), true);
+  MetaTestOptions options;
+  options.batch = s.test_batch;
+  MetaTester tester(MlpLayout(s.spec), s.make_env, options);
+  const auto theta = InitialTheta(s);
+  uint64_t seed = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(tester.Run(theta, seed++).mean_return.data());
+}
+BENCHMARK(BM_MetaTest)
+    ->DenseRange(0, 3)
+    ->ArgName("setting")
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

@@ -9,7 +9,6 @@
 
 namespace neuromod::metarl {
 
-using engine_internal::AddRowBias;
 using engine_internal::ColumnSums;
 using engine_internal::Grow;
 using engine_internal::MaskPositive;
@@ -37,10 +36,11 @@ int64_t MlpEngine::InputWidth(size_t l) const {
 
 namespace {
 
-// rows [group_end[i−1], group_end[i]) of y [rows, out] get bias + W_c·context_i, where W_c are
-// the context columns of a weight with row length `in` (context columns after the obs_dim
-// observation columns). Without a context (context_dim 0) every row gets the bias.
-void AddGroupBias(float* y, int64_t out, const float* weight, int64_t in, int64_t obs_dim,
+// Sets rows [group_end[i−1], group_end[i]) of y [rows, out] to bias + W_c·context_i, where W_c
+// are the context columns of a weight with row length `in` (context columns after the obs_dim
+// observation columns); without a context every row gets the bias. The layer's GEMM then
+// accumulates onto it (beta = 1), which saves BLAS's zero fill and a pass over the output.
+void SetGroupBias(float* y, int64_t out, const float* weight, int64_t in, int64_t obs_dim,
                   int64_t context_dim, const float* bias, const float* contexts,
                   const std::vector<int64_t>& group_end, std::vector<float>& scratch) {
   float* b = Grow(scratch, out);
@@ -52,7 +52,7 @@ void AddGroupBias(float* y, int64_t out, const float* weight, int64_t in, int64_
       for (int64_t k = 0; k < context_dim; ++k) v += weight[j * in + obs_dim + k] * c[k];
       b[j] = v;
     }
-    AddRowBias(y + begin * out, group_end[g] - begin, out, b);
+    engine_internal::SetRowBias(y + begin * out, group_end[g] - begin, out, b);
     begin = group_end[g];
   }
 }
@@ -87,22 +87,22 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
     const float* w = theta + h.std_weight;
     if (!s.neuromodulated()) {
       float* y = Grow(L.y, n);
-      Mm(false, true, rows, h.out, xw, x, xw, w, h.in, 0.0f, y, h.out);
-      AddGroupBias(y, h.out, w, h.in, xw, ctx, theta + h.std_bias, contexts, group_end, bias_);
+      SetGroupBias(y, h.out, w, h.in, xw, ctx, theta + h.std_bias, contexts, group_end, bias_);
+      Mm(false, true, rows, h.out, xw, x, xw, w, h.in, 1.0f, y, h.out);
       nn::kernels::ReluInPlace(y, n);
       continue;
     }
     float* a = differentiable_gate_ ? Grow(L.a, n) : Grow(L.y, n);
-    Mm(false, true, rows, h.out, xw, x, xw, w, h.in, 0.0f, a, h.out);
-    AddGroupBias(a, h.out, w, h.in, xw, ctx, theta + h.std_bias, contexts, group_end, bias_);
+    SetGroupBias(a, h.out, w, h.in, xw, ctx, theta + h.std_bias, contexts, group_end, bias_);
+    Mm(false, true, rows, h.out, xw, x, xw, w, h.in, 1.0f, a, h.out);
     float* m = Grow(L.h, rows * h.nm);
     const float* wg = theta + h.in_nm_weight;
-    Mm(false, true, rows, h.nm, xw, x, xw, wg, h.in, 0.0f, m, h.nm);
-    AddGroupBias(m, h.nm, wg, h.in, xw, ctx, theta + h.in_nm_bias, contexts, group_end, bias_);
+    SetGroupBias(m, h.nm, wg, h.in, xw, ctx, theta + h.in_nm_bias, contexts, group_end, bias_);
+    Mm(false, true, rows, h.nm, xw, x, xw, wg, h.in, 1.0f, m, h.nm);
     nn::kernels::ReluInPlace(m, rows * h.nm);
     float* u = differentiable_gate_ ? Grow(L.s, n) : Grow(L.g, n);
-    Mm(false, true, rows, h.out, h.nm, m, h.nm, theta + h.out_nm_weight, h.nm, 0.0f, u, h.out);
-    AddRowBias(u, rows, h.out, theta + h.out_nm_bias);
+    engine_internal::SetRowBias(u, rows, h.out, theta + h.out_nm_bias);
+    Mm(false, true, rows, h.out, h.nm, m, h.nm, theta + h.out_nm_weight, h.nm, 1.0f, u, h.out);
     const float* gate = u;
     if (differentiable_gate_) {
       for (int64_t i = 0; i < n; ++i) u[i] = std::tanh(u[i]);
@@ -119,9 +119,9 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
   }
   const int64_t last = layout_.hidden().back().out, out_dim = layout_.out_dim();
   float* out = Grow(act.out, rows * out_dim);
+  engine_internal::SetRowBias(out, rows, out_dim, theta + layout_.output_bias());
   Mm(false, true, rows, out_dim, last, act.layers.back().y.data(), last,
-     theta + layout_.output_weight(), last, 0.0f, out, out_dim);
-  AddRowBias(out, rows, out_dim, theta + layout_.output_bias());
+     theta + layout_.output_weight(), last, 1.0f, out, out_dim);
 }
 
 void MlpEngine::Backward(const float* theta, MlpActivations& act, const float* d_out,

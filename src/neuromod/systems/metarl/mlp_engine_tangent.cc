@@ -9,7 +9,6 @@
 
 namespace neuromod::metarl {
 
-using engine_internal::AddRowBias;
 using engine_internal::ColumnSums;
 using engine_internal::Grow;
 using engine_internal::MaskPositive;
@@ -23,17 +22,9 @@ namespace {
 void LinearTangent(int64_t rows, int64_t units, int64_t in, int64_t xw, int64_t ctx, const float* x,
                    const float* dx, const float* w, const float* dw, const float* db,
                    const float* c, const float* dc, std::vector<float>& bias, float* out) {
-  float beta = 0.0f;
-  if (dx != nullptr) {
-    Mm(false, true, rows, units, xw, dx, xw, w, in, 0.0f, out, units);
-    beta = 1.0f;
-  }
-  if (dw != nullptr) {
-    Mm(false, true, rows, units, xw, x, xw, dw, in, beta, out, units);
-    beta = 1.0f;
-  }
+  // The bias part first; the GEMMs accumulate onto it.
   float* b = Grow(bias, units);
-  bool any_bias = false;
+  const bool any_bias = dw != nullptr || dc != nullptr;
   for (int64_t j = 0; j < units; ++j) {
     float v = 0.0f;
     if (dw != nullptr) {
@@ -44,13 +35,17 @@ void LinearTangent(int64_t rows, int64_t units, int64_t in, int64_t xw, int64_t 
       for (int64_t k = 0; k < ctx; ++k) v += w[j * in + xw + k] * dc[k];
     }
     b[j] = v;
-    any_bias = any_bias || dw != nullptr || dc != nullptr;
   }
-  if (beta == 0.0f) {
+  float beta = 0.0f;
+  if (any_bias || (dx == nullptr && dw == nullptr)) {
     engine_internal::SetRowBias(out, rows, units, b);
-  } else if (any_bias) {
-    AddRowBias(out, rows, units, b);
+    beta = 1.0f;
   }
+  if (dx != nullptr) {
+    Mm(false, true, rows, units, xw, dx, xw, w, in, beta, out, units);
+    beta = 1.0f;
+  }
+  if (dw != nullptr) Mm(false, true, rows, units, xw, x, xw, dw, in, beta, out, units);
 }
 
 }  // namespace
