@@ -134,7 +134,7 @@ int RunCommand(const Args& args) {
   std::string target, out_dir, methods_text, seeds_text, seed_text, threads_text;
   std::vector<std::string> sets;
   bool quiet = false, resume = false, force = false, eval_only = false, allow_change = false;
-  std::string steps_per_task, iterations, generations, population;
+  std::string steps_per_task, iterations, generations, population, algorithm;
   app.add_option("experiment", target, "experiment name or YAML file")->required();
   auto* method_opt = app.add_option("--method,--policy", methods_text,
                                     "comma-separated methods (default: the experiment's list)");
@@ -155,10 +155,12 @@ int RunCommand(const Args& args) {
     const char* flag;
     std::string* text;
     const char* help;
+    bool integer = true;  // else the text is the value (validated by the kind's resolve)
   };
   const std::vector<ShortcutOption> shortcut_options = {
       {"--steps-per-task", &steps_per_task, "curricula: environment steps per task"},
       {"--iterations", &iterations, "meta-RL: outer iterations"},
+      {"--algo", &algorithm, "meta-RL: cavia or maml", false},
       {"--generations", &generations, "evolution: generations"},
       {"--population", &population, "evolution: population size"}};
   for (const auto& s : shortcut_options) app.add_option(s.flag, *s.text, s.help);
@@ -195,7 +197,11 @@ int RunCommand(const Args& args) {
                        " experiment; its shortcuts: " +
                        (valid.empty() ? "none" : Joined(valid, ", ")) + " (or --set key=value)");
     }
-    tree[it->key] = ParseIntegerOption(*s.text, s.flag, 1, int64_t{1} << 40);
+    if (s.integer) {
+      tree[it->key] = ParseIntegerOption(*s.text, s.flag, 1, int64_t{1} << 40);
+    } else {
+      tree[it->key] = *s.text;
+    }
   }
   ApplyOverrides(tree, sets);
   experiment::RunRequest request;

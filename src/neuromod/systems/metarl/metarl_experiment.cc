@@ -1,0 +1,241 @@
+// The "metarl" experiment kind (thesis Ch. 4): resolves and validates a meta-RL experiment
+// (experiment keys beside the MetaRlConfig tree, the environment config loaded from its file and
+// written out in full), runs every policy × seed (`threads` runs side by side on the core thread
+// pool, each on one compute thread, so a run's numbers do not depend on the thread count),
+// prints each policy's parameter count, and reports through metarl_report.h. Also registers the
+// built-in experiments (configs/experiments/metarl-*.yaml).
+#include <atomic>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include "neuromod/core/config_io.h"
+#include "neuromod/core/error.h"
+#include "neuromod/core/parallel.h"
+#include "neuromod/core/progress.h"
+#include "neuromod/experiment/experiment.h"
+#include "neuromod/experiment/interrupt.h"
+#include "neuromod/systems/metarl/metarl_job.h"
+#include "neuromod/systems/metarl/metarl_report.h"
+#include "neuromod/systems/metarl/metarl_run.h"
+
+namespace neuromod::metarl {
+namespace {
+
+// Keys of an experiment file that are not part of the MetaRlConfig tree.
+const std::vector<std::string> kExperimentKeys = {
+    "experiment", "kind", "summary", "methods", "against", "reference", "_config_root"};
+
+std::vector<std::string> DefaultPolicies() { return {"spn", "npn"}; }
+
+// Splits the experiment keys off `tree` (which keeps the MetaRlConfig keys).
+Json TakeExperimentKeys(Json& tree) {
+  Json head = Json::object();
+  for (const auto& k : kExperimentKeys) {
+    if (tree.contains(k)) {
+      head[k] = tree[k];
+      tree.erase(k);
+    }
+  }
+  return head;
+}
+
+std::string StringKey(const Json& head, const std::string& key, const std::string& fallback) {
+  if (!head.contains(key)) return fallback;
+  if (!head[key].is_string()) {
+    throw ConfigError("config key '" + key + "': value " + head[key].dump() +
+                      " is not allowed; expected a string");
+  }
+  return head[key].get<std::string>();
+}
+
+PolicyKind PolicyFromConfig(const std::string& name, const std::string& key) {
+  try {
+    return ParsePolicyKind(name);
+  } catch (const UsageError& e) {
+    throw ConfigError("config key '" + key + "': " + e.what());
+  }
+}
+
+std::vector<std::string> ParsePolicies(const Json& head) {
+  if (!head.contains("methods")) return DefaultPolicies();
+  const Json& list = head["methods"];
+  if (!list.is_array() || list.empty()) {
+    throw ConfigError("config key 'methods': value " + list.dump() +
+                      " is not allowed; expected a non-empty list of policies (spn, npn, "
+                      "spn-wide, spn-deep)");
+  }
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  for (const auto& m : list) {
+    if (!m.is_string()) {
+      throw ConfigError("config key 'methods': entry " + m.dump() + " is not a policy name");
+    }
+    const std::string name = m.get<std::string>();
+    PolicyFromConfig(name, "methods");
+    if (!seen.insert(name).second) {
+      throw ConfigError("config key 'methods': policy '" + name + "' is listed twice");
+    }
+    out.push_back(name);
+  }
+  return out;
+}
+
+MlpSpec PolicySpec(const MetaRlConfig& config, PolicyKind kind) {
+  const auto probe = MakeEnvironmentFactory(config)();
+  try {
+    return ResolvePolicy(kind, BaseSpec(config, probe->observation_space(), probe->action_space()));
+  } catch (const UsageError& e) {
+    throw ConfigError(std::string("config key 'policy.nm_size': ") + e.what());
+  }
+}
+
+Json ResolveMetaRl(const Json& config) {
+  if (!config.is_object()) throw ConfigError("a meta-RL experiment config must be a mapping");
+  Json tree = config;
+  Json head = TakeExperimentKeys(tree);
+  const std::string root = StringKey(head, "_config_root", ".");
+  if (tree.contains("env_config") && tree["env_config"].is_string()) {
+    std::filesystem::path p = tree["env_config"].get<std::string>();
+    if (p.is_relative()) p = std::filesystem::path(root) / "envs" / p;
+    if (!std::filesystem::exists(p)) {
+      throw ConfigError("config key 'env_config': file '" + p.string() +
+                        "' does not exist (relative paths are under the configs' envs/ folder)");
+    }
+    tree["env_config"] = LoadYamlFile(p.string());
+  }
+  const MetaRlConfig c = MetaRlSchema().Parse(tree);
+  const std::vector<std::string> policies = ParsePolicies(head);
+  const std::string against = StringKey(head, "against", "spn");
+  PolicyFromConfig(against, "against");
+  for (const auto& p : policies) PolicySpec(c, ParsePolicyKind(p));  // env and sizes valid
+  Json resolved = MetaRlSchema().ToJson(c);
+  resolved["experiment"] = StringKey(head, "experiment", "metarl");
+  resolved["kind"] = "metarl";
+  if (head.contains("summary")) resolved["summary"] = StringKey(head, "summary", "");
+  resolved["methods"] = policies;
+  resolved["against"] = against;
+  if (head.contains("reference")) resolved["reference"] = head["reference"];
+  return resolved;
+}
+
+std::vector<std::string> MetaRlMethods(const Json& resolved) {
+  return resolved.at("methods").get<std::vector<std::string>>();
+}
+
+experiment::RunResults RunMetaRl(const Json& resolved_in, const experiment::RunRequest& request) {
+  Json tree = resolved_in;
+  const Json head = TakeExperimentKeys(tree);
+  const MetaRlConfig config = MetaRlSchema().Parse(tree);
+  const std::string name = StringKey(head, "experiment", "metarl");
+  const std::vector<std::string> policies =
+      request.methods.empty() ? ParsePolicies(head) : request.methods;
+
+  struct Job {
+    std::string policy;
+    uint64_t seed;
+  };
+  std::vector<Job> jobs;
+  for (const auto& p : policies) {
+    const PolicyKind kind = PolicyFromConfig(p, "methods");
+    if (!request.quiet) {
+      std::cerr << name << ": policy " << p << " has " << ParameterCount(PolicySpec(config, kind))
+                << " parameters\n";
+    }
+    for (auto s : request.seeds) jobs.push_back({p, s});
+  }
+
+  std::atomic<int64_t> iterations_done{0};
+  std::atomic<int> started{0};
+  experiment::RunResults results;
+  results.runs.resize(jobs.size());
+  const int threads = std::max(1, std::min<int>(request.threads, static_cast<int>(jobs.size())));
+  ThreadPool pool(threads);
+  Progress progress(name, static_cast<int64_t>(jobs.size()) * config.iterations,
+                    request.quiet || request.eval_only);
+  ThreadPool::ForOptions for_options;
+  for_options.on_tick = [&] {
+    progress.Update(iterations_done.load(),
+                    std::to_string(std::min<size_t>(started.load(), jobs.size())) + "/" +
+                        std::to_string(jobs.size()) + " runs started");
+  };
+  pool.ParallelFor(
+      static_cast<int64_t>(jobs.size()),
+      [&](int64_t i, int) {
+        const Job& job = jobs[static_cast<size_t>(i)];
+        auto& line = results.runs[static_cast<size_t>(i)];
+        line.method = job.policy;
+        line.seed = job.seed;
+        if (experiment::StopRequested()) {  // not started: resume runs it
+          line.status = experiment::RunStatus::kInterrupted;
+          line.message = "not started before the stop";
+          return;
+        }
+        ++started;
+        MetaRlJobSpec spec;
+        spec.experiment = name;
+        spec.config = &config;
+        spec.policy = ParsePolicyKind(job.policy);
+        spec.seed = job.seed;
+        spec.dir = request.out_dir + "/" + job.policy + "/seed" + std::to_string(job.seed);
+        spec.resume = request.existing == experiment::ExistingDirectory::kResume;
+        spec.eval_only = request.eval_only;
+        spec.iterations_done = &iterations_done;
+        try {
+          const MetaRlJobOutcome outcome = RunMetaRlJob(spec);
+          line.status = outcome.status;
+          line.message = outcome.message;
+        } catch (const std::exception& e) {
+          line.status = experiment::RunStatus::kFailed;
+          line.message = e.what();
+        }
+      },
+      for_options);
+  progress.Finish(std::to_string(jobs.size()) + " runs");
+  return results;
+}
+
+experiment::ReportResult ReportMetaRlKind(const std::vector<std::string>& dirs,
+                                          const experiment::ReportRequest& request) {
+  MetaRlReportOptions options;
+  options.against = request.against;
+  options.plots = request.plots;
+  const MetaRlReport report = BuildMetaRlReport(dirs, options);
+  return {report.markdown, report.plots};
+}
+
+std::vector<experiment::ExperimentKind::CatalogEntry> MetaRlCatalog() {
+  return {{"policy", "spn", "meta-RL: standard policy network, two ReLU hidden layers (Ch. 4)"},
+          {"policy", "npn", "meta-RL: neuromodulated policy network, NMLinear hidden layers"},
+          {"policy", "spn-wide", "meta-RL: SPN control, wider layers to the NPN's size (§4.6.3)"},
+          {"policy", "spn-deep", "meta-RL: SPN control, one more layer to the NPN's size"}};
+}
+
+}  // namespace
+
+NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
+    "metarl",
+    "neuromodulated meta-RL, CAVIA or MAML with a TRPO outer loop (Chapter 4)",
+    {{"--iterations", "iterations"}, {"--algo", "algorithm"}},
+    ResolveMetaRl,
+    MetaRlMethods,
+    RunMetaRl,
+    ReportMetaRlKind,
+    MetaRlCatalog}));
+
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "metarl-nav2d", "Chapter 4 meta-RL: 2D navigation, SPN vs NPN with CAVIA (Fig. 4.2a)",
+    "experiments/metarl-nav2d.yaml"}));
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "metarl-ct-d2", "Chapter 4 meta-RL: CT-graph depth 2, SPN vs NPN with CAVIA (Fig. 4.6a)",
+    "experiments/metarl-ct-d2.yaml"}));
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "metarl-ct-d3", "Chapter 4 meta-RL: CT-graph depth 3, SPN vs NPN with CAVIA (Fig. 4.6b)",
+    "experiments/metarl-ct-d3.yaml"}));
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "metarl-ct-d4",
+    "Chapter 4 meta-RL: CT-graph depth 4, SPN, NPN and size-matched SPN controls (Figs. 4.6c, "
+    "4.13)",
+    "experiments/metarl-ct-d4.yaml"}));
+
+}  // namespace neuromod::metarl
