@@ -158,7 +158,11 @@ size_t Updates(const Loaded& l) {
 
 std::string MetricTable(const Loaded& l, size_t updates, bool success) {
   std::vector<report::TableColumn> columns;
-  for (size_t k = 0; k < updates; ++k) columns.push_back({"update " + std::to_string(k), 2});
+  // CT-graph returns differ in the third decimal (a crash costs 0.01).
+  const int decimals = success ? 2 : 3;
+  for (size_t k = 0; k < updates; ++k) {
+    columns.push_back({"update " + std::to_string(k), decimals});
+  }
   std::vector<report::ResultRow> rows;
   for (const auto& p : l.policies) {
     report::ResultRow row;
@@ -180,7 +184,8 @@ std::string Significance(const Loaded& l, size_t updates, bool success,
   }
   if (against == nullptr || l.policies.size() < 2) return "";
   std::vector<report::TableColumn> columns;
-  for (size_t k = 0; k < updates; ++k) columns.push_back({"u" + std::to_string(k), 2});
+  for (size_t k = 0; k < updates; ++k)
+    columns.push_back({"u" + std::to_string(k), success ? 2 : 3});
   Rng rng(options.bootstrap_seed);
   metrics::BootstrapOptions bootstrap;
   bootstrap.resamples = options.bootstrap_resamples;
