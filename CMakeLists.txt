@@ -26,5 +26,10 @@ endif()
 if(NEUROMOD_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+# The Python package (when pybind11-dev and python3-dev are installed; docs/python.md).
+option(NEUROMOD_BUILD_PYTHON "Build the Python bindings when pybind11 and Python are found" ON)
+if(NEUROMOD_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 include(cmake/NeuromodInstall.cmake)

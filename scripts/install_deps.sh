@@ -11,6 +11,7 @@ PACKAGES=(
   libpng-dev libcairo2-dev fonts-dejavu-core   # PNG figures with text
   libssl-dev              # SHA-256 in the dataset tests
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python package (docs/python.md)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,0 +1,85 @@
+#include "convert.h"
+
+#include <limits>
+
+namespace neuromod::python {
+
+Json ToJson(py::handle value, const std::string& where) {
+  if (value.is_none()) return nullptr;
+  if (PyBool_Check(value.ptr())) return value.cast<bool>();
+  if (PyLong_Check(value.ptr())) {
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+    if (overflow == 0) return static_cast<int64_t>(v);
+    if (overflow > 0) {
+      const unsigned long long u = PyLong_AsUnsignedLongLong(value.ptr());
+      if (!PyErr_Occurred()) return static_cast<uint64_t>(u);
+      PyErr_Clear();
+    }
+    throw py::value_error(where + ": integer " + py::str(value).cast<std::string>() +
+                          " does not fit in 64 bits");
+  }
+  if (PyFloat_Check(value.ptr())) return value.cast<double>();
+  if (PyUnicode_Check(value.ptr())) return value.cast<std::string>();
+  if (PyDict_Check(value.ptr())) {
+    Json out = Json::object();
+    for (auto item : value.cast<py::dict>()) {
+      if (!PyUnicode_Check(item.first.ptr())) {
+        throw py::type_error(where + ": dictionary keys must be strings, got " +
+                             py::repr(item.first).cast<std::string>());
+      }
+      const auto key = item.first.cast<std::string>();
+      out[key] = ToJson(item.second, where + "." + key);
+    }
+    return out;
+  }
+  if (PyList_Check(value.ptr()) || PyTuple_Check(value.ptr())) {
+    Json out = Json::array();
+    size_t i = 0;
+    for (auto item : value) out.push_back(ToJson(item, where + "[" + std::to_string(i++) + "]"));
+    return out;
+  }
+  // numpy arrays and scalars (np.int64, np.float32, np.bool_): their Python equivalents.
+  if (py::isinstance<py::array>(value)) return ToJson(value.attr("tolist")(), where);
+  if (py::hasattr(value, "item") && py::hasattr(value, "dtype")) {
+    return ToJson(value.attr("item")(), where);
+  }
+  throw py::type_error(where + ": cannot use a value of type " +
+                       py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>() +
+                       " (expected None, bool, int, float, str, list, dict or numpy values)");
+}
+
+py::object FromJson(const Json& value) {
+  switch (value.type()) {
+    case Json::value_t::null:
+      return py::none();
+    case Json::value_t::boolean:
+      return py::bool_(value.get<bool>());
+    case Json::value_t::number_integer:
+      return py::int_(value.get<int64_t>());
+    case Json::value_t::number_unsigned:
+      return py::int_(value.get<uint64_t>());
+    case Json::value_t::number_float:
+      return py::float_(value.get<double>());
+    case Json::value_t::string:
+      return py::str(value.get<std::string>());
+    case Json::value_t::array: {
+      py::list out;
+      for (const auto& v : value) out.append(FromJson(v));
+      return out;
+    }
+    case Json::value_t::object: {
+      py::dict out;
+      for (const auto& [k, v] : value.items()) out[py::str(k)] = FromJson(v);
+      return out;
+    }
+    default:
+      return py::none();
+  }
+}
+
+py::dtype NumpyDtype(env::DType dtype) {
+  return dtype == env::DType::kUInt8 ? py::dtype::of<uint8_t>() : py::dtype::of<float>();
+}
+
+}  // namespace neuromod::python

@@ -1,0 +1,41 @@
+// Conversions between Python objects and the library's JSON trees (configs, summaries, info
+// dicts, environment states), shared by every binding file of the `neuromod._neuromod` module.
+#ifndef NEUROMOD_PYTHON_CONVERT_H_
+#define NEUROMOD_PYTHON_CONVERT_H_
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "neuromod/core/config.h"
+#include "neuromod/env/space.h"
+
+namespace neuromod::python {
+
+namespace py = pybind11;
+
+// None, bool, int, float, str, dict (str keys), list/tuple, numpy arrays and scalars → JSON.
+// Anything else is a TypeError naming `where` and the offending type.
+Json ToJson(py::handle value, const std::string& where = "value");
+// JSON → plain Python objects (dict, list, int, float, str, bool, None).
+py::object FromJson(const Json& value);
+
+// The numpy dtype of a space's elements.
+py::dtype NumpyDtype(env::DType dtype);
+
+// The one Python exception type the module adds: a step after the episode ended (or before the
+// first reset). Registered by the module; a subclass of RuntimeError.
+class ResetNeeded : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void BindEnvironments(py::module_& m);
+void BindRuns(py::module_& m);
+void BindLifelong(py::module_& m);
+
+}  // namespace neuromod::python
+
+#endif  // NEUROMOD_PYTHON_CONVERT_H_
