@@ -82,4 +82,21 @@ py::dtype NumpyDtype(env::DType dtype) {
   return dtype == env::DType::kUInt8 ? py::dtype::of<uint8_t>() : py::dtype::of<float>();
 }
 
+py::array NewArray(const py::dtype& dtype, int ndim, const py::ssize_t* dims) {
+  auto& api = py::detail::npy_api::get();
+  PyObject* descr = dtype.ptr();
+  Py_INCREF(descr);  // PyArray_NewFromDescr steals it
+  PyObject* a = api.PyArray_NewFromDescr_(
+      api.PyArray_Type_, descr, ndim, const_cast<Py_intptr_t*>(dims), nullptr, nullptr, 0, nullptr);
+  if (a == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::array>(a);
+}
+
+py::array ReadOnlyView(const py::dtype& dtype, int ndim, const py::ssize_t* dims, const void* data,
+                       py::handle owner) {
+  py::array view(dtype, std::vector<py::ssize_t>(dims, dims + ndim), data, owner);
+  py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return view;
+}
+
 }  // namespace neuromod::python

@@ -25,6 +25,13 @@ py::object FromJson(const Json& value);
 // The numpy dtype of a space's elements.
 py::dtype NumpyDtype(env::DType dtype);
 
+// A new C-contiguous numpy array straight from numpy's C API (what py::array's constructor does,
+// without its per-call shape/stride vectors): the per-step allocation of the stepping paths.
+py::array NewArray(const py::dtype& dtype, int ndim, const py::ssize_t* dims);
+// A read-only view of `data` kept alive by `owner`.
+py::array ReadOnlyView(const py::dtype& dtype, int ndim, const py::ssize_t* dims, const void* data,
+                       py::handle owner);
+
 // The one Python exception type the module adds: a step after the episode ended (or before the
 // first reset). Registered by the module; a subclass of RuntimeError.
 class ResetNeeded : public std::runtime_error {

@@ -34,6 +34,11 @@ std::string TypeName(py::handle value) {
 
 // A discrete action: a Python int, a numpy integer or a 0-d integer array, in 0..n-1.
 int64_t ParseIndex(py::handle action, const env::Space& space, const std::string& env_name) {
+  if (PyLong_CheckExact(action.ptr())) {  // the common case, without attribute lookups
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(action.ptr(), &overflow);
+    if (overflow == 0 && v >= 0 && v < space.n) return v;
+  }
   const bool is_float = PyFloat_Check(action.ptr()) ||
                         (py::hasattr(action, "dtype") &&
                          py::str(action.attr("dtype").attr("kind")).cast<std::string>() == "f");
@@ -127,7 +132,7 @@ class PyEnv {
 
   py::tuple Reset(py::handle seed, py::handle options) {
     RejectOptions(options);
-    py::array obs(obs_dtype_, obs_shape_);
+    py::array obs = NewArray(obs_dtype_, static_cast<int>(obs_shape_.size()), obs_shape_.data());
     const std::span<std::byte> out(static_cast<std::byte*>(obs.mutable_data()), last_obs_.size());
     if (!seed.is_none()) {
       env_->Reset(ParseSeed(seed), out);
@@ -154,7 +159,7 @@ class PyEnv {
                               ? env::Action::Discrete(ParseIndex(action, space, name_))
                               : (ParseBox(action, space, name_, action_values_),
                                  env::Action::Continuous(action_values_));
-    py::array obs(obs_dtype_, obs_shape_);
+    py::array obs = NewArray(obs_dtype_, static_cast<int>(obs_shape_.size()), obs_shape_.data());
     const std::span<std::byte> out(static_cast<std::byte*>(obs.mutable_data()), last_obs_.size());
     const env::StepResult r = env_->Step(a, out);
     episode_over_ = r.done();
@@ -267,8 +272,9 @@ class PyEnv {
 class PyVectorEnv {
  public:
   PyVectorEnv(const std::string& name, int num_envs, py::handle config, bool copy) : copy_(copy) {
-    if (num_envs < 1)
+    if (num_envs < 1) {
       throw py::value_error("num_envs must be at least 1, got " + std::to_string(num_envs));
+    }
     const auto& type = env::EnvironmentRegistry::Global().Get(name, "environment");
     const Json tree = config.is_none() ? Json::object() : ToJson(config, "config");
     std::vector<std::unique_ptr<env::Environment>> envs;
@@ -278,69 +284,27 @@ class PyVectorEnv {
     batch_shape_ = {num_envs};
     for (auto d : obs.shape) batch_shape_.push_back(d);
     obs_dtype_ = NumpyDtype(obs.dtype);
-    const env::Space& act = venv_->single_action_space();
-    if (act.is_discrete()) {
-      discrete_actions_.resize(static_cast<size_t>(num_envs));
-    } else {
-      continuous_actions_.resize(static_cast<size_t>(num_envs * act.numel()));
-    }
+    ended_.resize(static_cast<size_t>(num_envs));
   }
 
   py::tuple Reset(py::handle seed, py::handle options) {
     RejectOptions(options);
     venv_->Reset(seed.is_none() ? 0 : ParseSeed(seed));
     started_ = true;
-    return py::make_tuple(Batch(venv_->observations(), obs_dtype_, batch_shape_), py::dict());
+    return py::make_tuple(Obs(venv_->observations()), py::dict());
   }
 
   py::tuple Step(py::handle actions) {
     if (!started_) throw ResetNeeded("VectorEnv: call reset() before step()");
-    const int n = venv_->num_envs();
-    const env::Space& space = venv_->single_action_space();
-    if (space.is_discrete()) {
-      auto a = py::array::ensure(actions);
-      const std::string kind = a ? py::str(a.dtype().attr("kind")).cast<std::string>() : "";
-      if (!a || (kind != "i" && kind != "u")) {
-        throw py::type_error("VectorEnv.step: actions must be an integer array of shape (" +
-                             std::to_string(n) + ",), got " + TypeName(actions) +
-                             (a ? " of dtype " + py::str(a.dtype()).cast<std::string>() : ""));
-      }
-      if (a.ndim() != 1 || a.shape(0) != n) {
-        throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(n) +
-                              ",), got " + py::repr(a.attr("shape")).cast<std::string>());
-      }
-      const auto ints = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
-      const int64_t* v = ints.data();
-      for (int i = 0; i < n; ++i) {
-        if (v[i] < 0 || v[i] >= space.n) {
-          throw py::value_error("VectorEnv.step: action " + std::to_string(v[i]) + " of copy " +
-                                std::to_string(i) + " is out of range; valid actions are 0.." +
-                                std::to_string(space.n - 1));
-        }
-      }
-      venv_->Step(std::span<const int64_t>(v, static_cast<size_t>(n)));
+    if (venv_->single_action_space().is_discrete()) {
+      StepDiscrete(actions);
     } else {
-      auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
-      if (!a || a.ndim() < 1 || a.shape(0) != n ||
-          a.size() != static_cast<py::ssize_t>(continuous_actions_.size())) {
-        PyErr_Clear();
-        throw py::value_error("VectorEnv.step: actions must be " + std::to_string(n) + " rows of " +
-                              std::to_string(space.numel()) + " numbers");
-      }
-      const float* v = a.data();
-      for (int i = 0; i < n; ++i) {
-        const std::string why =
-            space.Explain({v + i * space.numel(), static_cast<size_t>(space.numel())});
-        if (!why.empty() && why.find("not finite") != std::string::npos) {
-          throw py::value_error("VectorEnv.step: action of copy " + std::to_string(i) + ": " + why);
-        }
-      }
-      venv_->StepContinuous(std::span<const float>(v, continuous_actions_.size()));
+      StepContinuous(actions);
     }
-    return py::make_tuple(Batch(venv_->observations(), obs_dtype_, batch_shape_),
-                          Batch(venv_->rewards(), py::dtype::of<double>(), {n}),
-                          Batch(venv_->terminated(), py::dtype::of<bool>(), {n}),
-                          Batch(venv_->truncated(), py::dtype::of<bool>(), {n}), Infos());
+    const py::ssize_t n = venv_->num_envs();
+    return py::make_tuple(Obs(venv_->observations()), Flat(venv_->rewards(), doubles_, n, 0),
+                          Flat(venv_->terminated(), bools_, n, 1),
+                          Flat(venv_->truncated(), bools_, n, 2), Infos());
   }
 
   int num_envs() const { return venv_->num_envs(); }
@@ -351,34 +315,101 @@ class PyVectorEnv {
   bool copy() const { return copy_; }
 
  private:
-  template <class T>
-  py::array Batch(std::span<const T> data, const py::dtype& dtype, std::vector<py::ssize_t> shape) {
-    if (!copy_) {
-      // A view of the C++ buffer, kept alive by (and invalidated with) this object.
-      py::array view(dtype, shape, static_cast<const void*>(data.data()),
-                     py::cast(this, py::return_value_policy::reference));
-      py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-      return view;
+  void StepDiscrete(py::handle actions) {
+    const int n = venv_->num_envs();
+    const env::Space& space = venv_->single_action_space();
+    const bool is_array = py::isinstance<py::array>(actions);
+    py::array a =
+        is_array ? py::reinterpret_borrow<py::array>(actions) : py::array::ensure(actions);
+    const char kind = a ? a.dtype().kind() : '?';
+    if (!a || (kind != 'i' && kind != 'u')) {
+      throw py::type_error("VectorEnv.step: actions must be an integer array of shape (" +
+                           std::to_string(n) + ",), got " + TypeName(actions) +
+                           (a ? " of dtype " + py::str(a.dtype()).cast<std::string>() : ""));
     }
-    py::array out(dtype, shape);
-    std::memcpy(out.mutable_data(), data.data(), data.size_bytes());
+    if (a.ndim() != 1 || a.shape(0) != n) {
+      throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(n) +
+                            ",), got " + py::repr(a.attr("shape")).cast<std::string>());
+    }
+    py::array_t<int64_t> ints;
+    if (py::array_t<int64_t, py::array::c_style>::check_(a)) {
+      ints = py::reinterpret_borrow<py::array_t<int64_t>>(a);
+    } else {
+      ints = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    }
+    const int64_t* v = ints.data();
+    for (int i = 0; i < n; ++i) {  // all checked before any copy steps
+      if (v[i] < 0 || v[i] >= space.n) {
+        throw py::value_error("VectorEnv.step: action " + std::to_string(v[i]) + " of copy " +
+                              std::to_string(i) + " is out of range; valid actions are 0.." +
+                              std::to_string(space.n - 1));
+      }
+    }
+    venv_->Step(std::span<const int64_t>(v, static_cast<size_t>(n)));
+  }
+
+  void StepContinuous(py::handle actions) {
+    const int n = venv_->num_envs();
+    const env::Space& space = venv_->single_action_space();
+    const auto per_copy = static_cast<size_t>(space.numel());
+    auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
+    if (!a || a.ndim() < 1 || a.shape(0) != n ||
+        static_cast<size_t>(a.size()) != per_copy * static_cast<size_t>(n)) {
+      PyErr_Clear();
+      throw py::value_error("VectorEnv.step: actions must be " + std::to_string(n) + " rows of " +
+                            std::to_string(per_copy) + " numbers");
+    }
+    const float* v = a.data();
+    for (size_t k = 0; k < per_copy * static_cast<size_t>(n); ++k) {
+      if (!std::isfinite(v[k])) {
+        throw py::value_error("VectorEnv.step: action of copy " + std::to_string(k / per_copy) +
+                              " has a value that is not finite");
+      }
+    }
+    venv_->StepContinuous(std::span<const float>(v, per_copy * static_cast<size_t>(n)));
+  }
+
+  py::handle Self() { return py::cast(this, py::return_value_policy::reference); }
+
+  // The batch of observations: a fresh array (one memcpy), or the persistent read-only view.
+  py::array Obs(std::span<const std::byte> data) {
+    return Batch(data.data(), data.size(), obs_dtype_, batch_shape_, obs_view_);
+  }
+  template <class T>
+  py::array Flat(std::span<const T> data, const py::dtype& dtype, py::ssize_t n, int slot) {
+    return Batch(data.data(), data.size_bytes(), dtype, {n}, flat_views_[slot]);
+  }
+  py::array Batch(const void* data, size_t bytes, const py::dtype& dtype,
+                  const std::vector<py::ssize_t>& shape, py::object& view) {
+    if (!copy_) {
+      if (!view) {
+        view = ReadOnlyView(dtype, static_cast<int>(shape.size()), shape.data(), data, Self());
+      }
+      return py::reinterpret_borrow<py::array>(view);
+    }
+    py::array out = NewArray(dtype, static_cast<int>(shape.size()), shape.data());
+    std::memcpy(out.mutable_data(), data, bytes);
     return out;
   }
 
-  // Gymnasium's same-step autoreset keys, for the copies whose episode ended on this step.
+  // Gymnasium's same-step autoreset keys, present when some copy's episode ended on this step.
   py::dict Infos() {
-    py::dict infos;
     const int n = venv_->num_envs();
     bool any = false;
-    for (int i = 0; i < n && !any; ++i) any = venv_->terminated()[i] || venv_->truncated()[i];
+    for (int i = 0; i < n; ++i) {
+      ended_[static_cast<size_t>(i)] = venv_->terminated()[i] || venv_->truncated()[i];
+      any = any || ended_[static_cast<size_t>(i)];
+    }
+    py::dict infos;
     if (!any) return infos;
-    py::array_t<bool> ended(n);
-    for (int i = 0; i < n; ++i)
-      ended.mutable_data()[i] = venv_->terminated()[i] || venv_->truncated()[i];
-    infos["_final_observation"] = ended;
-    infos["final_observation"] = Batch(venv_->final_observations(), obs_dtype_, batch_shape_);
-    infos["episode_return"] = Batch(venv_->episode_returns(), py::dtype::of<double>(), {n});
-    infos["episode_length"] = Batch(venv_->episode_lengths(), py::dtype::of<int64_t>(), {n});
+    const py::ssize_t rows = n;
+    infos["_final_observation"] =
+        Batch(ended_.data(), ended_.size(), bools_, {rows}, flat_views_[3]);
+    infos["final_observation"] =
+        Batch(venv_->final_observations().data(), venv_->final_observations().size(), obs_dtype_,
+              batch_shape_, final_obs_view_);
+    infos["episode_return"] = Flat(venv_->episode_returns(), doubles_, rows, 4);
+    infos["episode_length"] = Flat(venv_->episode_lengths(), int64s_, rows, 5);
     return infos;
   }
 
@@ -387,8 +418,13 @@ class PyVectorEnv {
   bool started_ = false;
   std::vector<py::ssize_t> batch_shape_;
   py::dtype obs_dtype_;
-  std::vector<int64_t> discrete_actions_;
-  std::vector<float> continuous_actions_;
+  py::dtype doubles_ = py::dtype::of<double>();
+  py::dtype bools_ = py::dtype::of<bool>();
+  py::dtype int64s_ = py::dtype::of<int64_t>();
+  std::vector<uint8_t> ended_;
+  // copy=False: views created once over the C++ buffers (their addresses never change).
+  py::object obs_view_, final_obs_view_;
+  py::object flat_views_[6];
 };
 
 py::dict EnvironmentInfo(const std::string& name) {
