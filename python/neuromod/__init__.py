@@ -12,11 +12,12 @@ See docs/python.md for the whole API.
 from . import _neuromod
 from ._neuromod import ResetNeeded
 from .env import Env, EnvSpec, VectorEnv, environment_info, environment_names, make
+from .runs import Agent, experiment_names, load_agent, method_names, report, run
 from .spaces import Box, Discrete
 
 __version__ = _neuromod.__version__
 
 __all__ = [
-    "Box", "Discrete", "Env", "EnvSpec", "ResetNeeded", "VectorEnv", "environment_info",
-    "environment_names", "make",
+    "Agent", "Box", "Discrete", "Env", "EnvSpec", "ResetNeeded", "VectorEnv", "environment_info",
+    "environment_names", "experiment_names", "load_agent", "make", "method_names", "report", "run",
 ]

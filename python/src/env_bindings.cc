@@ -323,9 +323,10 @@ class PyVectorEnv {
         is_array ? py::reinterpret_borrow<py::array>(actions) : py::array::ensure(actions);
     const char kind = a ? a.dtype().kind() : '?';
     if (!a || (kind != 'i' && kind != 'u')) {
-      throw py::type_error("VectorEnv.step: actions must be an integer array of shape (" +
-                           std::to_string(n) + ",), got " + TypeName(actions) +
-                           (a ? " of dtype " + py::str(a.dtype()).cast<std::string>() : ""));
+      throw py::type_error(
+          "VectorEnv.step: actions must be an integer array of shape (" + std::to_string(n) +
+          ",), got " + TypeName(actions) +
+          (a ? " of dtype " + py::str(py::handle(a.dtype())).cast<std::string>() : ""));
     }
     if (a.ndim() != 1 || a.shape(0) != n) {
       throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(n) +

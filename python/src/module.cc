@@ -9,4 +9,5 @@ PYBIND11_MODULE(_neuromod, m) {
   m.attr("__version__") = NEUROMOD_VERSION;
   py::register_exception<neuromod::python::ResetNeeded>(m, "ResetNeeded", PyExc_RuntimeError);
   neuromod::python::BindEnvironments(m);
+  neuromod::python::BindRuns(m);
 }

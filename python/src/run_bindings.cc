@@ -1,0 +1,290 @@
+// Runs, reports and trained agents from Python.
+//
+// `_run(args)` is the CLI's `neuromod run` flow itself (cli/run_command.cc: strict options,
+// resolve before writing, run-directory rules, checkpoints, statuses, the kind's report), run
+// with the GIL released. During the run SIGINT/SIGTERM only request a clean stop (the runs finish
+// their iteration, checkpoint and return); Python's own handlers are put back afterwards and the
+// caller raises KeyboardInterrupt. `_report(dirs, ...)` is the kind's report; `_Agent` reloads a
+// curriculum run's checkpointed agent (as `--eval-only` does) and acts for a chosen task.
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "convert.h"
+#include "neuromod/cli/commands.h"
+#include "neuromod/core/config_io.h"
+#include "neuromod/core/error.h"
+#include "neuromod/env/registry.h"
+#include "neuromod/experiment/experiment.h"
+#include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_checkpoint.h"
+#include "neuromod/lifelong/agent.h"
+#include "neuromod/lifelong/curriculum.h"
+#include "neuromod/lifelong/curriculum_run.h"
+
+namespace neuromod::python {
+namespace {
+namespace fs = std::filesystem;
+
+extern "C" void RequestStopOnSignal(int signal) {
+  if (!experiment::StopRequested()) experiment::RequestStop(signal);
+}
+
+// Replaces the SIGINT/SIGTERM handlers for its lifetime: a signal requests a clean stop (a second
+// one is ignored: the runs are already stopping), then the interpreter's handlers come back.
+class StopSignalScope {
+ public:
+  StopSignalScope() {
+    experiment::InstallStopHandlers();  // once per process; replaced below for this scope
+    experiment::ClearStopRequest();
+    struct sigaction action {};
+    action.sa_handler = RequestStopOnSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopSignalScope() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopSignalScope(const StopSignalScope&) = delete;
+  StopSignalScope& operator=(const StopSignalScope&) = delete;
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
+
+// Returns {exit_status, stop_signal}.
+py::tuple Run(const std::vector<std::string>& args) {
+  int status = 0;
+  {
+    StopSignalScope signals;
+    py::gil_scoped_release release;
+    status = cli::RunCommand(args);
+    std::cout.flush();
+  }
+  const int stop_signal = experiment::StopRequested() ? experiment::StopExitStatus() - 128 : 0;
+  experiment::ClearStopRequest();
+  return py::make_tuple(status, stop_signal);
+}
+
+py::dict Report(const std::vector<std::string>& dirs, const std::string& against, bool plots,
+                py::handle options) {
+  if (dirs.empty()) throw py::value_error("report: no run directory given");
+  if (!fs::is_directory(dirs[0]))
+    throw py::value_error("report: '" + dirs[0] + "' is not a directory");
+  const std::string experiment_file = dirs[0] + "/experiment.yaml";
+  if (!fs::exists(experiment_file)) {
+    throw py::value_error("report: '" + dirs[0] +
+                          "' holds no experiment.yaml; give a run directory made by neuromod.run");
+  }
+  experiment::ReportRequest request;
+  request.against = against;
+  request.plots = plots;
+  request.options = options.is_none() ? Json::object() : ToJson(options, "options");
+  experiment::ReportResult result;
+  {
+    py::gil_scoped_release release;
+    const Json experiment = LoadYamlFile(experiment_file);
+    const std::string kind_name = experiment.value("kind", std::string("curriculum"));
+    const auto& kind = experiment::ExperimentKindRegistry::Global().Get(kind_name, "kind");
+    result = kind.report(dirs, request);
+  }
+  py::dict out;
+  out["markdown"] = result.markdown;
+  out["plots"] = py::cast(result.plots);
+  return out;
+}
+
+// A trained curriculum agent reloaded from DIR/<method>/seed<k>/checkpoint.
+class PyAgent {
+ public:
+  explicit PyAgent(const std::string& run_dir) : run_dir_(run_dir) {
+    const std::string config_path = run_dir + "/config.yaml";
+    const fs::path experiment_path =
+        fs::path(run_dir).parent_path().parent_path() / "experiment.yaml";
+    if (!fs::exists(config_path) || !fs::exists(experiment_path)) {
+      throw py::value_error("load_agent: '" + run_dir +
+                            "' is not a curriculum run directory (DIR/<method>/seed<k> with "
+                            "config.yaml, and DIR/experiment.yaml)");
+    }
+    const Json config = LoadYamlFile(config_path);
+    const Json experiment = LoadYamlFile(experiment_path.string());
+    if (experiment.value("kind", std::string("curriculum")) != "curriculum") {
+      throw py::value_error("load_agent: '" + run_dir + "' is a " +
+                            experiment.value("kind", std::string()) +
+                            " run; load_agent reloads curriculum agents");
+    }
+    method_ = config.at("method").get<std::string>();
+    if (lifelong::IsSingleTaskExpert(method_)) {
+      throw py::value_error("load_agent: '" + method_ +
+                            "' trains a fresh expert per task and keeps no agent for the whole "
+                            "curriculum; load a run of a lifelong method");
+    }
+    const int label_dim = config.value("label_dim", 0);
+    tasks_ = lifelong::ParseTasks(experiment.at("tasks"), cli::ConfigRoot(), label_dim);
+    auto probe = env::MakeEnvironment(tasks_[0].env, tasks_[0].env_config);
+    lifelong::AgentContext context;
+    context.observation_space = probe->observation_space();
+    context.action_space = probe->action_space();
+    context.num_tasks = static_cast<int>(tasks_.size());
+    context.label_dim = label_dim;
+    context.seed = config.at("seed").get<uint64_t>();
+    context.threads = 1;
+    observation_space_ = context.observation_space;
+    action_space_ = context.action_space;
+    const auto snapshot = experiment::RunCheckpoint(run_dir).Load();
+    if (!snapshot) throw py::value_error("load_agent: '" + run_dir + "' holds no checkpoint");
+    if (!snapshot->state.value("has_agent", false)) {
+      throw py::value_error("load_agent: the checkpoint in '" + run_dir +
+                            "' holds no trained agent (the run stopped before its first task "
+                            "ended)");
+    }
+    agent_ = lifelong::MethodRegistry::Global()
+                 .Get(method_, "method")
+                 .factory(config.at("method_config"), context);
+    agent_->Load(snapshot->dir + "/agent");
+    completed_tasks_ = snapshot->state.value("next_task", 0);
+  }
+
+  // `observations`: one observation (the space's shape) or a batch (B, *shape).
+  py::object Act(py::handle observations, int task, bool greedy) {
+    int batch = 0;
+    const py::array obs = Observations(observations, &batch);
+    Select(task);
+    const auto mode = greedy ? env::ActMode::kGreedy : env::ActMode::kSample;
+    const std::span<const std::byte> bytes(static_cast<const std::byte*>(obs.data()),
+                                           static_cast<size_t>(obs.nbytes()));
+    if (action_space_.is_discrete()) {
+      py::array_t<int64_t> actions(batch);
+      agent_->Act(bytes, batch, mode, {{actions.mutable_data(), static_cast<size_t>(batch)}, {}});
+      if (single_) return py::int_(actions.at(0));
+      return actions;
+    }
+    const auto dim = static_cast<py::ssize_t>(action_space_.numel());
+    py::array_t<float> actions({static_cast<py::ssize_t>(batch), dim});
+    agent_->Act(bytes, batch, mode,
+                {{}, {actions.mutable_data(), static_cast<size_t>(batch * dim)}});
+    if (single_) return actions[py::int_(0)];
+    return actions;
+  }
+
+  py::array_t<float> ActionProbabilities(py::handle observation, int task) {
+    int batch = 0;
+    const py::array obs = Observations(observation, &batch);
+    if (batch != 1 || !single_) {
+      throw py::value_error(
+          "action_probabilities: give one observation of shape " +
+          py::repr(py::tuple(py::cast(observation_space_.shape))).cast<std::string>());
+    }
+    Select(task);
+    const auto probs = agent_->ActionProbabilities(
+        {static_cast<const std::byte*>(obs.data()), static_cast<size_t>(obs.nbytes())});
+    py::array_t<float> out(static_cast<py::ssize_t>(probs.size()));
+    std::copy(probs.begin(), probs.end(), out.mutable_data());
+    return out;
+  }
+
+  const std::string& method() const { return method_; }
+  const std::string& run_dir() const { return run_dir_; }
+  int completed_tasks() const { return completed_tasks_; }
+  py::list task_names() const {
+    py::list out;
+    for (const auto& t : tasks_) out.append(t.name);
+    return out;
+  }
+  py::object observation_space() const { return FromJson(observation_space_.ToJson()); }
+  py::object action_space() const { return FromJson(action_space_.ToJson()); }
+  py::object analysis() const { return FromJson(agent_->Analysis()); }
+
+ private:
+  void Select(int task) {
+    if (task < 0 || task >= static_cast<int>(tasks_.size())) {
+      throw py::value_error("task " + std::to_string(task) + " is outside the curriculum's " +
+                            std::to_string(tasks_.size()) + " tasks (0.." +
+                            std::to_string(tasks_.size() - 1) + ")");
+    }
+    agent_->SelectTask(lifelong::TaskId{task, tasks_[static_cast<size_t>(task)].label});
+  }
+
+  py::array Observations(py::handle observations, int* batch) {
+    const py::dtype dtype = NumpyDtype(observation_space_.dtype);
+    py::array a = py::array::ensure(observations);
+    if (!a) {
+      PyErr_Clear();
+      throw py::type_error("observations must be a numpy array (or nested lists) of " +
+                           py::str(py::handle(dtype)).cast<std::string>());
+    }
+    if (!a.dtype().equal(dtype)) {
+      const auto np = py::module_::import("numpy");
+      if (!np.attr("can_cast")(a.dtype(), dtype, "same_kind").cast<bool>()) {
+        throw py::type_error("observations of dtype " +
+                             py::str(py::handle(a.dtype())).cast<std::string>() +
+                             " cannot be read as the observation space's " +
+                             py::str(py::handle(dtype)).cast<std::string>());
+      }
+    }
+    a = a.attr("astype")(dtype, py::arg("order") = "C", py::arg("copy") = false);
+    const auto& shape = observation_space_.shape;
+    const auto ndim = static_cast<py::ssize_t>(shape.size());
+    auto matches = [&](py::ssize_t offset) {
+      if (a.ndim() != ndim + offset) return false;
+      for (py::ssize_t d = 0; d < ndim; ++d) {
+        if (a.shape(d + offset) != shape[static_cast<size_t>(d)]) return false;
+      }
+      return true;
+    };
+    if (matches(0)) {
+      single_ = true;
+      *batch = 1;
+    } else if (matches(1) && a.shape(0) > 0) {
+      single_ = false;
+      *batch = static_cast<int>(a.shape(0));
+    } else {
+      throw py::value_error(
+          "observations of shape " + py::repr(a.attr("shape")).cast<std::string>() +
+          " are neither one observation of shape " +
+          py::repr(py::tuple(py::cast(shape))).cast<std::string>() + " nor a batch (B, *shape)");
+    }
+    return a;
+  }
+
+  std::string run_dir_;
+  std::string method_;
+  std::vector<lifelong::TaskSpec> tasks_;
+  env::Space observation_space_;
+  env::Space action_space_;
+  std::unique_ptr<lifelong::Agent> agent_;
+  int completed_tasks_ = 0;
+  bool single_ = true;
+};
+
+}  // namespace
+
+void BindRuns(py::module_& m) {
+  m.def("_run", &Run, py::arg("args"),
+        "Runs `neuromod run <args>`; returns (exit status, stop signal or 0).");
+  m.def("_report", &Report, py::arg("dirs"), py::arg("against") = "", py::arg("plots") = true,
+        py::arg("options") = py::none());
+  m.def("_experiment_names", [] { return experiment::ExperimentRegistry::Global().Names(); });
+  m.def("_method_names", [] { return lifelong::MethodRegistry::Global().Names(); });
+  py::class_<PyAgent>(m, "_Agent", py::dynamic_attr())
+      .def(py::init<const std::string&>(), py::arg("run_dir"))
+      .def("act", &PyAgent::Act, py::arg("obs"), py::kw_only(), py::arg("task") = 0,
+           py::arg("greedy") = true)
+      .def("action_probabilities", &PyAgent::ActionProbabilities, py::arg("obs"), py::kw_only(),
+           py::arg("task") = 0)
+      .def("analysis", &PyAgent::analysis)
+      .def_property_readonly("method", &PyAgent::method)
+      .def_property_readonly("run_dir", &PyAgent::run_dir)
+      .def_property_readonly("completed_tasks", &PyAgent::completed_tasks)
+      .def_property_readonly("task_names", &PyAgent::task_names)
+      .def_property_readonly("_observation_space", &PyAgent::observation_space)
+      .def_property_readonly("_action_space", &PyAgent::action_space);
+}
+
+}  // namespace neuromod::python
