@@ -10,4 +10,5 @@ PYBIND11_MODULE(_neuromod, m) {
   py::register_exception<neuromod::python::ResetNeeded>(m, "ResetNeeded", PyExc_RuntimeError);
   neuromod::python::BindEnvironments(m);
   neuromod::python::BindRuns(m);
+  neuromod::python::BindLifelong(m);
 }
