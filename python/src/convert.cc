@@ -99,4 +99,20 @@ py::array ReadOnlyView(const py::dtype& dtype, int ndim, const py::ssize_t* dims
   return view;
 }
 
+void TranslateCurrentException() {
+  auto& local = py::detail::get_local_internals().registered_exception_translators;
+  if (py::detail::apply_exception_translators(local)) return;
+  auto& global = py::detail::get_internals().registered_exception_translators;
+  if (py::detail::apply_exception_translators(global)) return;
+  PyErr_SetString(PyExc_SystemError, "unknown C++ exception");
+}
+
+void AddFastMethod(py::handle cls, PyMethodDef* def) {
+  PyObject* descr = PyDescr_NewMethod(reinterpret_cast<PyTypeObject*>(cls.ptr()), def);
+  if (descr == nullptr) throw py::error_already_set();
+  const int failed = PyObject_SetAttrString(cls.ptr(), def->ml_name, descr);
+  Py_DECREF(descr);
+  if (failed != 0) throw py::error_already_set();
+}
+
 }  // namespace neuromod::python

@@ -39,6 +39,35 @@ class ResetNeeded : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Sets the Python error for the exception being handled, through pybind11's translators (the
+// module's ResetNeeded, ValueError for invalid_argument, ...).
+void TranslateCurrentException();
+
+// `cls.name(arg)` as a METH_FASTCALL method calling `(self->*Method)(arg)` straight, without
+// pybind11's generic dispatcher (its argument loading and overload resolution cost more than a
+// whole environment step). For the per-step methods only.
+template <class T, class R, R (T::*Method)(py::handle)>
+PyObject* FastUnaryMethod(PyObject* self, PyObject* const* args, Py_ssize_t nargs) {
+  if (nargs != 1) {
+    PyErr_Format(PyExc_TypeError, "expected 1 positional argument, got %zd", nargs);
+    return nullptr;
+  }
+  try {
+    auto* instance = reinterpret_cast<py::detail::instance*>(self);
+    T* object = instance->get_value_and_holder().template value_ptr<T>();
+    if (object == nullptr) {
+      PyErr_SetString(PyExc_TypeError, "the object was not initialised (missing __init__ call?)");
+      return nullptr;
+    }
+    return (object->*Method)(py::handle(args[0])).release().ptr();
+  } catch (...) {
+    TranslateCurrentException();
+    return nullptr;
+  }
+}
+// Installs `function` as method `name` of pybind11 class `cls` (`def` must outlive the class).
+void AddFastMethod(py::handle cls, PyMethodDef* def);
+
 void BindEnvironments(py::module_& m);
 void BindRuns(py::module_& m);
 void BindLifelong(py::module_& m);

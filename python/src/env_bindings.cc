@@ -250,7 +250,7 @@ class PyEnv {
   py::dict Info() {
     py::dict info;
     const std::string_view state = env_->state_name();
-    if (!state.empty()) info["state"] = states_.Get(state);
+    if (!state.empty()) PyDict_SetItem(info.ptr(), state_key_.ptr(), states_.Get(state).ptr());
     return info;
   }
 
@@ -264,6 +264,7 @@ class PyEnv {
   bool started_ = false;
   bool episode_over_ = false;
   StateNames states_;
+  py::str state_key_ = py::str("state");
 };
 
 // N copies in one C++ VectorEnv. Arrays returned are fresh copies of the batch buffers (one
@@ -282,6 +283,7 @@ class PyVectorEnv {
     venv_ = std::make_unique<env::VectorEnv>(std::move(envs));
     const env::Space& obs = venv_->single_observation_space();
     batch_shape_ = {num_envs};
+    rows_shape_ = {num_envs};
     for (auto d : obs.shape) batch_shape_.push_back(d);
     obs_dtype_ = NumpyDtype(obs.dtype);
     ended_.resize(static_cast<size_t>(num_envs));
@@ -301,10 +303,9 @@ class PyVectorEnv {
     } else {
       StepContinuous(actions);
     }
-    const py::ssize_t n = venv_->num_envs();
-    return py::make_tuple(Obs(venv_->observations()), Flat(venv_->rewards(), doubles_, n, 0),
-                          Flat(venv_->terminated(), bools_, n, 1),
-                          Flat(venv_->truncated(), bools_, n, 2), Infos());
+    return py::make_tuple(Obs(venv_->observations()), Flat(venv_->rewards(), doubles_, 0),
+                          Flat(venv_->terminated(), bools_, 1), Flat(venv_->truncated(), bools_, 2),
+                          Infos());
   }
 
   int num_envs() const { return venv_->num_envs(); }
@@ -318,27 +319,34 @@ class PyVectorEnv {
   void StepDiscrete(py::handle actions) {
     const int n = venv_->num_envs();
     const env::Space& space = venv_->single_action_space();
-    const bool is_array = py::isinstance<py::array>(actions);
-    py::array a =
-        is_array ? py::reinterpret_borrow<py::array>(actions) : py::array::ensure(actions);
-    const char kind = a ? a.dtype().kind() : '?';
-    if (!a || (kind != 'i' && kind != 'u')) {
-      throw py::type_error(
-          "VectorEnv.step: actions must be an integer array of shape (" + std::to_string(n) +
-          ",), got " + TypeName(actions) +
-          (a ? " of dtype " + py::str(py::handle(a.dtype())).cast<std::string>() : ""));
+    py::object ints;  // (an empty py::array_t would not be null)
+    // Fast path: a C-contiguous int64 array of shape (n,), read in place.
+    if (py::isinstance<py::array>(actions)) {
+      auto* proxy = py::detail::array_proxy(actions.ptr());
+      auto* descr = py::detail::array_descriptor_proxy(proxy->descr);
+      if (proxy->nd == 1 && proxy->dimensions[0] == n && descr->kind == 'i' && descr->elsize == 8 &&
+          (proxy->flags & py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_) &&
+          descr->byteorder != '>') {
+        ints = py::reinterpret_borrow<py::object>(actions);
+      }
     }
-    if (a.ndim() != 1 || a.shape(0) != n) {
-      throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(n) +
-                            ",), got " + py::repr(a.attr("shape")).cast<std::string>());
-    }
-    py::array_t<int64_t> ints;
-    if (py::array_t<int64_t, py::array::c_style>::check_(a)) {
-      ints = py::reinterpret_borrow<py::array_t<int64_t>>(a);
-    } else {
+    if (!ints) {
+      py::array a = py::array::ensure(actions);
+      const char kind = a ? a.dtype().kind() : '?';
+      if (!a || (kind != 'i' && kind != 'u')) {
+        PyErr_Clear();
+        throw py::type_error(
+            "VectorEnv.step: actions must be an integer array of shape (" + std::to_string(n) +
+            ",), got " + TypeName(actions) +
+            (a ? " of dtype " + py::str(py::handle(a.dtype())).cast<std::string>() : ""));
+      }
+      if (a.ndim() != 1 || a.shape(0) != n) {
+        throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(n) +
+                              ",), got " + py::repr(a.attr("shape")).cast<std::string>());
+      }
       ints = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
     }
-    const int64_t* v = ints.data();
+    const auto* v = reinterpret_cast<const int64_t*>(py::detail::array_proxy(ints.ptr())->data);
     for (int i = 0; i < n; ++i) {  // all checked before any copy steps
       if (v[i] < 0 || v[i] >= space.n) {
         throw py::value_error("VectorEnv.step: action " + std::to_string(v[i]) + " of copy " +
@@ -377,8 +385,8 @@ class PyVectorEnv {
     return Batch(data.data(), data.size(), obs_dtype_, batch_shape_, obs_view_);
   }
   template <class T>
-  py::array Flat(std::span<const T> data, const py::dtype& dtype, py::ssize_t n, int slot) {
-    return Batch(data.data(), data.size_bytes(), dtype, {n}, flat_views_[slot]);
+  py::array Flat(std::span<const T> data, const py::dtype& dtype, int slot) {
+    return Batch(data.data(), data.size_bytes(), dtype, rows_shape_, flat_views_[slot]);
   }
   py::array Batch(const void* data, size_t bytes, const py::dtype& dtype,
                   const std::vector<py::ssize_t>& shape, py::object& view) {
@@ -403,26 +411,29 @@ class PyVectorEnv {
     }
     py::dict infos;
     if (!any) return infos;
-    const py::ssize_t rows = n;
-    infos["_final_observation"] =
-        Batch(ended_.data(), ended_.size(), bools_, {rows}, flat_views_[3]);
-    infos["final_observation"] =
-        Batch(venv_->final_observations().data(), venv_->final_observations().size(), obs_dtype_,
-              batch_shape_, final_obs_view_);
-    infos["episode_return"] = Flat(venv_->episode_returns(), doubles_, rows, 4);
-    infos["episode_length"] = Flat(venv_->episode_lengths(), int64s_, rows, 5);
+    auto set = [&](const py::str& key, const py::array& value) {
+      PyDict_SetItem(infos.ptr(), key.ptr(), value.ptr());
+    };
+    set(keys_[0], Batch(ended_.data(), ended_.size(), bools_, rows_shape_, flat_views_[3]));
+    set(keys_[1], Batch(venv_->final_observations().data(), venv_->final_observations().size(),
+                        obs_dtype_, batch_shape_, final_obs_view_));
+    set(keys_[2], Flat(venv_->episode_returns(), doubles_, 4));
+    set(keys_[3], Flat(venv_->episode_lengths(), int64s_, 5));
     return infos;
   }
 
   std::unique_ptr<env::VectorEnv> venv_;
   bool copy_ = true;
   bool started_ = false;
-  std::vector<py::ssize_t> batch_shape_;
+  std::vector<py::ssize_t> batch_shape_;  // (n, *observation shape)
+  std::vector<py::ssize_t> rows_shape_;   // (n,)
   py::dtype obs_dtype_;
   py::dtype doubles_ = py::dtype::of<double>();
   py::dtype bools_ = py::dtype::of<bool>();
   py::dtype int64s_ = py::dtype::of<int64_t>();
   std::vector<uint8_t> ended_;
+  const py::str keys_[4] = {py::str("_final_observation"), py::str("final_observation"),
+                            py::str("episode_return"), py::str("episode_length")};
   // copy=False: views created once over the C++ buffers (their addresses never change).
   py::object obs_view_, final_obs_view_;
   py::object flat_views_[6];
@@ -449,37 +460,87 @@ py::dict EnvironmentInfo(const std::string& name) {
   return out;
 }
 
+// reset(*, seed=None, options=None) without pybind11's keyword dispatch (an episode of a
+// CT-graph lasts a few steps, so resets are frequent).
+PyObject* FastEnvReset(PyObject* self, PyObject* const* args, Py_ssize_t nargs, PyObject* kwnames) {
+  if (nargs != 0) {
+    PyErr_SetString(PyExc_TypeError, "reset() takes keyword arguments only: seed=, options=");
+    return nullptr;
+  }
+  py::handle seed = Py_None, options = Py_None;
+  const Py_ssize_t nkw = kwnames == nullptr ? 0 : PyTuple_GET_SIZE(kwnames);
+  for (Py_ssize_t i = 0; i < nkw; ++i) {
+    const char* key = PyUnicode_AsUTF8(PyTuple_GET_ITEM(kwnames, i));
+    if (key != nullptr && std::strcmp(key, "seed") == 0) {
+      seed = args[i];
+    } else if (key != nullptr && std::strcmp(key, "options") == 0) {
+      options = args[i];
+    } else {
+      PyErr_Format(PyExc_TypeError, "reset() got an unexpected keyword argument '%s'",
+                   key == nullptr ? "?" : key);
+      return nullptr;
+    }
+  }
+  try {
+    auto* instance = reinterpret_cast<py::detail::instance*>(self);
+    PyEnv* env = instance->get_value_and_holder().value_ptr<PyEnv>();
+    if (env == nullptr) {
+      PyErr_SetString(PyExc_TypeError, "the environment was not initialised");
+      return nullptr;
+    }
+    return env->Reset(seed, options).release().ptr();
+  } catch (...) {
+    TranslateCurrentException();
+    return nullptr;
+  }
+}
+
+PyMethodDef kEnvReset = {
+    "reset", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&FastEnvReset)),
+    METH_FASTCALL | METH_KEYWORDS, "reset(*, seed=None, options=None) -> (obs, info)"};
+PyMethodDef kEnvStep = {
+    "step",
+    reinterpret_cast<PyCFunction>(
+        reinterpret_cast<void (*)()>(&FastUnaryMethod<PyEnv, py::tuple, &PyEnv::Step>)),
+    METH_FASTCALL, "step(action) -> (obs, reward, terminated, truncated, info)"};
+PyMethodDef kVectorEnvStep = {
+    "step",
+    reinterpret_cast<PyCFunction>(
+        reinterpret_cast<void (*)()>(&FastUnaryMethod<PyVectorEnv, py::tuple, &PyVectorEnv::Step>)),
+    METH_FASTCALL, "step(actions) -> (obs, rewards, terminated, truncated, infos), batched"};
+
 }  // namespace
 
 void BindEnvironments(py::module_& m) {
-  py::class_<PyEnv>(m, "_Env", py::dynamic_attr())
-      .def(py::init<const std::string&, py::handle>(), py::arg("name"),
-           py::arg("config") = py::none())
-      .def("reset", &PyEnv::Reset, py::kw_only(), py::arg("seed") = py::none(),
-           py::arg("options") = py::none())
-      .def("step", &PyEnv::Step, py::arg("action"))
-      .def("render", &PyEnv::Render)
-      .def("describe", &PyEnv::Describe)
-      .def("get_state", &PyEnv::GetState)
-      .def("set_state", &PyEnv::SetState, py::arg("state"))
-      .def("distinct_observations", &PyEnv::DistinctObservations)
-      .def_property_readonly("name", &PyEnv::name)
-      .def_property_readonly("config", &PyEnv::config)
-      .def_property_readonly("state_name", &PyEnv::state_name)
-      .def_property_readonly("max_episode_steps", &PyEnv::max_episode_steps)
-      .def_property_readonly("_observation_space", &PyEnv::observation_space)
-      .def_property_readonly("_action_space", &PyEnv::action_space);
+  auto env_class = py::class_<PyEnv>(m, "_Env", py::dynamic_attr())
+                       .def(py::init<const std::string&, py::handle>(), py::arg("name"),
+                            py::arg("config") = py::none())
+                       .def("render", &PyEnv::Render)
+                       .def("describe", &PyEnv::Describe)
+                       .def("get_state", &PyEnv::GetState)
+                       .def("set_state", &PyEnv::SetState, py::arg("state"))
+                       .def("distinct_observations", &PyEnv::DistinctObservations)
+                       .def_property_readonly("name", &PyEnv::name)
+                       .def_property_readonly("config", &PyEnv::config)
+                       .def_property_readonly("state_name", &PyEnv::state_name)
+                       .def_property_readonly("max_episode_steps", &PyEnv::max_episode_steps)
+                       .def_property_readonly("_observation_space", &PyEnv::observation_space)
+                       .def_property_readonly("_action_space", &PyEnv::action_space);
+  AddFastMethod(env_class, &kEnvStep);
+  AddFastMethod(env_class, &kEnvReset);
 
-  py::class_<PyVectorEnv>(m, "_VectorEnv", py::dynamic_attr())
-      .def(py::init<const std::string&, int, py::handle, bool>(), py::arg("name"),
-           py::arg("num_envs"), py::arg("config") = py::none(), py::arg("copy") = true)
-      .def("reset", &PyVectorEnv::Reset, py::kw_only(), py::arg("seed") = py::none(),
-           py::arg("options") = py::none())
-      .def("step", &PyVectorEnv::Step, py::arg("actions"))
-      .def_property_readonly("num_envs", &PyVectorEnv::num_envs)
-      .def_property_readonly("copy", &PyVectorEnv::copy)
-      .def_property_readonly("_single_observation_space", &PyVectorEnv::single_observation_space)
-      .def_property_readonly("_single_action_space", &PyVectorEnv::single_action_space);
+  auto vector_class =
+      py::class_<PyVectorEnv>(m, "_VectorEnv", py::dynamic_attr())
+          .def(py::init<const std::string&, int, py::handle, bool>(), py::arg("name"),
+               py::arg("num_envs"), py::arg("config") = py::none(), py::arg("copy") = true)
+          .def("reset", &PyVectorEnv::Reset, py::kw_only(), py::arg("seed") = py::none(),
+               py::arg("options") = py::none())
+          .def_property_readonly("num_envs", &PyVectorEnv::num_envs)
+          .def_property_readonly("copy", &PyVectorEnv::copy)
+          .def_property_readonly("_single_observation_space",
+                                 &PyVectorEnv::single_observation_space)
+          .def_property_readonly("_single_action_space", &PyVectorEnv::single_action_space);
+  AddFastMethod(vector_class, &kVectorEnvStep);
 
   m.def("environment_names", [] { return env::EnvironmentRegistry::Global().Names(); });
   m.def("environment_info", &EnvironmentInfo, py::arg("name"));

@@ -208,6 +208,15 @@ def test_vector_env_views_and_bad_batches():
         venv.step(np.zeros(4, dtype=np.int64))
     with pytest.raises(ValueError, match="out of range"):
         venv.step(np.array([0, 1, 9]))
+    # Any integer dtype and layout is read (converted once when not contiguous int64).
+    for actions in (np.array([1, 1, 1], np.int32), np.array([1, 0, 1, 0, 1])[::2],
+                    np.array([1, 1, 1], dtype=">i8"), [1, 1, 1]):
+        venv.reset(seed=0)
+        reference = neuromod.VectorEnv("ctgraph", 3, depth=1)
+        reference.reset(seed=0)
+        got = venv.step(actions)[0].copy()
+        want = reference.step(np.asarray(actions, dtype=np.int64))[0]
+        assert np.array_equal(got, want)
     before = obs.copy()
     venv.step(np.array([1, 1, 1]))
     assert venv.num_envs == 3 and before.shape == obs.shape
