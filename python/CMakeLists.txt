@@ -47,13 +47,24 @@ foreach(f IN LISTS _python_files)
 endforeach()
 
 # Install into the interpreter's site-packages under the install prefix (Debian:
-# <prefix>/lib/python3.X/dist-packages, on sys.path for /usr/local), overridable.
+# <prefix>/lib/python3.X/dist-packages, on sys.path for /usr/local), as a path relative to the
+# prefix so that `cmake --install --prefix P` relocates it; overridable.
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c
           "import site; print(site.getsitepackages(['${CMAKE_INSTALL_PREFIX}'])[-1])"
   OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(NEUROMOD_PYTHON_INSTALL_DIR "${_site}" CACHE PATH "Where `cmake --install` puts the neuromod package")
-set_target_properties(neuromod_python PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+file(RELATIVE_PATH _site_relative ${CMAKE_INSTALL_PREFIX} ${_site})
+set(NEUROMOD_PYTHON_INSTALL_DIR "${_site_relative}" CACHE PATH
+    "Where `cmake --install` puts the neuromod package (relative to the prefix, or absolute)")
+# The module finds libneuromod relative to itself (both move with the prefix).
+if(IS_ABSOLUTE "${NEUROMOD_PYTHON_INSTALL_DIR}")
+  set(_module_dir "${NEUROMOD_PYTHON_INSTALL_DIR}/neuromod")
+else()
+  set(_module_dir "${CMAKE_INSTALL_PREFIX}/${NEUROMOD_PYTHON_INSTALL_DIR}/neuromod")
+endif()
+file(RELATIVE_PATH _to_libdir ${_module_dir} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(neuromod_python PROPERTIES
+  INSTALL_RPATH "$ORIGIN/${_to_libdir};${CMAKE_INSTALL_FULL_LIBDIR}")
 install(TARGETS neuromod_python LIBRARY DESTINATION ${NEUROMOD_PYTHON_INSTALL_DIR}/neuromod)
 foreach(f IN LISTS _python_files)
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/${f}

@@ -16,6 +16,7 @@ from .runs import Agent, experiment_names, load_agent, method_names, report, run
 from .spaces import Box, Discrete
 
 __version__ = _neuromod.__version__
+ResetNeeded.__module__ = "neuromod"  # shown as neuromod.ResetNeeded in tracebacks
 
 __all__ = [
     "Agent", "Box", "Discrete", "Env", "EnvSpec", "ResetNeeded", "VectorEnv", "environment_info",

@@ -69,6 +69,7 @@ PyObject* FastUnaryMethod(PyObject* self, PyObject* const* args, Py_ssize_t narg
 void AddFastMethod(py::handle cls, PyMethodDef* def);
 
 void BindEnvironments(py::module_& m);
+void BindVectorEnv(py::module_& m);  // called by BindEnvironments
 void BindRuns(py::module_& m);
 void BindLifelong(py::module_& m);
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "convert.h"
+#include "env_helpers.h"
 #include "neuromod/cli/commands.h"
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
@@ -23,84 +24,6 @@
 
 namespace neuromod::python {
 namespace {
-
-std::vector<py::ssize_t> Shape(const env::Space& space) {
-  return {space.shape.begin(), space.shape.end()};
-}
-
-std::string TypeName(py::handle value) {
-  return py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>();
-}
-
-// A discrete action: a Python int, a numpy integer or a 0-d integer array, in 0..n-1.
-int64_t ParseIndex(py::handle action, const env::Space& space, const std::string& env_name) {
-  if (PyLong_CheckExact(action.ptr())) {  // the common case, without attribute lookups
-    int overflow = 0;
-    const long long v = PyLong_AsLongLongAndOverflow(action.ptr(), &overflow);
-    if (overflow == 0 && v >= 0 && v < space.n) return v;
-  }
-  const bool is_float = PyFloat_Check(action.ptr()) ||
-                        (py::hasattr(action, "dtype") &&
-                         py::str(action.attr("dtype").attr("kind")).cast<std::string>() == "f");
-  PyObject* index = is_float ? nullptr : PyNumber_Index(action.ptr());
-  if (index == nullptr) {
-    PyErr_Clear();
-    throw py::type_error("environment '" + env_name +
-                         "': a discrete action must be an integer in 0.." +
-                         std::to_string(space.n - 1) + ", got " + TypeName(action) + " " +
-                         py::repr(action).cast<std::string>());
-  }
-  int overflow = 0;
-  const long long v = PyLong_AsLongLongAndOverflow(index, &overflow);
-  Py_DECREF(index);
-  if (overflow != 0 || v < 0 || v >= space.n) {
-    throw py::value_error("environment '" + env_name + "': action " +
-                          py::repr(action).cast<std::string>() +
-                          " is out of range; valid actions are 0.." + std::to_string(space.n - 1));
-  }
-  return v;
-}
-
-// A Box action: anything numpy turns into numel() float32 values.
-void ParseBox(py::handle action, const env::Space& space, const std::string& env_name,
-              std::vector<float>& out) {
-  py::array values;
-  try {
-    values = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(action);
-  } catch (const py::error_already_set&) {
-    values = py::array();
-  }
-  if (!values || values.size() != space.numel()) {
-    PyErr_Clear();
-    throw py::value_error("environment '" + env_name + "': a continuous action must be " +
-                          std::to_string(space.numel()) + " numbers (shape " +
-                          py::repr(py::tuple(py::cast(Shape(space)))).cast<std::string>() +
-                          "), got " + py::repr(action).cast<std::string>());
-  }
-  std::memcpy(out.data(), values.data(), out.size() * sizeof(float));
-}
-
-uint64_t ParseSeed(py::handle seed) {
-  if (!PyLong_Check(seed.ptr()) && !py::hasattr(seed, "__index__")) {
-    throw py::type_error("seed must be an integer in [0, 2**64 - 1], got " + TypeName(seed));
-  }
-  const py::int_ value(py::reinterpret_steal<py::object>(PyNumber_Index(seed.ptr())));
-  if (value < py::int_(0) || value > py::int_(UINT64_MAX)) {
-    throw py::value_error("seed " + py::repr(seed).cast<std::string>() +
-                          " is outside [0, 2**64 - 1]");
-  }
-  return value.cast<uint64_t>();
-}
-
-void RejectOptions(py::handle options) {
-  if (options.is_none()) return;
-  if (!PyDict_Check(options.ptr())) throw py::type_error("reset options must be a dict or None");
-  if (py::len(options) > 0) {
-    throw py::value_error("reset options are not supported by neuromod environments (got " +
-                          py::repr(options).cast<std::string>() +
-                          "); configure the environment through make(...)");
-  }
-}
 
 // Interned Python strings for the few state names an environment reports.
 class StateNames {
@@ -267,178 +190,6 @@ class PyEnv {
   py::str state_key_ = py::str("state");
 };
 
-// N copies in one C++ VectorEnv. Arrays returned are fresh copies of the batch buffers (one
-// memcpy per array, never per element) unless `copy=False`: then they are read-only views of the
-// C++ buffers, valid until the next step or reset.
-class PyVectorEnv {
- public:
-  PyVectorEnv(const std::string& name, int num_envs, py::handle config, bool copy) : copy_(copy) {
-    if (num_envs < 1) {
-      throw py::value_error("num_envs must be at least 1, got " + std::to_string(num_envs));
-    }
-    const auto& type = env::EnvironmentRegistry::Global().Get(name, "environment");
-    const Json tree = config.is_none() ? Json::object() : ToJson(config, "config");
-    std::vector<std::unique_ptr<env::Environment>> envs;
-    for (int i = 0; i < num_envs; ++i) envs.push_back(type.factory(tree));
-    venv_ = std::make_unique<env::VectorEnv>(std::move(envs));
-    const env::Space& obs = venv_->single_observation_space();
-    batch_shape_ = {num_envs};
-    rows_shape_ = {num_envs};
-    for (auto d : obs.shape) batch_shape_.push_back(d);
-    obs_dtype_ = NumpyDtype(obs.dtype);
-    ended_.resize(static_cast<size_t>(num_envs));
-  }
-
-  py::tuple Reset(py::handle seed, py::handle options) {
-    RejectOptions(options);
-    venv_->Reset(seed.is_none() ? 0 : ParseSeed(seed));
-    started_ = true;
-    return py::make_tuple(Obs(venv_->observations()), py::dict());
-  }
-
-  py::tuple Step(py::handle actions) {
-    if (!started_) throw ResetNeeded("VectorEnv: call reset() before step()");
-    if (venv_->single_action_space().is_discrete()) {
-      StepDiscrete(actions);
-    } else {
-      StepContinuous(actions);
-    }
-    return py::make_tuple(Obs(venv_->observations()), Flat(venv_->rewards(), doubles_, 0),
-                          Flat(venv_->terminated(), bools_, 1), Flat(venv_->truncated(), bools_, 2),
-                          Infos());
-  }
-
-  int num_envs() const { return venv_->num_envs(); }
-  py::object single_observation_space() const {
-    return FromJson(venv_->single_observation_space().ToJson());
-  }
-  py::object single_action_space() const { return FromJson(venv_->single_action_space().ToJson()); }
-  bool copy() const { return copy_; }
-
- private:
-  void StepDiscrete(py::handle actions) {
-    const int n = venv_->num_envs();
-    const env::Space& space = venv_->single_action_space();
-    py::object ints;  // (an empty py::array_t would not be null)
-    // Fast path: a C-contiguous int64 array of shape (n,), read in place.
-    if (py::isinstance<py::array>(actions)) {
-      auto* proxy = py::detail::array_proxy(actions.ptr());
-      auto* descr = py::detail::array_descriptor_proxy(proxy->descr);
-      if (proxy->nd == 1 && proxy->dimensions[0] == n && descr->kind == 'i' && descr->elsize == 8 &&
-          (proxy->flags & py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_) &&
-          descr->byteorder != '>') {
-        ints = py::reinterpret_borrow<py::object>(actions);
-      }
-    }
-    if (!ints) {
-      py::array a = py::array::ensure(actions);
-      const char kind = a ? a.dtype().kind() : '?';
-      if (!a || (kind != 'i' && kind != 'u')) {
-        PyErr_Clear();
-        throw py::type_error(
-            "VectorEnv.step: actions must be an integer array of shape (" + std::to_string(n) +
-            ",), got " + TypeName(actions) +
-            (a ? " of dtype " + py::str(py::handle(a.dtype())).cast<std::string>() : ""));
-      }
-      if (a.ndim() != 1 || a.shape(0) != n) {
-        throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(n) +
-                              ",), got " + py::repr(a.attr("shape")).cast<std::string>());
-      }
-      ints = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
-    }
-    const auto* v = reinterpret_cast<const int64_t*>(py::detail::array_proxy(ints.ptr())->data);
-    for (int i = 0; i < n; ++i) {  // all checked before any copy steps
-      if (v[i] < 0 || v[i] >= space.n) {
-        throw py::value_error("VectorEnv.step: action " + std::to_string(v[i]) + " of copy " +
-                              std::to_string(i) + " is out of range; valid actions are 0.." +
-                              std::to_string(space.n - 1));
-      }
-    }
-    venv_->Step(std::span<const int64_t>(v, static_cast<size_t>(n)));
-  }
-
-  void StepContinuous(py::handle actions) {
-    const int n = venv_->num_envs();
-    const env::Space& space = venv_->single_action_space();
-    const auto per_copy = static_cast<size_t>(space.numel());
-    auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
-    if (!a || a.ndim() < 1 || a.shape(0) != n ||
-        static_cast<size_t>(a.size()) != per_copy * static_cast<size_t>(n)) {
-      PyErr_Clear();
-      throw py::value_error("VectorEnv.step: actions must be " + std::to_string(n) + " rows of " +
-                            std::to_string(per_copy) + " numbers");
-    }
-    const float* v = a.data();
-    for (size_t k = 0; k < per_copy * static_cast<size_t>(n); ++k) {
-      if (!std::isfinite(v[k])) {
-        throw py::value_error("VectorEnv.step: action of copy " + std::to_string(k / per_copy) +
-                              " has a value that is not finite");
-      }
-    }
-    venv_->StepContinuous(std::span<const float>(v, per_copy * static_cast<size_t>(n)));
-  }
-
-  py::handle Self() { return py::cast(this, py::return_value_policy::reference); }
-
-  // The batch of observations: a fresh array (one memcpy), or the persistent read-only view.
-  py::array Obs(std::span<const std::byte> data) {
-    return Batch(data.data(), data.size(), obs_dtype_, batch_shape_, obs_view_);
-  }
-  template <class T>
-  py::array Flat(std::span<const T> data, const py::dtype& dtype, int slot) {
-    return Batch(data.data(), data.size_bytes(), dtype, rows_shape_, flat_views_[slot]);
-  }
-  py::array Batch(const void* data, size_t bytes, const py::dtype& dtype,
-                  const std::vector<py::ssize_t>& shape, py::object& view) {
-    if (!copy_) {
-      if (!view) {
-        view = ReadOnlyView(dtype, static_cast<int>(shape.size()), shape.data(), data, Self());
-      }
-      return py::reinterpret_borrow<py::array>(view);
-    }
-    py::array out = NewArray(dtype, static_cast<int>(shape.size()), shape.data());
-    std::memcpy(out.mutable_data(), data, bytes);
-    return out;
-  }
-
-  // Gymnasium's same-step autoreset keys, present when some copy's episode ended on this step.
-  py::dict Infos() {
-    const int n = venv_->num_envs();
-    bool any = false;
-    for (int i = 0; i < n; ++i) {
-      ended_[static_cast<size_t>(i)] = venv_->terminated()[i] || venv_->truncated()[i];
-      any = any || ended_[static_cast<size_t>(i)];
-    }
-    py::dict infos;
-    if (!any) return infos;
-    auto set = [&](const py::str& key, const py::array& value) {
-      PyDict_SetItem(infos.ptr(), key.ptr(), value.ptr());
-    };
-    set(keys_[0], Batch(ended_.data(), ended_.size(), bools_, rows_shape_, flat_views_[3]));
-    set(keys_[1], Batch(venv_->final_observations().data(), venv_->final_observations().size(),
-                        obs_dtype_, batch_shape_, final_obs_view_));
-    set(keys_[2], Flat(venv_->episode_returns(), doubles_, 4));
-    set(keys_[3], Flat(venv_->episode_lengths(), int64s_, 5));
-    return infos;
-  }
-
-  std::unique_ptr<env::VectorEnv> venv_;
-  bool copy_ = true;
-  bool started_ = false;
-  std::vector<py::ssize_t> batch_shape_;  // (n, *observation shape)
-  std::vector<py::ssize_t> rows_shape_;   // (n,)
-  py::dtype obs_dtype_;
-  py::dtype doubles_ = py::dtype::of<double>();
-  py::dtype bools_ = py::dtype::of<bool>();
-  py::dtype int64s_ = py::dtype::of<int64_t>();
-  std::vector<uint8_t> ended_;
-  const py::str keys_[4] = {py::str("_final_observation"), py::str("final_observation"),
-                            py::str("episode_return"), py::str("episode_length")};
-  // copy=False: views created once over the C++ buffers (their addresses never change).
-  py::object obs_view_, final_obs_view_;
-  py::object flat_views_[6];
-};
-
 py::dict EnvironmentInfo(const std::string& name) {
   const auto& type = env::EnvironmentRegistry::Global().Get(name, "environment");
   py::dict out;
@@ -503,12 +254,6 @@ PyMethodDef kEnvStep = {
     reinterpret_cast<PyCFunction>(
         reinterpret_cast<void (*)()>(&FastUnaryMethod<PyEnv, py::tuple, &PyEnv::Step>)),
     METH_FASTCALL, "step(action) -> (obs, reward, terminated, truncated, info)"};
-PyMethodDef kVectorEnvStep = {
-    "step",
-    reinterpret_cast<PyCFunction>(
-        reinterpret_cast<void (*)()>(&FastUnaryMethod<PyVectorEnv, py::tuple, &PyVectorEnv::Step>)),
-    METH_FASTCALL, "step(actions) -> (obs, rewards, terminated, truncated, infos), batched"};
-
 }  // namespace
 
 void BindEnvironments(py::module_& m) {
@@ -529,18 +274,7 @@ void BindEnvironments(py::module_& m) {
   AddFastMethod(env_class, &kEnvStep);
   AddFastMethod(env_class, &kEnvReset);
 
-  auto vector_class =
-      py::class_<PyVectorEnv>(m, "_VectorEnv", py::dynamic_attr())
-          .def(py::init<const std::string&, int, py::handle, bool>(), py::arg("name"),
-               py::arg("num_envs"), py::arg("config") = py::none(), py::arg("copy") = true)
-          .def("reset", &PyVectorEnv::Reset, py::kw_only(), py::arg("seed") = py::none(),
-               py::arg("options") = py::none())
-          .def_property_readonly("num_envs", &PyVectorEnv::num_envs)
-          .def_property_readonly("copy", &PyVectorEnv::copy)
-          .def_property_readonly("_single_observation_space",
-                                 &PyVectorEnv::single_observation_space)
-          .def_property_readonly("_single_action_space", &PyVectorEnv::single_action_space);
-  AddFastMethod(vector_class, &kVectorEnvStep);
+  BindVectorEnv(m);
 
   m.def("environment_names", [] { return env::EnvironmentRegistry::Global().Names(); });
   m.def("environment_info", &EnvironmentInfo, py::arg("name"));

@@ -1,0 +1,85 @@
+#include "env_helpers.h"
+
+#include <cstring>
+
+namespace neuromod::python {
+
+std::vector<py::ssize_t> Shape(const env::Space& space) {
+  return {space.shape.begin(), space.shape.end()};
+}
+
+std::string TypeName(py::handle value) {
+  return py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>();
+}
+
+// A discrete action: a Python int, a numpy integer or a 0-d integer array, in 0..n-1.
+int64_t ParseIndex(py::handle action, const env::Space& space, const std::string& env_name) {
+  if (PyLong_CheckExact(action.ptr())) {  // the common case, without attribute lookups
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(action.ptr(), &overflow);
+    if (overflow == 0 && v >= 0 && v < space.n) return v;
+  }
+  const bool is_float = PyFloat_Check(action.ptr()) ||
+                        (py::hasattr(action, "dtype") &&
+                         py::str(action.attr("dtype").attr("kind")).cast<std::string>() == "f");
+  PyObject* index = is_float ? nullptr : PyNumber_Index(action.ptr());
+  if (index == nullptr) {
+    PyErr_Clear();
+    throw py::type_error("environment '" + env_name +
+                         "': a discrete action must be an integer in 0.." +
+                         std::to_string(space.n - 1) + ", got " + TypeName(action) + " " +
+                         py::repr(action).cast<std::string>());
+  }
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(index, &overflow);
+  Py_DECREF(index);
+  if (overflow != 0 || v < 0 || v >= space.n) {
+    throw py::value_error("environment '" + env_name + "': action " +
+                          py::repr(action).cast<std::string>() +
+                          " is out of range; valid actions are 0.." + std::to_string(space.n - 1));
+  }
+  return v;
+}
+
+// A Box action: anything numpy turns into numel() float32 values.
+void ParseBox(py::handle action, const env::Space& space, const std::string& env_name,
+              std::vector<float>& out) {
+  py::array values;
+  try {
+    values = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(action);
+  } catch (const py::error_already_set&) {
+    values = py::array();
+  }
+  if (!values || values.size() != space.numel()) {
+    PyErr_Clear();
+    throw py::value_error("environment '" + env_name + "': a continuous action must be " +
+                          std::to_string(space.numel()) + " numbers (shape " +
+                          py::repr(py::tuple(py::cast(Shape(space)))).cast<std::string>() +
+                          "), got " + py::repr(action).cast<std::string>());
+  }
+  std::memcpy(out.data(), values.data(), out.size() * sizeof(float));
+}
+
+uint64_t ParseSeed(py::handle seed) {
+  if (!PyLong_Check(seed.ptr()) && !py::hasattr(seed, "__index__")) {
+    throw py::type_error("seed must be an integer in [0, 2**64 - 1], got " + TypeName(seed));
+  }
+  const py::int_ value(py::reinterpret_steal<py::object>(PyNumber_Index(seed.ptr())));
+  if (value < py::int_(0) || value > py::int_(UINT64_MAX)) {
+    throw py::value_error("seed " + py::repr(seed).cast<std::string>() +
+                          " is outside [0, 2**64 - 1]");
+  }
+  return value.cast<uint64_t>();
+}
+
+void RejectOptions(py::handle options) {
+  if (options.is_none()) return;
+  if (!PyDict_Check(options.ptr())) throw py::type_error("reset options must be a dict or None");
+  if (py::len(options) > 0) {
+    throw py::value_error("reset options are not supported by neuromod environments (got " +
+                          py::repr(options).cast<std::string>() +
+                          "); configure the environment through make(...)");
+  }
+}
+
+}  // namespace neuromod::python
