@@ -119,9 +119,11 @@ def run(experiment: str, methods: Iterable[str] | None = None, seeds: int | None
     status, stop_signal = _neuromod._run(args)
     runs = _run_statuses(out)
     if stop_signal or status in (130, 143):
+        unfinished = "; ".join(f"{r['method']} seed {r['seed']}: {r.get('message', r['status'])}"
+                               for r in runs if r["status"] != "completed")
         raise KeyboardInterrupt(
-            f"neuromod.run stopped cleanly; the runs checkpointed in {out}; continue with "
-            f"neuromod.run(..., out={out!r}, resume=True)")
+            f"neuromod.run stopped cleanly ({unfinished or 'every run had finished'}); continue "
+            f"with neuromod.run(..., out={out!r}, resume=True)")
     if status != 0:
         failed = [f"{r['method']} seed {r['seed']}: {r.get('message', r['status'])}"
                   for r in runs if r["status"] != "completed"]
