@@ -12,6 +12,7 @@ PACKAGES=(
   libssl-dev              # SHA-256 in the dataset tests
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # optional: PENN-A populations over MPI ranks (mpirun)
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python package (docs/python.md)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

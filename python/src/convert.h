@@ -1,0 +1,78 @@
+// Conversions between Python objects and the library's JSON trees (configs, summaries, info
+// dicts, environment states), shared by every binding file of the `neuromod._neuromod` module.
+#ifndef NEUROMOD_PYTHON_CONVERT_H_
+#define NEUROMOD_PYTHON_CONVERT_H_
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "neuromod/core/config.h"
+#include "neuromod/env/space.h"
+
+namespace neuromod::python {
+
+namespace py = pybind11;
+
+// None, bool, int, float, str, dict (str keys), list/tuple, numpy arrays and scalars → JSON.
+// Anything else is a TypeError naming `where` and the offending type.
+Json ToJson(py::handle value, const std::string& where = "value");
+// JSON → plain Python objects (dict, list, int, float, str, bool, None).
+py::object FromJson(const Json& value);
+
+// The numpy dtype of a space's elements.
+py::dtype NumpyDtype(env::DType dtype);
+
+// A new C-contiguous numpy array straight from numpy's C API (what py::array's constructor does,
+// without its per-call shape/stride vectors): the per-step allocation of the stepping paths.
+py::array NewArray(const py::dtype& dtype, int ndim, const py::ssize_t* dims);
+// A read-only view of `data` kept alive by `owner`.
+py::array ReadOnlyView(const py::dtype& dtype, int ndim, const py::ssize_t* dims, const void* data,
+                       py::handle owner);
+
+// The one Python exception type the module adds: a step after the episode ended (or before the
+// first reset). Registered by the module; a subclass of RuntimeError.
+class ResetNeeded : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Sets the Python error for the exception being handled, through pybind11's translators (the
+// module's ResetNeeded, ValueError for invalid_argument, ...).
+void TranslateCurrentException();
+
+// `cls.name(arg)` as a METH_FASTCALL method calling `(self->*Method)(arg)` straight, without
+// pybind11's generic dispatcher (its argument loading and overload resolution cost more than a
+// whole environment step). For the per-step methods only.
+template <class T, class R, R (T::*Method)(py::handle)>
+PyObject* FastUnaryMethod(PyObject* self, PyObject* const* args, Py_ssize_t nargs) {
+  if (nargs != 1) {
+    PyErr_Format(PyExc_TypeError, "expected 1 positional argument, got %zd", nargs);
+    return nullptr;
+  }
+  try {
+    auto* instance = reinterpret_cast<py::detail::instance*>(self);
+    T* object = instance->get_value_and_holder().template value_ptr<T>();
+    if (object == nullptr) {
+      PyErr_SetString(PyExc_TypeError, "the object was not initialised (missing __init__ call?)");
+      return nullptr;
+    }
+    return (object->*Method)(py::handle(args[0])).release().ptr();
+  } catch (...) {
+    TranslateCurrentException();
+    return nullptr;
+  }
+}
+// Installs `function` as method `name` of pybind11 class `cls` (`def` must outlive the class).
+void AddFastMethod(py::handle cls, PyMethodDef* def);
+
+void BindEnvironments(py::module_& m);
+void BindVectorEnv(py::module_& m);  // called by BindEnvironments
+void BindRuns(py::module_& m);
+void BindLifelong(py::module_& m);
+
+}  // namespace neuromod::python
+
+#endif  // NEUROMOD_PYTHON_CONVERT_H_
