@@ -16,6 +16,7 @@ option(NEUROMOD_WERROR "Treat warnings in neuromod's own code as errors" ON)
 
 include(GNUInstallDirs)
 include(cmake/NeuromodDependencies.cmake)
+include(cmake/NeuromodMujoco.cmake)
 include(cmake/NeuromodTargets.cmake)
 
 add_subdirectory(src)

@@ -1,5 +1,6 @@
 file(GLOB_RECURSE _bench_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/neuromod/*_benchmark.cc ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc)
+neuromod_filter_mujoco_sources(_bench_sources)
 if(_bench_sources)
   add_executable(neuromod_benchmarks ${_bench_sources})
   target_link_libraries(neuromod_benchmarks PRIVATE neuromod benchmark::benchmark benchmark::benchmark_main)

@@ -11,6 +11,7 @@ PACKAGES=(
   libpng-dev libcairo2-dev fonts-dejavu-core   # PNG figures with text
   libssl-dev              # SHA-256 in the dataset tests
   libgtest-dev libgmock-dev libbenchmark-dev
+  libmujoco-dev           # MuJoCo 2.2.2 C API: the Half-Cheetah environments (optional in CMake)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -11,6 +11,7 @@ set(NEUROMOD_EXCLUDE_SOURCES_REGEX "" CACHE STRING "Regex of library sources to 
 if(NEUROMOD_EXCLUDE_SOURCES_REGEX)
   list(FILTER _all_sources EXCLUDE REGEX "${NEUROMOD_EXCLUDE_SOURCES_REGEX}")
 endif()
+neuromod_filter_mujoco_sources(_all_sources)
 set(_torch_sources "")
 set(_plain_sources "")
 foreach(src IN LISTS _all_sources)
@@ -48,6 +49,7 @@ target_link_libraries(neuromod PRIVATE neuromod_plain neuromod_torch ${_private_
 target_include_directories(neuromod PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(neuromod PUBLIC NEUROMOD_VERSION="${PROJECT_VERSION}")
+neuromod_link_mujoco(neuromod_plain neuromod)
 set_target_properties(neuromod PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 file(GLOB_RECURSE _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/*.cc)
