@@ -1,5 +1,6 @@
 // `neuromod bench env|ppo`: throughput figures (steps per second) measured in-process.
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -20,22 +21,55 @@ double Seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// A pool of 4096 random actions drawn beforehand: indices below n for a discrete space, vectors
+// uniform inside the bounds (standard normal along unbounded axes) for a box.
+struct ActionPool {
+  ActionPool(const env::Space& space, uint64_t seed) : discrete(space.is_discrete()) {
+    Rng rng(seed);
+    if (discrete) {
+      indices.resize(kSize);
+      for (auto& a : indices) a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(space.n)));
+      return;
+    }
+    dim = static_cast<size_t>(space.numel());
+    values.resize(kSize * dim);
+    for (size_t i = 0; i < values.size(); ++i) {
+      const double lo = space.low_at(static_cast<int64_t>(i % dim));
+      const double hi = space.high_at(static_cast<int64_t>(i % dim));
+      values[i] = static_cast<float>(std::isfinite(lo) && std::isfinite(hi) ? rng.Uniform(lo, hi)
+                                                                            : rng.Normal());
+    }
+  }
+  env::Action At(int64_t i) const {
+    const auto k = static_cast<size_t>(i & (kSize - 1));
+    return discrete ? env::Action::Discrete(indices[k])
+                    : env::Action::Continuous(std::span<const float>(values).subspan(k * dim, dim));
+  }
+  // `copies` consecutive actions starting at i, as one batch.
+  env::ActionBatch Batch(int64_t i, int copies) {
+    const auto k = static_cast<size_t>(i & (kSize - 1)) % (kSize - static_cast<size_t>(copies));
+    const auto n = static_cast<size_t>(copies);
+    if (discrete) return {std::span<int64_t>(indices).subspan(k, n), {}};
+    return {{}, std::span<float>(values).subspan(k * dim, n * dim)};
+  }
+  static constexpr size_t kSize = 4096;
+  bool discrete;
+  size_t dim = 0;
+  std::vector<int64_t> indices;
+  std::vector<float> values;
+};
+
 // Steps a single copy with random actions (drawn beforehand) for about `budget` seconds.
 double SingleStepsPerSecond(env::Environment& e, double budget) {
   std::vector<std::byte> obs(e.observation_space().bytes());
-  std::vector<int64_t> actions(4096);
-  Rng rng(1);
-  for (auto& a : actions)
-    a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(e.action_space().n)));
+  const ActionPool actions(e.action_space(), 1);
   e.Reset(0, obs);
   int64_t steps = 0;
   const auto t0 = Clock::now();
   double elapsed = 0;
   while (elapsed < budget) {
-    for (int i = 0; i < 100000; ++i) {
-      if (e.Step(env::Action::Discrete(actions[static_cast<size_t>(steps & 4095)]), obs).done()) {
-        e.Reset(obs);
-      }
+    for (int i = 0; i < 10000; ++i) {
+      if (e.Step(actions.At(steps), obs).done()) e.Reset(obs);
       ++steps;
     }
     elapsed = Seconds(t0);
@@ -49,16 +83,13 @@ double VectorStepsPerSecond(const std::string& name, const Json& config, int cop
   for (int i = 0; i < copies; ++i) envs.push_back(env::MakeEnvironment(name, config));
   env::VectorEnv vec(std::move(envs));
   vec.Reset(0);
-  const int64_t n = vec.single_action_space().n;
-  std::vector<int64_t> actions(static_cast<size_t>(copies));
-  Rng rng(2);
-  int64_t steps = 0;
+  ActionPool actions(vec.single_action_space(), 2);
+  int64_t steps = 0, batches = 0;
   const auto t0 = Clock::now();
   double elapsed = 0;
   while (elapsed < budget) {
-    for (int i = 0; i < 1000; ++i) {
-      for (auto& a : actions) a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(n)));
-      vec.Step(actions);
+    for (int i = 0; i < 100; ++i) {
+      vec.Step(actions.Batch(batches++ * copies, copies));
       steps += copies;
     }
     elapsed = Seconds(t0);

@@ -34,6 +34,35 @@ std::vector<int64_t> ParseActionList(const std::string& text) {
   return actions;
 }
 
+// Box action spaces: `--actions "v,v,...;v,v,..."`, one vector of `dim` numbers per step.
+std::vector<std::vector<float>> ParseVectorActionList(const std::string& text, int64_t dim) {
+  std::vector<std::vector<float>> actions;
+  for (const auto& vector_text : Split(text, ';')) {
+    if (vector_text.empty()) continue;
+    std::vector<float> values;
+    for (const auto& item : Split(vector_text, ',')) {
+      size_t used = 0;
+      float value = 0;
+      try {
+        value = std::stof(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (item.empty() || used != item.size()) {
+        throw UsageError("--actions: '" + item + "' is not a number; continuous actions are " +
+                         std::to_string(dim) + " comma-separated numbers each, separated by ';'");
+      }
+      values.push_back(value);
+    }
+    if (static_cast<int64_t>(values.size()) != dim) {
+      throw UsageError("--actions: '" + vector_text + "' has " + std::to_string(values.size()) +
+                       " values; this environment's actions have " + std::to_string(dim));
+    }
+    actions.push_back(std::move(values));
+  }
+  return actions;
+}
+
 Json ObservationJson(const env::Space& space, std::span<const std::byte> obs) {
   Json out = Json::array();
   if (space.dtype == env::DType::kUInt8) {
@@ -140,23 +169,36 @@ int EnvCommand(const Args& args) {
   }
 
   if (actions_given) {
-    const std::vector<int64_t> actions = ParseActionList(actions_text);
-    for (int64_t a : actions) {
-      if (act_space.is_discrete() && (a < 0 || a >= act_space.n)) {
-        throw UsageError("--actions: action " + std::to_string(a) + " is out of range for '" +
-                         name + "'; valid actions are 0.." + std::to_string(act_space.n - 1));
+    // Discrete spaces: indices; box spaces: vectors (one Json per step for the records).
+    std::vector<env::Action> actions;
+    std::vector<Json> action_json;
+    std::vector<std::vector<float>> vectors;
+    if (act_space.is_discrete()) {
+      for (int64_t a : ParseActionList(actions_text)) {
+        if (a < 0 || a >= act_space.n) {
+          throw UsageError("--actions: action " + std::to_string(a) + " is out of range for '" +
+                           name + "'; valid actions are 0.." + std::to_string(act_space.n - 1));
+        }
+        actions.push_back(env::Action::Discrete(a));
+        action_json.emplace_back(a);
+      }
+    } else {
+      vectors = ParseVectorActionList(actions_text, act_space.numel());
+      for (const auto& v : vectors) {
+        actions.push_back(env::Action::Continuous(v));
+        action_json.emplace_back(v);
       }
     }
     int64_t t = 0;
     bool episode_over = false;
-    for (int64_t a : actions) {
+    for (size_t i = 0; i < actions.size(); ++i) {
       if (episode_over) {
         instance->Reset(obs);  // auto-reset, continuing the environment's random stream
         t = 0;
       }
-      const env::StepResult r = instance->Step(env::Action::Discrete(a), obs);
+      const env::StepResult r = instance->Step(actions[i], obs);
       Json rec = {{"t", t},
-                  {"action", a},
+                  {"action", action_json[i]},
                   {"reward", r.reward},
                   {"terminated", r.terminated},
                   {"truncated", r.truncated},
