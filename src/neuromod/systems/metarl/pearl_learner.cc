@@ -1,0 +1,132 @@
+#include "neuromod/systems/metarl/pearl_learner.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/torch.h>
+
+#include "neuromod/core/rng.h"
+#include "neuromod/rl/sac/sac_losses.h"
+
+namespace neuromod::metarl {
+namespace {
+using rl::sac::RlkitMlp;
+using rl::sac::RlkitMlpOptions;
+
+std::unique_ptr<torch::optim::Adam> MakeAdam(torch::nn::Module& module, double lr) {
+  return std::make_unique<torch::optim::Adam>(module.parameters(), torch::optim::AdamOptions(lr));
+}
+}  // namespace
+
+PearlLearner::PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t action_dim,
+                           uint64_t seed)
+    : options_(options),
+      obs_dim_(obs_dim),
+      action_dim_(action_dim),
+      generator_(at::make_generator<at::CPUGeneratorImpl>(DeriveSeed(seed, 1))) {
+  const int64_t latent = options.latent_size, net = options.net_size;
+  const int64_t enc = options.encoder_size;
+  at::Generator init = at::make_generator<at::CPUGeneratorImpl>(DeriveSeed(seed, 0));
+  const std::vector<int64_t> hidden = {net, net, net};
+  // launch_experiment.py's construction order: encoder, qf1, qf2, vf, policy.
+  encoder_ =
+      RlkitMlp(RlkitMlpOptions(context_dim(), 2 * latent).hidden_sizes({enc, enc, enc}), init);
+  qf1_ = RlkitMlp(RlkitMlpOptions(obs_dim + action_dim + latent, 1).hidden_sizes(hidden), init);
+  qf2_ = RlkitMlp(RlkitMlpOptions(obs_dim + action_dim + latent, 1).hidden_sizes(hidden), init);
+  vf_ = RlkitMlp(RlkitMlpOptions(obs_dim + latent, 1).hidden_sizes(hidden), init);
+  policy_ = rl::sac::TanhGaussianPolicy(
+      rl::sac::TanhGaussianPolicyOptions(obs_dim + latent, action_dim).hidden_sizes(hidden), init);
+  target_vf_ = RlkitMlp(RlkitMlpOptions(obs_dim + latent, 1).hidden_sizes(hidden), init);
+  rl::sac::HardUpdate(*vf_, *target_vf_);  // vf.copy()
+  for (auto& p : target_vf_->parameters()) p.set_requires_grad(false);
+  policy_opt_ = MakeAdam(*policy_, options.policy_lr);
+  qf1_opt_ = MakeAdam(*qf1_, options.qf_lr);
+  qf2_opt_ = MakeAdam(*qf2_, options.qf_lr);
+  vf_opt_ = MakeAdam(*vf_, options.vf_lr);
+  context_opt_ = MakeAdam(*encoder_, options.context_lr);
+}
+
+GaussianPosterior PearlLearner::InferPosterior(const torch::Tensor& context) {
+  const int64_t tasks = context.size(0), n = context.size(1);
+  if (n == 0) return UnitPrior(tasks, options_.latent_size);
+  const torch::Tensor params =
+      encoder_->forward(context.reshape({tasks * n, context_dim()})).view({tasks, n, -1});
+  return PosteriorFromEncoderOutput(params, options_.latent_size);
+}
+
+PearlLosses PearlLearner::TrainStep(const PearlBatch& batch) {
+  const int64_t t = batch.obs.size(0), b = batch.obs.size(1);
+  // 1. Posterior and z, one per task, repeated for its B samples.
+  const GaussianPosterior posterior = InferPosterior(batch.context);
+  const torch::Tensor z = SampleLatent(posterior, generator_);
+  const torch::Tensor task_z = z.repeat_interleave(b, 0);  // [T·B, latent]
+  const torch::Tensor task_z_detached = task_z.detach();
+  const torch::Tensor obs = batch.obs.reshape({t * b, obs_dim_});
+  const torch::Tensor actions = batch.actions.reshape({t * b, action_dim_});
+  const torch::Tensor next_obs = batch.next_obs.reshape({t * b, obs_dim_});
+  const torch::Tensor rewards = batch.rewards.reshape({t * b, 1});
+  const torch::Tensor terminals = batch.terminals.reshape({t * b, 1});
+
+  // 2. Forward passes.
+  const rl::sac::TanhGaussianOutput pi =
+      policy_->forward(torch::cat({obs, task_z_detached}, 1), generator_);
+  const torch::Tensor q1_pred = qf1_->forward(torch::cat({obs, actions, task_z}, 1));
+  const torch::Tensor q2_pred = qf2_->forward(torch::cat({obs, actions, task_z}, 1));
+  const torch::Tensor v_pred = vf_->forward(torch::cat({obs, task_z_detached}, 1));
+  torch::Tensor target_v;
+  {
+    torch::NoGradGuard no_grad;
+    target_v = target_vf_->forward(torch::cat({next_obs, task_z}, 1));
+  }
+
+  // 3. Encoder (KL + critic) and critic steps.
+  context_opt_->zero_grad();
+  const torch::Tensor kl_div = KlToUnitPrior(posterior);
+  (options_.kl_lambda * kl_div).backward({}, /*retain_graph=*/true);
+  qf1_opt_->zero_grad();
+  qf2_opt_->zero_grad();
+  const torch::Tensor q_target =
+      rl::sac::QTarget(rewards, terminals, target_v, options_.reward_scale, options_.discount);
+  const torch::Tensor qf_loss = rl::sac::TwinQLoss(q1_pred, q2_pred, q_target);
+  qf_loss.backward();
+  qf1_opt_->step();
+  qf2_opt_->step();
+  context_opt_->step();
+
+  // 4. Value step against the updated critics.
+  const torch::Tensor new_in = torch::cat({obs, pi.action, task_z_detached}, 1);
+  const torch::Tensor min_q_new = torch::min(qf1_->forward(new_in), qf2_->forward(new_in));
+  const torch::Tensor vf_loss = rl::sac::VLoss(v_pred, rl::sac::VTarget(min_q_new, pi.log_prob));
+  vf_opt_->zero_grad();
+  vf_loss.backward();
+  vf_opt_->step();
+  rl::sac::SoftUpdate(*vf_, *target_vf_, options_.soft_target_tau);
+
+  // 5. Policy step.
+  const rl::sac::PolicyLossTerms policy_loss =
+      rl::sac::PolicyLoss(pi.log_prob, min_q_new, pi.mean, pi.log_std,
+                          options_.policy_mean_reg_weight, options_.policy_std_reg_weight);
+  policy_opt_->zero_grad();
+  policy_loss.total.backward();
+  policy_opt_->step();
+
+  PearlLosses out;
+  out.qf_loss = qf_loss.item<double>();
+  out.vf_loss = vf_loss.item<double>();
+  out.policy_loss = policy_loss.total.item<double>();
+  out.kl_div = kl_div.item<double>();
+  out.z_mean_abs = posterior.mean[0].abs().mean().item<double>();
+  out.z_variance = posterior.variance[0].mean().item<double>();
+  return out;
+}
+
+void PearlLearner::Act(std::span<const float> obs, const torch::Tensor& z, bool deterministic,
+                       std::span<float> action) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor o =
+      torch::from_blob(const_cast<float*>(obs.data()), {1, obs_dim_}, torch::kFloat);
+  const rl::sac::TanhGaussianOutput out =
+      policy_->forward(torch::cat({o, z.reshape({1, -1})}, 1), generator_, deterministic);
+  const float* a = out.action.data_ptr<float>();
+  std::copy(a, a + action_dim_, action.begin());
+}
+
+}  // namespace neuromod::metarl

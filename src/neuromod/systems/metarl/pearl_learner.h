@@ -1,0 +1,95 @@
+// PEARL's networks and its gradient step (thesis §4.3.3, Algorithm 2 lines 11-21), exactly in
+// the order of oyster's `PEARLSoftActorCritic._take_step` (katerakelly/oyster 44e20fd,
+// `rlkit/torch/sac/sac.py`; identical in dlpbc/nm-metarl e90252a):
+//   1. posterior q(z|c) from the context batch, z ~ q (reparameterised), repeated per sample;
+//   2. policy on [s, z̄] (z detached): ã, log π(ã); Q1, Q2 on [s, a, z] (z NOT detached: the
+//      encoder learns through the critics), V on [s, z̄], target V̄ on [s', z] without gradient;
+//   3. encoder gradient ← λ KL(q(z|c) || N(0, I)) + the twin-Q loss; Q1, Q2 and encoder Adam
+//      steps;
+//   4. min(Q1, Q2)(s, ã, z̄) with the *updated* critics; V loss against min Q − log π; V step;
+//      V̄ ← (1 − τ) V̄ + τ V;
+//   5. policy loss mean(log π − min Q) + 1e-3 mean(μ²) + 1e-3 mean(log σ²); policy step.
+// Networks (launch_experiment.py): encoder rlkit MLP [200]×3 → 2·latent on (s, a, r); Q1, Q2
+// [300]×3 on (s, a, z); V and V̄ [300]×3 on (s, z) (V̄ starts as a copy of V); the policy a
+// tanh-Gaussian [300]×3 on (s, z). Every initial weight is drawn from one generator seeded from
+// the run seed, networks in that construction order. Adam everywhere, learning rates 3e-4.
+#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_LEARNER_H_
+#define NEUROMOD_SYSTEMS_METARL_PEARL_LEARNER_H_
+
+#include <ATen/core/Generator.h>
+#include <torch/nn/module.h>
+#include <torch/optim/adam.h>
+
+#include <memory>
+#include <span>
+
+#include "neuromod/rl/sac/rlkit_mlp.h"
+#include "neuromod/rl/sac/tanh_gaussian_policy.h"
+#include "neuromod/systems/metarl/pearl_options.h"
+#include "neuromod/systems/metarl/pearl_posterior.h"
+
+namespace neuromod::metarl {
+
+// One gradient step's data: T tasks × B transitions, and T × N context transitions.
+struct PearlBatch {
+  torch::Tensor obs;        // [T, B, obs]
+  torch::Tensor actions;    // [T, B, act]
+  torch::Tensor rewards;    // [T, B, 1] (unscaled env rewards)
+  torch::Tensor next_obs;   // [T, B, obs]
+  torch::Tensor terminals;  // [T, B, 1]
+  torch::Tensor context;    // [T, N, obs + act + 1]
+};
+
+struct PearlLosses {
+  double qf_loss = 0.0;
+  double vf_loss = 0.0;
+  double policy_loss = 0.0;
+  double kl_div = 0.0;
+  double z_mean_abs = 0.0;  // mean |μ| of task 0's posterior (oyster's "Z mean train")
+  double z_variance = 0.0;  // mean σ² of task 0's posterior
+};
+
+class PearlLearner {
+ public:
+  PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t action_dim, uint64_t seed);
+
+  // Algorithm 2, lines 13-21 for one sampled batch.
+  PearlLosses TrainStep(const PearlBatch& batch);
+
+  // q(z|c) for contexts [T, N, obs + act + 1] (N may be 0: the prior).
+  GaussianPosterior InferPosterior(const torch::Tensor& context);
+  torch::Tensor SampleZ(const GaussianPosterior& posterior) {
+    return SampleLatent(posterior, generator_);
+  }
+  // One action for one observation with latent z [1, latent], into `action` (act values in
+  // [-1, 1]); stochastic unless `deterministic`.
+  void Act(std::span<const float> obs, const torch::Tensor& z, bool deterministic,
+           std::span<float> action);
+
+  int64_t obs_dim() const { return obs_dim_; }
+  int64_t action_dim() const { return action_dim_; }
+  int64_t context_dim() const { return obs_dim_ + action_dim_ + 1; }
+  const PearlOptions& options() const { return options_; }
+
+  rl::sac::RlkitMlp& encoder() { return encoder_; }
+  rl::sac::TanhGaussianPolicy& policy() { return policy_; }
+  rl::sac::RlkitMlp& qf1() { return qf1_; }
+  rl::sac::RlkitMlp& qf2() { return qf2_; }
+  rl::sac::RlkitMlp& vf() { return vf_; }
+  rl::sac::RlkitMlp& target_vf() { return target_vf_; }
+  at::Generator& generator() { return generator_; }
+
+ private:
+  PearlOptions options_;
+  int64_t obs_dim_;
+  int64_t action_dim_;
+  at::Generator generator_;
+  rl::sac::RlkitMlp encoder_{nullptr};
+  rl::sac::RlkitMlp qf1_{nullptr}, qf2_{nullptr}, vf_{nullptr}, target_vf_{nullptr};
+  rl::sac::TanhGaussianPolicy policy_{nullptr};
+  std::unique_ptr<torch::optim::Adam> policy_opt_, qf1_opt_, qf2_opt_, vf_opt_, context_opt_;
+};
+
+}  // namespace neuromod::metarl
+
+#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_LEARNER_H_
