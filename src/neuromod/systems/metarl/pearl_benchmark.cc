@@ -130,8 +130,8 @@ void BM_PearlMatmulFloor(benchmark::State& state) {
     g.Mlp(mc, encoder, true, false);
     g.Mlp(m, policy, true, false);
     for (int k = 0; k < 2; ++k) {
-      g.Mlp(m, q, true, false);  // Q(s, a, z): critic loss
-      g.Mlp(m, q, true, true);   // Q(s, ã, z̄): V target and policy loss, gradient to ã
+      g.Mlp(m, q, true, true);  // Q(s, a, z): critic loss, gradient to z (the encoder)
+      g.Mlp(m, q, true, true);  // Q(s, ã, z̄): V target and policy loss, gradient to ã
     }
     g.Mlp(m, v, true, false);   // V
     g.Mlp(m, v, false, false);  // target V
