@@ -5,9 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/envs/mujoco/model_file.h"
 
 namespace neuromod::envs::mujoco {
 namespace {
@@ -239,6 +243,34 @@ TEST(HalfCheetah, BadConfigsAreConfigErrorsNamingTheKey) {
   expect_error("cheetah-vel", {{"task_index", 3}}, "task_index");  // needs task_set pearl
   expect_error("cheetah-vel", {{"task_set", "pearl"}, {"task_index", 130}}, "task_index");
   expect_error("cheetah-dir", {{"model_file", "/nonexistent/cheetah.xml"}}, "/nonexistent");
+}
+
+TEST(HalfCheetahModel, IsFoundThroughNeuromodConfigDirAndOtherModelsAreRejected) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "neuromod_mujoco_model_test";
+  fs::create_directories(dir / "assets");
+  // A valid MJCF that is not a Half-Cheetah (one free body).
+  {
+    std::ofstream out(dir / "assets" / "half_cheetah.xml");
+    out << "<mujoco><worldbody><body name='ball'><freejoint/>"
+           "<geom type='sphere' size='0.1'/></body></worldbody></mujoco>";
+  }
+  ::setenv("NEUROMOD_CONFIG_DIR", dir.c_str(), 1);
+  EXPECT_EQ(FindConfigFile("assets/half_cheetah.xml"),
+            (dir / "assets" / "half_cheetah.xml").string());
+  try {
+    Make(CheetahTask::kDirection);
+    FAIL() << "a non-cheetah model was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a Half-Cheetah model"), std::string::npos)
+        << e.what();
+  }
+  ::unsetenv("NEUROMOD_CONFIG_DIR");
+  fs::remove_all(dir);
+  // Without the variable the source tree's configs/ is used.
+  EXPECT_NE(FindConfigFile("assets/half_cheetah.xml").find("configs/assets/half_cheetah.xml"),
+            std::string::npos);
+  EXPECT_THROW(FindConfigFile("assets/no_such_model.xml"), ConfigError);
 }
 
 TEST(HalfCheetah, RendersAStickFigure) {
