@@ -29,7 +29,12 @@ void BM_PearlPointRobotLearning(benchmark::State& state) {
   for (auto _ : state) {
     PearlAlgorithm pearl(o, 0);
     const double before = pearl.EvaluateTasks(pearl.eval_tasks());
-    for (int64_t i = 0; i < iterations; ++i) pearl.RunIteration();
+    PearlIterationStats last;
+    for (int64_t i = 0; i < iterations; ++i) last = pearl.RunIteration();
+    state.counters["last_qf_loss"] = last.last_losses.qf_loss;
+    state.counters["last_kl_div"] = last.last_losses.kl_div;
+    state.counters["last_z_variance"] = last.last_losses.z_variance;
+    state.counters["last_z_mean_abs"] = last.last_losses.z_mean_abs;
     state.counters["test_return_before"] = before;
     state.counters["test_return_after"] = pearl.EvaluateTasks(pearl.eval_tasks());
     const MetaTestResult test = pearl.MetaTest(pearl.eval_tasks(), 5);
@@ -41,6 +46,7 @@ void BM_PearlPointRobotLearning(benchmark::State& state) {
 BENCHMARK(BM_PearlPointRobotLearning)
     ->Args({60, 0})
     ->Args({8, 1})
+    ->Args({8, 0})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
