@@ -24,12 +24,10 @@ Json TaskConfig(const Json& base, int64_t task) {
   return config;
 }
 
+}  // namespace
+
 // Observation/action sizes and the task count of the task set, from one probe instance.
-struct Probe {
-  int64_t obs_dim = 0, action_dim = 0, num_tasks = 0;
-  env::Space action_space;
-};
-Probe ProbeEnvironment(const PearlOptions& o) {
+PearlAlgorithm::Probe PearlAlgorithm::ProbeEnvironment(const PearlOptions& o) {
   auto e = env::MakeEnvironment(o.env, TaskConfig(o.env_config, 0));
   Probe p;
   if (e->action_space().is_discrete() || e->observation_space().dtype != env::DType::kFloat32) {
@@ -47,19 +45,19 @@ Probe ProbeEnvironment(const PearlOptions& o) {
   p.num_tasks = d.at("num_tasks").get<int64_t>();
   return p;
 }
-}  // namespace
 
 PearlAlgorithm::PearlAlgorithm(const PearlOptions& options, uint64_t seed)
+    : PearlAlgorithm(options, seed, ProbeEnvironment(options)) {}
+
+PearlAlgorithm::PearlAlgorithm(const PearlOptions& options, uint64_t seed, const Probe& probe)
     : options_(options),
       seed_(seed),
-      learner_(options, ProbeEnvironment(options).obs_dim, ProbeEnvironment(options).action_dim,
-               seed),
+      learner_(options, probe.obs_dim, probe.action_dim, seed),
+      action_space_(probe.action_space),
+      obs_dim_(probe.obs_dim),
+      action_dim_(probe.action_dim),
+      num_tasks_(probe.num_tasks),
       rng_(DeriveSeed(seed, 2)) {
-  const Probe probe = ProbeEnvironment(options);
-  obs_dim_ = probe.obs_dim;
-  action_dim_ = probe.action_dim;
-  action_space_ = probe.action_space;
-  num_tasks_ = probe.num_tasks;
   for (int64_t i = 0; i < std::min(options.num_train_tasks, num_tasks_); ++i) {
     train_tasks_.push_back(i);
   }

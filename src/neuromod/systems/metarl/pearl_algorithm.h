@@ -88,6 +88,12 @@ class PearlAlgorithm {
     std::vector<float> obs, actions, rewards, next_obs, terminals;
     int64_t length = 0;
   };
+  struct Probe {
+    int64_t obs_dim = 0, action_dim = 0, num_tasks = 0;
+    env::Space action_space;
+  };
+  PearlAlgorithm(const PearlOptions& options, uint64_t seed, const Probe& probe);
+  static Probe ProbeEnvironment(const PearlOptions& options);
   std::unique_ptr<env::Environment> MakeTaskEnv(int64_t task);
   // One trajectory with latent z; when `context` is given the transitions are appended to it
   // as (o, a, r) rows.

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "neuromod/core/error.h"
+#include "neuromod/env/registry.h"
 #include "neuromod/systems/metarl/pearl_algorithm.h"
 #include "neuromod/systems/metarl/pearl_posterior.h"
 
@@ -126,6 +128,28 @@ TEST(PearlAlgorithm, MiniatureRunCollectsAsOysterDoesAndIsDeterministic) {
     for (double r : task) EXPECT_LT(r, 0.0);  // −distance every step
   }
   EXPECT_TRUE(std::isfinite(a.EvaluateTasks(a.eval_tasks())));
+}
+
+TEST(PearlOptions, BadConfigsAreConfigErrorsNamingTheKey) {
+  auto expect_error = [](const Json& config, const std::string& key) {
+    try {
+      PearlSchema().Parse(config);
+      FAIL() << config.dump();
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error({{"env", "ant-dir"}}, "env");
+  expect_error({{"meta_batch", 0}}, "meta_batch");
+  expect_error({{"embedding_batch_size", 100}, {"embedding_mini_batch_size", 30}},
+               "embedding_mini_batch_size");
+  EXPECT_THROW(PearlPreset("humanoid-dir"), ConfigError);
+  // A cheetah without PEARL's task set has no task indices.
+  if (env::EnvironmentRegistry::Global().entries().count("cheetah-vel")) {
+    PearlOptions o = PearlPreset("cheetah-vel");
+    o.env_config = Json::object();
+    EXPECT_THROW(PearlAlgorithm(o, 0), ConfigError);
+  }
 }
 
 }  // namespace
