@@ -24,6 +24,9 @@ if(NEUROMOD_WITH_MUJOCO)
   add_library(neuromod_mujoco INTERFACE IMPORTED)
   target_include_directories(neuromod_mujoco SYSTEM INTERFACE ${NEUROMOD_MUJOCO_INCLUDE_DIR})
   target_link_libraries(neuromod_mujoco INTERFACE ${NEUROMOD_MUJOCO_LIBRARY})
+elseif(_neuromod_mujoco_found)
+  message(STATUS "neuromod: MuJoCo found but NEUROMOD_WITH_MUJOCO=OFF; the physics environments "
+                 "cheetah-dir and cheetah-vel and their tests are left out")
 else()
   message(WARNING "neuromod: MuJoCo NOT found (Debian package libmujoco-dev); the physics "
                   "environments cheetah-dir and cheetah-vel and their tests are left out")
