@@ -13,7 +13,7 @@
 #include <torch/torch.h>
 
 #include "neuromod/nn/blas.h"
-#include "neuromod/rl/blas_threads.h"
+#include "neuromod/nn/runtime.h"
 #include "neuromod/rl/sac/replay_buffer.h"
 #include "neuromod/systems/metarl/pearl_learner.h"
 
@@ -22,7 +22,7 @@ namespace {
 
 const bool kSingleThread = [] {
   torch::set_num_threads(1);
-  rl::SetBlasThreads(1);
+  nn::SetBlasThreads(1);
   return true;
 }();
 

@@ -6,7 +6,7 @@
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
-#include "neuromod/rl/blas_threads.h"
+#include "neuromod/nn/runtime.h"
 #include "neuromod/systems/metarl/pearl_algorithm.h"
 
 namespace neuromod::metarl {
@@ -14,7 +14,7 @@ namespace {
 
 void BM_PearlPointRobotLearning(benchmark::State& state) {
   torch::set_num_threads(1);
-  rl::SetBlasThreads(1);
+  nn::SetBlasThreads(1);
   PearlOptions o = PearlPreset("point-robot");
   o.net_size = 64;
   o.encoder_size = 64;
