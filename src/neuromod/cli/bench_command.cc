@@ -1,6 +1,5 @@
 // `neuromod bench env|ppo`: throughput figures (steps per second) measured in-process.
 #include <chrono>
-#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -8,6 +7,7 @@
 #include "neuromod/cli/commands.h"
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/env/random_actions.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/env/vector_env.h"
 #include "neuromod/lifelong/agent.h"
@@ -21,55 +21,29 @@ double Seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// A pool of 4096 random actions drawn beforehand: indices below n for a discrete space, vectors
-// uniform inside the bounds (standard normal along unbounded axes) for a box.
-struct ActionPool {
-  ActionPool(const env::Space& space, uint64_t seed) : discrete(space.is_discrete()) {
-    Rng rng(seed);
-    if (discrete) {
-      indices.resize(kSize);
-      for (auto& a : indices) a = static_cast<int64_t>(rng.Below(static_cast<uint64_t>(space.n)));
-      return;
-    }
-    dim = static_cast<size_t>(space.numel());
-    values.resize(kSize * dim);
-    for (size_t i = 0; i < values.size(); ++i) {
-      const double lo = space.low_at(static_cast<int64_t>(i % dim));
-      const double hi = space.high_at(static_cast<int64_t>(i % dim));
-      values[i] = static_cast<float>(std::isfinite(lo) && std::isfinite(hi) ? rng.Uniform(lo, hi)
-                                                                            : rng.Normal());
-    }
-  }
-  env::Action At(int64_t i) const {
-    const auto k = static_cast<size_t>(i & (kSize - 1));
-    return discrete ? env::Action::Discrete(indices[k])
-                    : env::Action::Continuous(std::span<const float>(values).subspan(k * dim, dim));
-  }
-  // `copies` consecutive actions starting at i, as one batch.
-  env::ActionBatch Batch(int64_t i, int copies) {
-    const auto k = static_cast<size_t>(i & (kSize - 1)) % (kSize - static_cast<size_t>(copies));
-    const auto n = static_cast<size_t>(copies);
-    if (discrete) return {std::span<int64_t>(indices).subspan(k, n), {}};
-    return {{}, std::span<float>(values).subspan(k * dim, n * dim)};
-  }
-  static constexpr size_t kSize = 4096;
-  bool discrete;
-  size_t dim = 0;
-  std::vector<int64_t> indices;
-  std::vector<float> values;
-};
-
-// Steps a single copy with random actions (drawn beforehand) for about `budget` seconds.
+// Steps a single copy with random actions (4096 drawn beforehand, discrete or continuous) for
+// about `budget` seconds.
 double SingleStepsPerSecond(env::Environment& e, double budget) {
   std::vector<std::byte> obs(e.observation_space().bytes());
-  const ActionPool actions(e.action_space(), 1);
+  std::vector<int64_t> discrete;
+  std::vector<float> continuous;
+  env::RandomActions random(e.action_space(), 1);
+  random.Fill(4096, discrete, continuous);
+  const size_t dim =
+      e.action_space().is_discrete() ? 0 : static_cast<size_t>(e.action_space().numel());
+  auto action = [&](int64_t k) {
+    const size_t i = static_cast<size_t>(k & 4095);
+    return dim == 0
+               ? env::Action::Discrete(discrete[i])
+               : env::Action::Continuous(std::span<const float>(continuous).subspan(i * dim, dim));
+  };
   e.Reset(0, obs);
   int64_t steps = 0;
   const auto t0 = Clock::now();
   double elapsed = 0;
   while (elapsed < budget) {
     for (int i = 0; i < 10000; ++i) {
-      if (e.Step(actions.At(steps), obs).done()) e.Reset(obs);
+      if (e.Step(action(steps), obs).done()) e.Reset(obs);
       ++steps;
     }
     elapsed = Seconds(t0);
@@ -83,13 +57,15 @@ double VectorStepsPerSecond(const std::string& name, const Json& config, int cop
   for (int i = 0; i < copies; ++i) envs.push_back(env::MakeEnvironment(name, config));
   env::VectorEnv vec(std::move(envs));
   vec.Reset(0);
-  ActionPool actions(vec.single_action_space(), 2);
-  int64_t steps = 0, batches = 0;
+  env::RandomActions random(vec.single_action_space(), 2);
+  std::vector<int64_t> discrete;
+  std::vector<float> continuous;
+  int64_t steps = 0;
   const auto t0 = Clock::now();
   double elapsed = 0;
   while (elapsed < budget) {
     for (int i = 0; i < 100; ++i) {
-      vec.Step(actions.Batch(batches++ * copies, copies));
+      vec.Step(random.Fill(copies, discrete, continuous));
       steps += copies;
     }
     elapsed = Seconds(t0);
