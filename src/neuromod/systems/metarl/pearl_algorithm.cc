@@ -291,9 +291,9 @@ double PearlAlgorithm::EvaluateTasks(std::span<const int64_t> tasks) {
   return tasks.empty() ? 0.0 : total / static_cast<double>(tasks.size());
 }
 
-MetaTestResult PearlAlgorithm::MetaTest(std::span<const int64_t> tasks, int64_t num_trajs) {
+PearlMetaTestResult PearlAlgorithm::MetaTest(std::span<const int64_t> tasks, int64_t num_trajs) {
   torch::NoGradGuard no_grad;
-  MetaTestResult result;
+  PearlMetaTestResult result;
   result.mean_per_trajectory.assign(static_cast<size_t>(num_trajs), 0.0);
   std::vector<float> context;
   for (int64_t task : tasks) {

@@ -48,7 +48,7 @@ struct PearlIterationStats {
   PearlLosses last_losses;
 };
 
-struct MetaTestResult {
+struct PearlMetaTestResult {
   std::vector<int64_t> tasks;
   std::vector<std::vector<double>> returns;  // [task][trajectory]
   std::vector<double> mean_per_trajectory;   // averaged over tasks
@@ -74,7 +74,7 @@ class PearlAlgorithm {
 
   // oyster's per-iteration test metric (mean over `tasks` of the final trajectory's return).
   double EvaluateTasks(std::span<const int64_t> tasks);
-  MetaTestResult MetaTest(std::span<const int64_t> tasks, int64_t num_trajs);
+  PearlMetaTestResult MetaTest(std::span<const int64_t> tasks, int64_t num_trajs);
 
   const std::vector<int64_t>& train_tasks() const { return train_tasks_; }
   const std::vector<int64_t>& eval_tasks() const { return eval_tasks_; }

@@ -37,7 +37,7 @@ void BM_PearlPointRobotLearning(benchmark::State& state) {
     state.counters["last_z_mean_abs"] = last.last_losses.z_mean_abs;
     state.counters["test_return_before"] = before;
     state.counters["test_return_after"] = pearl.EvaluateTasks(pearl.eval_tasks());
-    const MetaTestResult test = pearl.MetaTest(pearl.eval_tasks(), 5);
+    const PearlMetaTestResult test = pearl.MetaTest(pearl.eval_tasks(), 5);
     for (size_t n = 0; n < test.mean_per_trajectory.size(); ++n) {
       state.counters["metatest_traj" + std::to_string(n)] = test.mean_per_trajectory[n];
     }
