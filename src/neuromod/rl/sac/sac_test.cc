@@ -193,5 +193,97 @@ TEST(SacLosses, SoftTargetUpdateIsPolyakAveraging) {
   EXPECT_EQ(target->bias[0].item<float>(), 2.0f);
 }
 
+// PEARL's neuromodulated actor (nm_oyster NMTanhGaussianPolicy on NMMlp): parameter names,
+// rlkit initialisation of the three sub-layers, the soft-gated forward pass by hand, and the
+// gate's gradients against central finite differences.
+TEST(NMActor, StructureAndRlkitInitialisation) {
+  TanhGaussianPolicy policy(TanhGaussianPolicyOptions(7, 2).hidden_sizes({16, 9}).nm_size(4),
+                            Gen(3));
+  EXPECT_TRUE(policy->neuromodulated());
+  ASSERT_EQ(policy->nm_hidden().size(), 2u);
+  const auto named = policy->named_parameters();
+  for (const char* key : {"fc0.std.weight", "fc0.in_nm.weight", "fc0.out_nm.bias", "fc1.std.weight",
+                          "last_fc.weight", "last_fc_log_std.bias"}) {
+    EXPECT_TRUE(named.contains(key)) << key;
+  }
+  // fanin_init bound 1/sqrt(size(0)): W_s [16, 7] → 1/4, W_g [4, 7] → 1/2, W_m [16, 4] → 1/4.
+  auto max_abs = [&](const char* key) { return named[key].abs().max().item<double>(); };
+  EXPECT_LE(max_abs("fc0.std.weight"), 0.25);
+  EXPECT_GT(max_abs("fc0.std.weight"), 0.15);  // not a narrower init
+  EXPECT_LE(max_abs("fc0.in_nm.weight"), 0.5);
+  EXPECT_GT(max_abs("fc0.in_nm.weight"), 0.25);
+  EXPECT_LE(max_abs("fc0.out_nm.weight"), 0.25);
+  // fc1: W_s [9, 16] → 1/3, W_g [4, 16] → 1/2, W_m [9, 4] → 1/3.
+  EXPECT_LE(max_abs("fc1.std.weight"), 1.0 / 3.0);
+  EXPECT_LE(max_abs("fc1.out_nm.weight"), 1.0 / 3.0);
+  for (const char* bias : {"fc0.std.bias", "fc0.in_nm.bias", "fc0.out_nm.bias", "fc1.std.bias",
+                           "fc1.in_nm.bias", "fc1.out_nm.bias"}) {
+    EXPECT_TRUE(torch::all(named[bias] == 0.1f).item<bool>()) << bias;
+  }
+  EXPECT_LE(max_abs("last_fc.weight"), 1e-3);
+  EXPECT_LE(max_abs("last_fc_log_std.bias"), 1e-3);
+  // The standard actor of the same shape has no NM sub-layers.
+  TanhGaussianPolicy standard(TanhGaussianPolicyOptions(7, 2).hidden_sizes({16, 9}), Gen(3));
+  EXPECT_FALSE(standard->neuromodulated());
+  EXPECT_TRUE(standard->named_parameters().contains("fc0.weight"));
+}
+
+TEST(NMActor, SoftGatedTrunkByHand) {
+  TanhGaussianPolicy policy(TanhGaussianPolicyOptions(2, 1).hidden_sizes({2}).nm_size(1), Gen(0));
+  auto& layer = policy->nm_hidden()[0];
+  {
+    torch::NoGradGuard no_grad;
+    layer->std_layer->weight.copy_(T({1, 0, 0, 1}, {2, 2}));
+    layer->std_layer->bias.fill_(0.0f);
+    layer->in_nm->weight.copy_(T({1, 1}, {1, 2}));
+    layer->in_nm->bias.fill_(0.0f);
+    layer->out_nm->weight.copy_(T({1, -1}, {2, 1}));
+    layer->out_nm->bias.fill_(0.0f);
+  }
+  // x = (1, 2): a = W_s x = (1, 2); h_m = ReLU(1 + 2) = 3; g = tanh(3, −3) = (0.9950548,
+  // −0.9950548); y = ReLU(a ⊙ g) = ReLU(0.9950548, −1.9901097) = (0.9950548, 0).
+  const torch::Tensor y = policy->Trunk(T({1, 2}, {1, 2}));
+  EXPECT_NEAR(y[0][0].item<float>(), 0.9950548f, 1e-6);
+  EXPECT_EQ(y[0][1].item<float>(), 0.0f);
+}
+
+TEST(NMActor, GateGradientsMatchFiniteDifferences) {
+  TanhGaussianPolicy policy(TanhGaussianPolicyOptions(3, 2).hidden_sizes({5, 5, 5}).nm_size(3),
+                            Gen(11));
+  policy->to(torch::kDouble);
+  const torch::Tensor x =
+      torch::tensor({0.3, -0.7, 1.1, -0.2, 0.5, 0.9}, torch::kDouble).reshape({2, 3});
+  const torch::Tensor weights = torch::tensor({1.0, -2.0}, torch::kDouble);
+  at::Generator g = Gen(0);
+  // A scalar of the deterministic outputs: Σ mean·w + Σ log σ (both heads on the NM trunk).
+  auto objective = [&] {
+    const TanhGaussianOutput out = policy->forward(x, g, /*deterministic=*/true);
+    return (out.mean * weights).sum() + out.log_std.sum();
+  };
+  policy->zero_grad();
+  objective().backward();
+  const auto named = policy->named_parameters();
+  int checked = 0;
+  for (const char* key : {"fc0.in_nm.weight", "fc1.out_nm.weight", "fc2.out_nm.bias",
+                          "fc1.in_nm.bias", "fc0.std.weight"}) {
+    torch::Tensor p = named[key];
+    const torch::Tensor grad = p.grad().clone();
+    EXPECT_GT(grad.abs().max().item<double>(), 0.0) << key << ": the soft gate passes gradients";
+    auto flat = p.view({-1});
+    for (int64_t i = 0; i < flat.numel(); ++i) {
+      const double h = 1e-6, saved = flat[i].item<double>();
+      torch::NoGradGuard no_grad;
+      flat[i] = saved + h;
+      const double up = objective().item<double>();
+      flat[i] = saved - h;
+      const double down = objective().item<double>();
+      flat[i] = saved;
+      EXPECT_NEAR(grad.view({-1})[i].item<double>(), (up - down) / (2 * h), 1e-6) << key << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 40);
+}
+
 }  // namespace
 }  // namespace neuromod::rl::sac

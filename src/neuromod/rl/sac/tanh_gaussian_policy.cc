@@ -19,14 +19,33 @@ torch::Tensor TanhGaussianLogProb(const torch::Tensor& pre_tanh, const torch::Te
   return (normal - correction).sum(1, /*keepdim=*/true);
 }
 
+nn::NMLinear MakeNMHiddenLayer(int64_t in, int64_t out, int64_t nm_size, at::Generator& generator,
+                               double bias_value) {
+  nn::NMLinear layer(nn::NMLinearOptions(in, out, nm_size).gate(nn::NMGate::kSoft), generator);
+  torch::NoGradGuard no_grad;
+  // NMMlp: hidden_init on std, in_nm, out_nm weights (in that order), then the biases filled.
+  for (torch::nn::Linear* sub : {&layer->std_layer, &layer->in_nm, &layer->out_nm}) {
+    FaninInit((*sub)->weight, generator);
+  }
+  for (torch::nn::Linear* sub : {&layer->std_layer, &layer->in_nm, &layer->out_nm}) {
+    (*sub)->bias.fill_(bias_value);
+  }
+  return layer;
+}
+
 TanhGaussianPolicyImpl::TanhGaussianPolicyImpl(const TanhGaussianPolicyOptions& options,
                                                at::Generator generator)
     : options_(options) {
   int64_t in = options.input_size();
   for (size_t i = 0; i < options.hidden_sizes().size(); ++i) {
     const int64_t out = options.hidden_sizes()[i];
-    hidden_.push_back(
-        register_module("fc" + std::to_string(i), MakeHiddenLinear(in, out, generator)));
+    const std::string name = "fc" + std::to_string(i);
+    if (options.nm_size() > 0) {
+      nm_hidden_.push_back(
+          register_module(name, MakeNMHiddenLayer(in, out, options.nm_size(), generator)));
+    } else {
+      hidden_.push_back(register_module(name, MakeHiddenLinear(in, out, generator)));
+    }
     in = out;
   }
   mean_ = register_module("last_fc",
@@ -38,6 +57,7 @@ TanhGaussianPolicyImpl::TanhGaussianPolicyImpl(const TanhGaussianPolicyOptions& 
 torch::Tensor TanhGaussianPolicyImpl::Trunk(const torch::Tensor& input) {
   torch::Tensor h = input;
   for (auto& layer : hidden_) h = torch::relu(layer(h));
+  for (auto& layer : nm_hidden_) h = layer(h);  // NMLinear's output is already ReLU(a ⊙ g)
   return h;
 }
 

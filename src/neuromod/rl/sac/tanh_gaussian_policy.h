@@ -7,7 +7,13 @@
 //   - log π(a) = Σ_i [log N(u_i; μ_i, σ_i) − log(1 − a_i² + 1e-6)] (the tanh change of
 //     variables with rlkit's ε = 1e-6);
 //   - deterministic: a = tanh(μ).
-// The trunk is pluggable (`PolicyTrunk`) so PEARL's neuromodulated actor can reuse the heads.
+// With `nm_size` > 0 the trunk is PEARL's neuromodulated actor (thesis §4.4.1 applied to SAC,
+// §4.5.2; dlpbc/nm-metarl e90252a `nm_oyster/rlkit/torch/sac/policies.py` NMTanhGaussianPolicy on
+// `networks.py` NMMlp and `rlkit/torch/nmlinear.py`): every hidden layer is an NM layer
+// h ← ReLU((W_s h + b_s) ⊙ tanh(W_m ReLU(W_g h + b_g) + b_m)) with the soft gate (NMMlp builds
+// NMLinear with its default gating 'soft'); the three weights get rlkit's fanin_init
+// (U(±1/√size(0)): 1/√out for W_s and W_m, 1/√nm for W_g), the three biases 0.1; the heads are
+// the plain ones above.
 #ifndef NEUROMOD_RL_SAC_TANH_GAUSSIAN_POLICY_H_
 #define NEUROMOD_RL_SAC_TANH_GAUSSIAN_POLICY_H_
 
@@ -16,6 +22,8 @@
 #include <torch/nn/modules/linear.h>
 
 #include <vector>
+
+#include "neuromod/nn/nm_linear.h"
 
 namespace neuromod::rl::sac {
 
@@ -43,7 +51,13 @@ struct TanhGaussianPolicyOptions {
   TORCH_ARG(int64_t, action_dim);
   TORCH_ARG(std::vector<int64_t>, hidden_sizes) = std::vector<int64_t>{300, 300, 300};
   TORCH_ARG(double, init_w) = 1e-3;
+  // Neuromodulators per hidden layer; 0 = the standard MLP trunk.
+  TORCH_ARG(int64_t, nm_size) = 0;
 };
+
+// One NM hidden layer with NMMlp's initialisation (soft gate; fanin weights; biases `bias_value`).
+nn::NMLinear MakeNMHiddenLayer(int64_t in, int64_t out, int64_t nm_size, at::Generator& generator,
+                               double bias_value = 0.1);
 
 class TanhGaussianPolicyImpl : public torch::nn::Module {
  public:
@@ -54,10 +68,13 @@ class TanhGaussianPolicyImpl : public torch::nn::Module {
   // The trunk's last hidden activations.
   torch::Tensor Trunk(const torch::Tensor& input);
   const TanhGaussianPolicyOptions& options() const { return options_; }
+  bool neuromodulated() const { return options_.nm_size() > 0; }
+  const std::vector<nn::NMLinear>& nm_hidden() const { return nm_hidden_; }
 
  private:
   TanhGaussianPolicyOptions options_;
-  std::vector<torch::nn::Linear> hidden_;
+  std::vector<torch::nn::Linear> hidden_;  // standard trunk
+  std::vector<nn::NMLinear> nm_hidden_;    // neuromodulated trunk (nm_size > 0)
   torch::nn::Linear mean_{nullptr};
   torch::nn::Linear log_std_{nullptr};
 };

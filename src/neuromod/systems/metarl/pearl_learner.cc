@@ -33,7 +33,10 @@ PearlLearner::PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t
   qf2_ = RlkitMlp(RlkitMlpOptions(obs_dim + action_dim + latent, 1).hidden_sizes(hidden), init);
   vf_ = RlkitMlp(RlkitMlpOptions(obs_dim + latent, 1).hidden_sizes(hidden), init);
   policy_ = rl::sac::TanhGaussianPolicy(
-      rl::sac::TanhGaussianPolicyOptions(obs_dim + latent, action_dim).hidden_sizes(hidden), init);
+      rl::sac::TanhGaussianPolicyOptions(obs_dim + latent, action_dim)
+          .hidden_sizes(hidden)
+          .nm_size(options.policy == "npn" ? options.nm_size : 0),  // NM only in the actor
+      init);
   target_vf_ = RlkitMlp(RlkitMlpOptions(obs_dim + latent, 1).hidden_sizes(hidden), init);
   rl::sac::HardUpdate(*vf_, *target_vf_);  // vf.copy()
   for (auto& p : target_vf_->parameters()) p.set_requires_grad(false);
