@@ -28,10 +28,13 @@
 #ifndef NEUROMOD_SYSTEMS_METARL_PEARL_ALGORITHM_H_
 #define NEUROMOD_SYSTEMS_METARL_PEARL_ALGORITHM_H_
 
+#include <array>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
+#include "neuromod/core/config.h"
 #include "neuromod/core/rng.h"
 #include "neuromod/env/environment.h"
 #include "neuromod/rl/sac/replay_buffer.h"
@@ -82,6 +85,15 @@ class PearlAlgorithm {
   const rl::sac::ReplayBuffer& replay_buffer(int64_t task) const;
   const rl::sac::ReplayBuffer& encoder_buffer(int64_t task) const;
   int64_t total_env_steps() const { return total_env_steps_; }
+
+  // Checkpoint pieces (pearl_state.cc): the counters and the sampling generator as JSON
+  // {iteration, total_env_steps, env_counter, rng: [4 words]}, and every replay and encoder
+  // buffer as one binary file. With the learner's Save/Load they restore the run bit for bit.
+  Json CounterState() const;
+  void RestoreCounters(int64_t iteration, int64_t total_env_steps, uint64_t env_counter,
+                       const std::array<uint64_t, 4>& rng);
+  void SaveBuffers(const std::string& path) const;
+  void LoadBuffers(const std::string& path);
 
  private:
   struct Path {

@@ -22,6 +22,7 @@
 
 #include <memory>
 #include <span>
+#include <string>
 
 #include "neuromod/rl/sac/rlkit_mlp.h"
 #include "neuromod/rl/sac/tanh_gaussian_policy.h"
@@ -78,6 +79,12 @@ class PearlLearner {
   rl::sac::RlkitMlp& vf() { return vf_; }
   rl::sac::RlkitMlp& target_vf() { return target_vf_; }
   at::Generator& generator() { return generator_; }
+
+  // Checkpoint (pearl_state.cc): the six networks, the five Adam states and the generator.
+  void Save(const std::string& path) const;
+  void Load(const std::string& path);  // RuntimeFailure if the file does not fit
+  // Whether every parameter of every network is finite.
+  bool ParametersFinite();
 
  private:
   PearlOptions options_;

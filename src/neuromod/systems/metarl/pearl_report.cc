@@ -1,0 +1,220 @@
+// `neuromod report` for the "pearl" kind: the standard (spn) against the neuromodulated (npn)
+// actor on the final test-task return and the meta-test's last trajectory, mean ± 95% t-interval
+// over seeds, Welch t-test and bootstrap interval against the reference policy; plots of the
+// test-task return over training and of the meta-test return per trajectory, with CI bands.
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "neuromod/core/config_io.h"
+#include "neuromod/core/error.h"
+#include "neuromod/core/files.h"
+#include "neuromod/core/strings.h"
+#include "neuromod/metrics/statistics.h"
+#include "neuromod/report/markdown_table.h"
+#include "neuromod/report/plots.h"
+#include "neuromod/systems/metarl/pearl_experiment.h"
+
+namespace neuromod::metarl {
+namespace {
+namespace fs = std::filesystem;
+using internal::Concat;
+
+struct PolicyRuns {
+  std::string policy;
+  std::vector<double> final_return;     // per seed
+  std::vector<double> last_trajectory;  // per seed: meta-test return of the last trajectory
+  std::vector<std::vector<double>> test_curves;  // per seed: eval.csv test_return
+  std::vector<double> curve_steps;               // env steps of the first seed's eval rows
+  std::vector<std::vector<double>> meta_curves;  // per seed: mean return per trajectory
+};
+
+Json ReadJson(const fs::path& path) {
+  try {
+    return Json::parse(ReadFile(path.string()));
+  } catch (const Json::exception& e) {
+    throw RuntimeFailure(Concat("report: '", path.string(), "' is not valid JSON: ", e.what()));
+  }
+}
+
+// eval.csv: iteration,env_steps,test_return.
+void ReadEvalCsv(const fs::path& path, std::vector<double>& steps, std::vector<double>& returns) {
+  std::istringstream in(ReadFile(path.string()));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto fields = Split(line, ',');
+    if (fields.size() != 3) {
+      throw RuntimeFailure(Concat("report: '", path.string(), "': malformed row '", line, "'"));
+    }
+    steps.push_back(std::stod(fields[1]));
+    returns.push_back(std::stod(fields[2]));
+  }
+}
+
+void LoadRuns(const std::string& dir, std::map<std::string, PolicyRuns>& runs,
+              std::vector<std::string>& order) {
+  if (!fs::is_directory(dir)) throw UsageError("report: '" + dir + "' is not a directory");
+  std::vector<fs::path> method_dirs;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.is_directory() && entry.path().filename() != "plots") {
+      method_dirs.push_back(entry.path());
+    }
+  }
+  std::sort(method_dirs.begin(), method_dirs.end());
+  for (const auto& method_dir : method_dirs) {
+    std::vector<fs::path> seeds;
+    for (const auto& s : fs::directory_iterator(method_dir)) {
+      if (s.is_directory() && fs::exists(s.path() / "summary.json")) seeds.push_back(s.path());
+    }
+    std::sort(seeds.begin(), seeds.end());
+    for (const auto& seed_dir : seeds) {
+      const Json summary = ReadJson(seed_dir / "summary.json");
+      const std::string policy = summary.value("method", method_dir.filename().string());
+      if (!runs.contains(policy)) {
+        order.push_back(policy);
+        runs[policy].policy = policy;
+      }
+      PolicyRuns& p = runs[policy];
+      if (!summary.contains("final_test_return") || !summary.contains("meta_test") ||
+          !summary["meta_test"].is_array() || summary["meta_test"].empty()) {
+        throw RuntimeFailure(Concat("report: '", (seed_dir / "summary.json").string(),
+                                    "' lacks final_test_return or meta_test"));
+      }
+      p.final_return.push_back(summary["final_test_return"].get<double>());
+      std::vector<double> meta;
+      for (const auto& e : summary["meta_test"]) meta.push_back(e.at("mean_return").get<double>());
+      p.last_trajectory.push_back(meta.back());
+      p.meta_curves.push_back(std::move(meta));
+      std::vector<double> steps, returns;
+      ReadEvalCsv(seed_dir / "eval.csv", steps, returns);
+      if (p.curve_steps.empty()) p.curve_steps = steps;
+      p.test_curves.push_back(std::move(returns));
+    }
+  }
+}
+
+std::optional<metrics::MeanInterval> Interval(const std::vector<double>& v) {
+  if (v.empty()) return std::nullopt;
+  return metrics::MeanCI95(v);
+}
+
+// Pointwise band over curves cut to the shortest one.
+report::Series Band(const std::string& label, std::vector<std::vector<double>> curves,
+                    const std::vector<double>& x) {
+  size_t n = x.size();
+  for (const auto& c : curves) n = std::min(n, c.size());
+  for (auto& c : curves) c.resize(n);
+  const metrics::CurveBand band = metrics::PointwiseMeanCI(curves);
+  report::Series s;
+  s.label = label;
+  s.x.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
+  s.y = band.mean;
+  s.lo = band.lo;
+  s.hi = band.hi;
+  return s;
+}
+
+std::vector<std::string> WritePlots(const std::map<std::string, PolicyRuns>& runs,
+                                    const std::vector<std::string>& order,
+                                    const std::string& plot_dir) {
+  fs::create_directories(plot_dir);
+  report::LinePlot test;
+  test.title = "PEARL: test-task return during meta-training (mean, 95% CI over seeds)";
+  test.x_label = "environment steps";
+  test.y_label = "return of the last test trajectory";
+  report::LinePlot meta;
+  meta.title = "PEARL meta-test: return per trajectory (mean over test tasks; 95% CI over seeds)";
+  meta.x_label = "trajectory";
+  meta.y_label = "return";
+  for (const auto& name : order) {
+    const PolicyRuns& p = runs.at(name);
+    test.series.push_back(Band(name, p.test_curves, p.curve_steps));
+    std::vector<double> index;
+    for (size_t i = 0; i < p.meta_curves.front().size(); ++i) index.push_back(double(i));
+    meta.series.push_back(Band(name, p.meta_curves, index));
+  }
+  const std::string test_path = plot_dir + "/pearl_test_return.png";
+  const std::string meta_path = plot_dir + "/pearl_meta_test.png";
+  report::RenderLinePlot(test, test_path);
+  report::RenderLinePlot(meta, meta_path);
+  return {test_path, meta_path};
+}
+
+}  // namespace
+
+experiment::ReportResult ReportPearlExperiment(const std::vector<std::string>& dirs,
+                                               const experiment::ReportRequest& request) {
+  if (dirs.empty()) throw UsageError("report: no run directory given");
+  std::map<std::string, PolicyRuns> runs;
+  std::vector<std::string> order;
+  for (const auto& dir : dirs) LoadRuns(dir, runs, order);
+  // The experiment's policy order (spn before npn) where experiment.yaml gives it.
+  const fs::path experiment_file = fs::path(dirs[0]) / "experiment.yaml";
+  if (fs::exists(experiment_file)) {
+    const Json experiment = LoadYamlFile(experiment_file.string());
+    if (experiment.contains("methods") && experiment["methods"].is_array()) {
+      std::vector<std::string> listed;
+      for (const auto& m : experiment["methods"]) {
+        if (m.is_string() && runs.contains(m.get<std::string>())) listed.push_back(m);
+      }
+      for (const auto& m : order) {
+        if (std::find(listed.begin(), listed.end(), m) == listed.end()) listed.push_back(m);
+      }
+      order = listed;
+    }
+  }
+  if (runs.empty()) {
+    throw UsageError("report: no finished run (DIR/<policy>/seed<k>/summary.json) under " +
+                     dirs[0]);
+  }
+  std::string against = request.against.empty() ? "spn" : request.against;
+  const std::vector<report::TableColumn> columns = {{"Final test return", 1},
+                                                    {"Meta-test return (last trajectory)", 1}};
+  std::vector<report::ResultRow> rows;
+  size_t max_seeds = 0;
+  for (const auto& name : order) {
+    const PolicyRuns& p = runs[name];
+    max_seeds = std::max(max_seeds, p.final_return.size());
+    rows.push_back({name,
+                    {Interval(p.final_return), Interval(p.last_trajectory)},
+                    {std::to_string(p.final_return.size())}});
+  }
+  std::ostringstream md;
+  md << report::ResultsTable(columns, rows, {"Seeds"});
+  md << "\nMean ± 95% t-interval over seeds. Final test return: oyster's test metric after the "
+        "last iteration (mean over the test tasks of the last trajectory's return); meta-test: "
+        "sim_policy's per-trajectory returns averaged over the test tasks.\n";
+  if (runs.contains(against) && runs.size() > 1) {
+    Rng rng(0);
+    std::vector<report::SignificanceRow> sig;
+    for (const auto& name : order) {
+      if (name == against) continue;
+      sig.push_back(
+          {name,
+           {report::CompareSamples(runs[against].final_return, runs[name].final_return, rng),
+            report::CompareSamples(runs[against].last_trajectory, runs[name].last_trajectory,
+                                   rng)}});
+    }
+    md << "\nAgainst " << against << " (Welch t-test; bootstrap 95% interval of mean(" << against
+       << ") − mean(policy), 10,000 resamples):\n\n"
+       << report::SignificanceTable(columns, sig);
+  } else if (!runs.contains(against)) {
+    md << "\nNo " << against << " run: no significance tests.\n";
+  }
+  experiment::ReportResult result;
+  if (request.plots) {
+    result.plots = WritePlots(runs, order, dirs[0] + "/plots");
+    md << "\nPlots:";
+    for (const auto& p : result.plots) md << " " << fs::path(p).filename().string();
+    md << "\n";
+  }
+  result.markdown = md.str();
+  WriteFileAtomic(dirs[0] + "/report.md", result.markdown);
+  return result;
+}
+
+}  // namespace neuromod::metarl

@@ -1,0 +1,106 @@
+// `neuromod run pearl-point-robot` end to end through the CLI on a miniature configuration:
+// the contract's run directory for both policies, `--resume` of a finished directory, the
+// report (table, significance, plots) and bad input (exit 2, nothing written).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "testing/cli.h"
+
+namespace neuromod {
+namespace {
+using testing::Cli;
+using testing::Json;
+using testing::Result;
+using testing::TempDir;
+namespace fs = std::filesystem;
+
+// Minutes → a second: tiny networks, a few transitions and gradient steps per iteration.
+const std::string kTiny =
+    " --set pearl.num_train_tasks=3 --set pearl.num_eval_tasks=2 --set pearl.net_size=16"
+    " --set pearl.encoder_size=16 --set pearl.meta_batch=2 --set pearl.batch_size=8"
+    " --set pearl.embedding_batch_size=8 --set pearl.embedding_mini_batch_size=8"
+    " --set pearl.num_initial_steps=20 --set pearl.num_tasks_sample=1"
+    " --set pearl.num_steps_prior=20 --set pearl.num_extra_rl_steps_posterior=20"
+    " --set pearl.num_train_steps_per_itr=2 --set pearl.num_steps_per_eval=40"
+    " --set pearl.max_path_length=20 --set meta_test_trajectories=3";
+
+TEST(PearlCli, OneIterationRunWritesTheContractOutputsAndReports) {
+  const fs::path dir = TempDir("pearl");
+  const std::string args = "run pearl-point-robot --iterations 1 --seeds 2 --threads 1 --quiet" +
+                           kTiny + " --out " + dir.string();
+  const Result r = Cli(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("| spn | "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| npn | "), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "experiment.yaml"));
+  for (const std::string policy : {"spn", "npn"}) {
+    for (const std::string seed : {"seed0", "seed1"}) {
+      const fs::path run = dir / policy / seed;
+      std::ifstream in(run / "summary.json");
+      const Json s = Json::parse(in);
+      for (const char* key : {"experiment", "method", "seed", "wall_seconds", "env_steps",
+                              "final_test_return", "meta_test", "iterations"}) {
+        EXPECT_TRUE(s.contains(key)) << policy << " lacks " << key;
+      }
+      EXPECT_EQ(s["method"], policy);
+      EXPECT_EQ(s["iterations"], 1);
+      EXPECT_EQ(s["meta_test"].size(), 3u);
+      // 3 training tasks × 20 initial steps, then 20 prior + 20 extra steps for one task.
+      EXPECT_EQ(s["env_steps"], 3 * 20 + 20 + 20);
+      for (const char* file :
+           {"config.yaml", "train.csv", "eval.csv", "meta_test.csv", "timing.csv",
+            "checkpoint/state.json", "checkpoint/learner.pt", "checkpoint/buffers.bin"}) {
+        EXPECT_TRUE(fs::exists(run / file)) << run / file;
+      }
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "pearl_test_return.png"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "pearl_meta_test.png"));
+  // A finished directory: refused without --resume; --resume leaves the results as they are.
+  std::ifstream before_in(dir / "npn" / "seed1" / "meta_test.csv");
+  const std::string before((std::istreambuf_iterator<char>(before_in)), {});
+  EXPECT_EQ(Cli(args).status, 2);
+  EXPECT_EQ(Cli(args + " --resume").status, 0);
+  std::ifstream after_in(dir / "npn" / "seed1" / "meta_test.csv");
+  EXPECT_EQ(before, std::string((std::istreambuf_iterator<char>(after_in)), {}));
+  const Result report = Cli("report " + dir.string() + " --no-plots");
+  ASSERT_EQ(report.status, 0) << report.err;
+  EXPECT_NE(report.out.find("Against spn"), std::string::npos) << report.out;
+  fs::remove_all(dir);
+}
+
+TEST(PearlCli, BadInputIsAUsageErrorAndWritesNothing) {
+  const fs::path dir = TempDir("pearl_bad");
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {"--policy nm", "nm"},
+      {"--set pearl.policy=npn", "pearl.policy"},
+      {"--set pearl.batch_size=0", "pearl.batch_size"},
+      {"--set pearl.bogus=1", "bogus"},
+      {"--iterations 0", "iterations"},
+      {"--steps-per-task 100", "--steps-per-task"},
+  };
+  for (const auto& c : cases) {
+    const Result r = Cli("run pearl-point-robot --quiet " + c.args + " --out " + dir.string());
+    EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << c.args;
+  }
+  // The cheetah's environment config is checked before anything runs (MuJoCo builds only).
+  const Result list = Cli("list");
+  if (list.out.find("cheetah-dir") != std::string::npos) {
+    const Result r = Cli(
+        "run pearl-cheetah-dir --quiet --set pearl.env_config.frame_skip=-1 --out " + dir.string());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("frame_skip"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir));
+  }
+}
+
+}  // namespace
+}  // namespace neuromod
