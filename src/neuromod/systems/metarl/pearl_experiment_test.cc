@@ -8,6 +8,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -149,9 +150,15 @@ Files RunTo(const fs::path& dir, const PearlExperimentOptions& x, const std::str
   PearlRunOutcome outcome = ExecutePearlRun(spec);
   if (stop_after > 0) {
     EXPECT_EQ(outcome.status, experiment::RunStatus::kFailed);  // the test hook's "kill"
+    const Json state = Json::parse(Slurp(dir / "checkpoint" / "state.json"));
+    EXPECT_EQ(state["iteration"], stop_after);
+    // The resumed process runs only the remaining iterations (it continues, not restarts).
+    std::atomic<int64_t> iterations{0};
+    spec.iterations_done = &iterations;
     spec.resume = true;
     spec.stop_after_iterations = 0;
     outcome = ExecutePearlRun(spec);
+    EXPECT_EQ(iterations.load(), x.iterations - stop_after);
   }
   EXPECT_EQ(outcome.status, experiment::RunStatus::kCompleted) << outcome.message;
   Files f{Slurp(dir / "train.csv"), Slurp(dir / "eval.csv"), Slurp(dir / "meta_test.csv"),
