@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
@@ -16,6 +17,12 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 Json TaskConfig(const Json& base, int64_t task) {
@@ -226,6 +233,7 @@ PearlIterationStats PearlAlgorithm::RunIteration() {
   PearlIterationStats stats;
   stats.iteration = iteration_;
   const auto t0 = Clock::now();
+  const double c0 = ThreadCpuSeconds();
   const int64_t before = total_env_steps_;
   if (iteration_ == 0) {
     for (int64_t task : train_tasks_) CollectData(task, options_.num_initial_steps, 0, true);
@@ -243,10 +251,13 @@ PearlIterationStats PearlAlgorithm::RunIteration() {
   }
   stats.env_steps = total_env_steps_ - before;
   stats.seconds_sample = Since(t0);
+  const double c1 = ThreadCpuSeconds();
+  stats.cpu_seconds_sample = c1 - c0;
   const auto t1 = Clock::now();
   for (int64_t s = 0; s < options_.num_train_steps_per_itr; ++s) stats.last_losses = TrainStep();
   stats.train_steps = options_.num_train_steps_per_itr;
   stats.seconds_train = Since(t1);
+  stats.cpu_seconds_train = ThreadCpuSeconds() - c1;
   ++iteration_;
   return stats;
 }

@@ -48,6 +48,10 @@ struct PearlIterationStats {
   int64_t train_steps = 0;
   double seconds_sample = 0.0;
   double seconds_train = 0.0;
+  // CPU time of the calling thread (all the work with one intra-op thread), which a loaded
+  // machine does not inflate as it does wall time.
+  double cpu_seconds_sample = 0.0;
+  double cpu_seconds_train = 0.0;
   PearlLosses last_losses;
 };
 

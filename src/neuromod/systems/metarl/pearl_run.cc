@@ -70,11 +70,11 @@ struct EvalRow {
 };
 struct TimingRow {
   int64_t iteration = 0;
-  double sample = 0.0, train = 0.0, eval = 0.0;
-  Json ToJson() const { return {iteration, sample, train, eval}; }
+  double sample = 0.0, train = 0.0, eval = 0.0, cpu_sample = 0.0, cpu_train = 0.0;
+  Json ToJson() const { return {iteration, sample, train, eval, cpu_sample, cpu_train}; }
   static TimingRow FromJson(const Json& j) {
     return {j.at(0).get<int64_t>(), j.at(1).get<double>(), j.at(2).get<double>(),
-            j.at(3).get<double>()};
+            j.at(3).get<double>(),  j.at(4).get<double>(), j.at(5).get<double>()};
   }
 };
 
@@ -184,10 +184,11 @@ class PearlRun {
     for (const auto& r : eval_rows_) {
       eval << r.iteration << ',' << r.env_steps << ',' << Number(r.test_return) << '\n';
     }
-    timing << "iteration,seconds_sample,seconds_train,seconds_eval\n";
+    timing << "iteration,seconds_sample,seconds_train,seconds_eval,cpu_seconds_sample,"
+              "cpu_seconds_train\n";
     for (const auto& r : timing_rows_) {
       timing << r.iteration << ',' << Number(r.sample) << ',' << Number(r.train) << ','
-             << Number(r.eval) << '\n';
+             << Number(r.eval) << ',' << Number(r.cpu_sample) << ',' << Number(r.cpu_train) << '\n';
     }
     WriteFileAtomic(spec_.dir + "/train.csv", train.str());
     WriteFileAtomic(spec_.dir + "/eval.csv", eval.str());
