@@ -136,8 +136,8 @@ class PearlRun {
         if (!std::isfinite(r)) return Fail("the test-task return is NaN/Inf", done);
         eval_rows_.push_back({stats.iteration, algorithm_->total_env_steps(), r});
       }
-      timing_rows_.push_back(
-          {stats.iteration, stats.seconds_sample, stats.seconds_train, seconds_eval});
+      timing_rows_.push_back({stats.iteration, stats.seconds_sample, stats.seconds_train,
+                              seconds_eval, stats.cpu_seconds_sample, stats.cpu_seconds_train});
       if (spec_.iterations_done) spec_.iterations_done->fetch_add(1);
       const bool last = done == x_.iterations;
       bool saved = false;
