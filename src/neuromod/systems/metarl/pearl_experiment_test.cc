@@ -187,6 +187,16 @@ TEST(PearlRun, ResumedRunIsByteIdenticalToAnUninterruptedOne) {
     EXPECT_EQ(straight.summary["meta_test"].size(), 3u);
     EXPECT_EQ(straight.summary["method"], policy);
     EXPECT_TRUE(fs::exists(root / "straight" / "checkpoint" / "MANIFEST.json"));
+    // timing.csv: wall and thread-CPU seconds per iteration; training takes CPU time.
+    std::istringstream timing(Slurp(root / "straight" / "timing.csv"));
+    std::string header, row;
+    std::getline(timing, header);
+    EXPECT_EQ(header,
+              "iteration,seconds_sample,seconds_train,seconds_eval,cpu_seconds_sample,"
+              "cpu_seconds_train");
+    while (std::getline(timing, row)) {
+      EXPECT_GT(std::stod(row.substr(row.rfind(',') + 1)), 0.0) << row;
+    }
     fs::remove_all(root);
   }
 }
