@@ -11,6 +11,7 @@ set(NEUROMOD_EXCLUDE_SOURCES_REGEX "" CACHE STRING "Regex of library sources to 
 if(NEUROMOD_EXCLUDE_SOURCES_REGEX)
   list(FILTER _all_sources EXCLUDE REGEX "${NEUROMOD_EXCLUDE_SOURCES_REGEX}")
 endif()
+neuromod_filter_mujoco_sources(_all_sources)
 set(_torch_sources "")
 set(_plain_sources "")
 foreach(src IN LISTS _all_sources)
@@ -45,6 +46,8 @@ set_target_properties(neuromod_core PROPERTIES VERSION ${PROJECT_VERSION}
 neuromod_target_options(neuromod_core)
 # evolution/ (PENN-A) is torch-free; only its communicator sees MPI.
 neuromod_use_mpi(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/evolution/communicator.cc neuromod_core)
+# MuJoCo lives in envs/mujoco/, i.e. in the torch-free layer.
+neuromod_link_mujoco(neuromod_core)
 
 # neuromod: the LibTorch layer (nn, rl, agents, systems) over neuromod_core. `neuromod::neuromod`
 # is everything.
