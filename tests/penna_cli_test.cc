@@ -111,7 +111,7 @@ TEST(PennaCli, ShortRunWritesTheContractsRunDirectoryAndReports) {
   fs::remove(out / "report.md");
   const Result report = Cli("report " + out.string());
   ASSERT_EQ(report.status, 0) << report.err;
-  EXPECT_NE(report.out.find("Seeds at target"), std::string::npos) << report.out;
+  EXPECT_NE(report.out.find("Seeds that reached it"), std::string::npos) << report.out;
   EXPECT_NE(report.out.find("| penna |"), std::string::npos) << report.out;
   EXPECT_NE(report.out.find("96.50"), std::string::npos) << report.out;  // optimal, both seeds
   EXPECT_NE(report.out.find("Network analysis"), std::string::npos) << report.out;

@@ -211,11 +211,12 @@ PennaReport BuildPennaReport(const std::vector<std::string>& dirs,
                                 {"Optimal", 2},
                                 {"Final best / optimal", 3},
                                 {"First gen. ≥ " + Fixed(fraction, 2) + " × optimal", 1}},
-                               rows, {"Seeds at target", "Seeds", "Wall s (mean)", "k episodes/s"});
+                               rows,
+                               {"Seeds that reached it", "Seeds", "Wall s (mean)", "k episodes/s"});
     md << "\nMean ± 95% t-interval over seeds. Fitness = mean over the trials of the summed "
           "episode rewards; optimal = the expected fitness of an agent that searches the goal "
           "systematically and exploits it (docs/penna.md). The first-generation column averages "
-          "the seeds that reached the target.\n";
+          "the seeds whose best reached the target in some generation.\n";
     if (experiment.contains("reference") && experiment["reference"].is_object()) {
       const Json& ref = experiment["reference"];
       md << "\nThesis: " << ref.value("source", std::string("")) << " — "
