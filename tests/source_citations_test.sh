@@ -2,7 +2,8 @@
 # The citation rule (docs/reference/README.md): users of neuromod have the repository only, so the
 # code, configs, docs and tools cite upstream sources (repository, commit, file) and the project's
 # own docs/reference/, never a path on the maintainers' machines or their private notes. This test
-# fails, listing file:line, if any file under src/, configs/, docs/, tools/ or README.md contains
+# fails, listing file:line, if any file under src/, configs/, docs/, tools/, python/, examples/,
+# benchmarks/, scripts/, README.md or BENCHMARKS.md contains
 # one of the forbidden strings below.
 # Usage: source_citations_test.sh <source dir>
 set -u
@@ -14,11 +15,11 @@ forbidden=("shared${s}reference" "${s}work${s}" "..${s}shared")
 args=()
 for p in "${forbidden[@]}"; do args+=(-e "$p"); done
 targets=()
-for t in src configs docs tools README.md; do
+for t in src configs docs tools python examples benchmarks scripts README.md BENCHMARKS.md; do
   [[ -e "$src/$t" ]] && targets+=("$src/$t")
 done
-if [[ ${#targets[@]} -lt 5 ]]; then
-  echo "source_citations_test: expected src/, configs/, docs/, tools/ and README.md under $src" >&2
+if [[ ${#targets[@]} -lt 10 ]]; then
+  echo "source_citations_test: expected src/, configs/, docs/, tools/, python/, examples/, benchmarks/, scripts/, README.md and BENCHMARKS.md under $src" >&2
   exit 1
 fi
 
