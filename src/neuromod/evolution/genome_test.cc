@@ -63,7 +63,8 @@ TEST(Mutation, EveryGeneMovesByTheDrawnStepAndIsClipped) {
 
 TEST(Mutation, PrecisionTenGivesAboutFifteenPercentConnections) {
   // Generation 0: the zero genome mutated with P = 10; |10·g³| ≥ 0.1 needs |g| ≥ 0.2154, i.e.
-  // exp(−10|u|) ≥ 0.2154, |u| ≤ 0.1535: probability 0.1535 (the reference notes ~15%).
+  // exp(−10|u|) ≥ 0.2154, |u| ≤ 0.1535: probability 0.1535 (docs/penna.md gives ~15% for the
+  // reference).
   Rng rng(7);
   const Genome g = RandomInitialGenome(16, 1, 3, 3, 10.0, rng);
   int live = 0;

@@ -6,10 +6,10 @@
 //
 // with Kx = Xc Xcᵀ the centred linear Gram matrix of the samples. It is 1 for identical
 // representations and invariant to isotropic scaling, orthogonal transforms and offsets. The
-// authors' code has no CKA (nm_metarl notes §7); the sample alignment the analysis uses is
-// documented where it is built (docs/metarl.md). Torch-free; computed in double, in feature
-// space or sample space, whichever is cheaper. A representation with no variance (all rows equal)
-// has no defined CKA: the result is NaN.
+// authors' code has no CKA (dlpbc/nm-metarl e90252a; docs/metarl.md, "Reference facts used"); the
+// sample alignment the analysis uses is documented where it is built (docs/metarl.md). Torch-free;
+// computed in double, in feature space or sample space, whichever is cheaper. A representation with
+// no variance (all rows equal) has no defined CKA: the result is NaN.
 #ifndef NEUROMOD_METRICS_CKA_H_
 #define NEUROMOD_METRICS_CKA_H_
 

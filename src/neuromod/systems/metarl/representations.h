@@ -5,13 +5,14 @@
 // g) and the gate g applied to the standard neurons ("gate"; the thesis's h^m, which Figs. 4.10–
 // 4.12 show). SPN layers have only the output.
 //
-// The reference has no CKA code (nm_metarl notes §7); its analysis mode saves per-step activities
-// as [tasks, T, batch, features] with zeros beyond an episode's end. The alignment chosen here
-// follows that format: sample (t, b) of task i is aligned with sample (t, b) of task j — the same
-// time step of the same trajectory slot — for t below the longest trajectory of the update step
-// (over all tasks) and the first `trajectories` trajectories, steps past an episode's end
-// contributing zero vectors. The activities are recomputed with the engine from the stored
-// observations and the context (or adapted parameters) each batch was sampled with.
+// The reference has no CKA code (dlpbc/nm-metarl e90252a; docs/metarl.md, "Reference facts used");
+// its analysis mode saves per-step activities as [tasks, T, batch, features] with zeros beyond an
+// episode's end. The alignment chosen here follows that format: sample (t, b) of task i is aligned
+// with sample (t, b) of task j — the same time step of the same trajectory slot — for t below the
+// longest trajectory of the update step (over all tasks) and the first `trajectories` trajectories,
+// steps past an episode's end contributing zero vectors. The activities are recomputed with the
+// engine from the stored observations and the context (or adapted parameters) each batch was
+// sampled with.
 #ifndef NEUROMOD_SYSTEMS_METARL_REPRESENTATIONS_H_
 #define NEUROMOD_SYSTEMS_METARL_REPRESENTATIONS_H_
 

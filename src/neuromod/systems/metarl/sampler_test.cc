@@ -26,9 +26,10 @@ Json CtConfig(const std::string& name) {
   return LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/envs/ctgraph/" + name + ".yaml");
 }
 
-// nm_metarl notes §5.2: observation sizes nr_of_images + 1, Discrete(B + 1), B^D leaves, returns
-// 1 (goal leaf), 0 (other leaf), −0.01 (crash), successful episodes 2D + 3 steps, one-hot 254
-// (÷255 by the policy), the reward cue 254·R in the last element at the graph end.
+// dlpbc/nm-metarl e90252a CT-graph meta-tasks (docs/metarl.md, "Reference facts used"): observation
+// sizes nr_of_images + 1, Discrete(B + 1), B^D leaves, returns 1 (goal leaf), 0 (other leaf), −0.01
+// (crash), successful episodes 2D + 3 steps, one-hot 254 (÷255 by the policy), the reward cue 254·R
+// in the last element at the graph end.
 TEST(MetaRlEnvironments, CtGraphConfigsMatchTheReferenceTables) {
   struct Expect {
     std::string config;
