@@ -5,6 +5,7 @@
 #include <string>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/kernels.h"
 
 namespace neuromod::agents {
 
@@ -25,6 +26,9 @@ torch::Tensor EwcFisher(rl::ActorCriticImpl& network, rl::FlatRmsprop& optimizer
                         const std::vector<rl::PpoSamples>& rollouts, const rl::PpoOptions& options,
                         at::Generator& generator) {
   torch::Tensor fisher_task = torch::zeros_like(optimizer.flat_params());
+  float* fisher = fisher_task.data_ptr<float>();
+  const int64_t num_params = fisher_task.numel();
+  rl::PpoMinibatchGradient gradient;
   for (const rl::PpoSamples& stored : rollouts) {
     rl::PpoSamples data = stored;
     data.advantages = rl::NormalizeAdvantages(stored.advantages);
@@ -32,13 +36,13 @@ torch::Tensor EwcFisher(rl::ActorCriticImpl& network, rl::FlatRmsprop& optimizer
     const int64_t batch = std::max<int64_t>(1, n / options.num_mini_batches);
     const rl::PpoSamples shuffled =
         data.IndexSelect(torch::randperm(n, generator, torch::TensorOptions().dtype(torch::kLong)));
+    const float scale = static_cast<float>(1.0 / static_cast<double>(batch));
     for (int64_t begin = 0; begin < n; begin += batch) {
       const int64_t length = std::min(batch, n - begin);
       optimizer.ZeroGrad();
-      rl::ComputePpoLoss(network, shuffled.Slice(begin, length), options).total.backward();
-      torch::NoGradGuard no_grad;
-      fisher_task.addcmul_(optimizer.flat_grad(), optimizer.flat_grad(),
-                           1.0 / static_cast<double>(batch));
+      gradient(network, shuffled, begin, length, options);
+      nn::kernels::AccumulateScaledSquares(optimizer.flat_grad().data_ptr<float>(), scale, fisher,
+                                           num_params);
     }
   }
   optimizer.ZeroGrad();
@@ -47,11 +51,16 @@ torch::Tensor EwcFisher(rl::ActorCriticImpl& network, rl::FlatRmsprop& optimizer
 
 double EwcPenalty(const torch::Tensor& params, const torch::Tensor& anchor,
                   const torch::Tensor& fisher, double lambda, torch::Tensor& grad) {
+  const int64_t n = params.numel();
+  NEUROMOD_CHECK(anchor.numel() == n && fisher.numel() == n && grad.numel() == n,
+                 "EWC penalty: parameter, anchor, Fisher and gradient sizes differ");
+  NEUROMOD_CHECK(params.is_contiguous() && anchor.is_contiguous() && fisher.is_contiguous() &&
+                     grad.is_contiguous(),
+                 "EWC penalty: tensors must be contiguous");
   torch::NoGradGuard no_grad;
-  const torch::Tensor diff = params - anchor;
-  const torch::Tensor weighted = fisher * diff;
-  grad.add_(weighted, 2.0 * lambda);
-  return lambda * (weighted * diff).sum().item<double>();
+  return lambda * nn::kernels::QuadraticPenalty(
+                      params.data_ptr<float>(), anchor.data_ptr<float>(), fisher.data_ptr<float>(),
+                      static_cast<float>(2.0 * lambda), grad.data_ptr<float>(), n);
 }
 
 torch::Tensor OnlineFisher(const torch::Tensor& fisher, const torch::Tensor& fisher_task,

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "testing/agent_fixtures.h"
+#include "testing/network_fixtures.h"
 
 namespace neuromod::agents {
 namespace {
@@ -73,6 +74,61 @@ TEST(Ewc, AgentAccumulatesFisherAtTaskEnd) {
   auto envs = neuromod::testing::MakeBandits(2);
   const auto stats = agent->TrainIteration(*envs);
   EXPECT_GT(stats.values.at(3), 0.0);  // penalty (PpoIterationStats::Names order)
+}
+
+// The Fisher and the penalised update on the hand-differentiated path equal the autograd
+// reference's (multi-head network, second head selected).
+TEST(Ewc, FastPathFisherAndPenalisedUpdateMatchAutograd) {
+  using neuromod::testing::MaxAbsDifference;
+  rl::PpoOptions options;
+  options.num_mini_batches = 8;  // 64 samples → minibatches of 8
+  options.rmsprop_eps = 1e-2;    // see rl/networks_test.cc: keeps rounding noise proportional
+  options.learning_rate = 1e-2;
+  const env::Space space = env::Space::Box({4}, env::DType::kUInt8, 0, 255);
+  struct Path {
+    explicit Path(bool manual)
+        : net(neuromod::testing::PlainNet(manual, 2)),
+          gen(at::make_generator<at::CPUGeneratorImpl>(31)) {}
+    std::shared_ptr<rl::CategoricalActorCriticNetImpl> net;
+    at::Generator gen;
+    std::unique_ptr<rl::Ppo> ppo;
+  };
+  Path fast(true), reference(false);
+  for (Path* p : {&fast, &reference}) {
+    p->net->SetTask(1, true);
+    p->ppo = std::make_unique<rl::Ppo>(options, p->net, p->net->TrainableParameters(), p->gen,
+                                       rl::ObservationEncoder(space, 2));
+  }
+  const std::vector<rl::PpoSamples> rollouts = {
+      neuromod::testing::PlainSamples(*reference.net, 64, 4),
+      neuromod::testing::PlainSamples(*reference.net, 64, 5)};
+  const torch::Tensor f_fast =
+      EwcFisher(*fast.net, fast.ppo->optimizer(), rollouts, options, fast.gen);
+  const torch::Tensor f_reference =
+      EwcFisher(*reference.net, reference.ppo->optimizer(), rollouts, options, reference.gen);
+  ASSERT_GT(f_reference.sum().item<double>(), 1e-3);
+  EXPECT_TRUE(torch::allclose(f_fast, f_reference, 1e-4, 1e-9))
+      << "max |Δ| = " << MaxAbsDifference(f_fast, f_reference);
+  EXPECT_EQ(fast.ppo->optimizer().flat_grad().abs().sum().item<double>(), 0.0);  // left zeroed
+
+  // θ* a little away from θ, so the penalty and its gradient matter in the update.
+  auto noise = at::make_generator<at::CPUGeneratorImpl>(8);
+  const torch::Tensor params = reference.ppo->optimizer().flat_params().clone();
+  const torch::Tensor anchor = params + 0.05 * torch::randn(params.sizes(), noise);
+  const torch::Tensor fisher = OnlineFisher(torch::Tensor(), f_reference, 0.5);
+  const rl::Ppo::Penalty penalty = [&](const torch::Tensor& theta, torch::Tensor& grad) {
+    return EwcPenalty(theta, anchor, fisher, 100.0, grad);
+  };
+  rl::PpoIterationStats stats_fast, stats_reference;
+  fast.ppo->Update(rollouts[0], penalty, stats_fast);
+  reference.ppo->Update(rollouts[0], penalty, stats_reference);
+  const torch::Tensor& a = fast.ppo->optimizer().flat_params();
+  const torch::Tensor& b = reference.ppo->optimizer().flat_params();
+  EXPECT_GT(MaxAbsDifference(a, params), 1e-3);
+  EXPECT_TRUE(torch::allclose(a, b, 1e-4, 1e-6)) << "max |Δ| = " << MaxAbsDifference(a, b);
+  EXPECT_GT(stats_reference.penalty, 0.0);
+  EXPECT_NEAR(stats_fast.penalty, stats_reference.penalty, 1e-4 * stats_reference.penalty);
+  EXPECT_NEAR(stats_fast.policy_loss, stats_reference.policy_loss, 1e-5);
 }
 
 }  // namespace

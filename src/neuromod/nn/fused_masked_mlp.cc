@@ -14,10 +14,6 @@ namespace neuromod::nn {
 
 namespace {
 
-void Grow(std::vector<float>& v, int64_t n) {
-  if (static_cast<int64_t>(v.size()) < n) v.resize(static_cast<size_t>(n));
-}
-
 float* GradPointer(const torch::Tensor& param, const char* what) {
   const torch::Tensor& grad = param.grad();
   NEUROMOD_CHECK(grad.defined() && grad.is_contiguous(), "fused masked MLP: ", what,
@@ -33,32 +29,67 @@ nn::kernels::MaskFunction MaskFunctionOf(const MaskedLayerOptions& options) {
 
 }  // namespace
 
+// W_eff = W ⊙ g(S_eff), cached until the scores, β or the task change; the gradient of W_eff is
+// written into `scratch` and flows straight through to S_t (and β).
+class FusedMaskedMlp::Layer : public FusedLayer {
+ public:
+  explicit Layer(MaskedLayer* layer)
+      : FusedLayer(layer->weight().size(0), layer->weight().size(1)), layer_(layer) {
+    effective_weight_.resize(static_cast<size_t>(out() * in()));
+    scratch_.resize(static_cast<size_t>(out() * in()));
+  }
+  const float* Weight() override {
+    Refresh();
+    return effective_weight_.data();
+  }
+  GradientTarget Gradients() override { return {scratch_.data(), /*accumulate=*/false, nullptr}; }
+  void GradientsWritten() override { AccumulateParameterGradients(); }
+
+ private:
+  void Refresh();
+  void AccumulateParameterGradients();
+
+  MaskedLayer* layer_;
+  std::vector<float> effective_weight_;  // W ⊙ g(S_eff), [out, in]
+  std::vector<float> scratch_;           // S_eff, then ∂L/∂W_eff
+  std::vector<float> coefficients_;      // softmax(β[t, 0..t]) when combining
+  std::vector<float> dots_;              // g_0 .. g_t
+  bool combination_ = false;
+  // Cache key of effective_weight_.
+  int task_ = -1;
+  const void* own_data_ = nullptr;
+  int64_t own_version_ = -1;
+  const void* beta_data_ = nullptr;
+  int64_t beta_version_ = -1;
+  const float* previous_ = nullptr;  // the layer's stacked previous scores (combining only)
+};
+
 FusedMaskedMlp::FusedMaskedMlp(std::vector<MaskedLayer*> trunk, std::vector<MaskedLayer*> heads) {
   NEUROMOD_CHECK(!trunk.empty() && !heads.empty(), "fused masked MLP needs a trunk and heads");
-  auto make = [](MaskedLayer* layer) {
+  auto make = [this](MaskedLayer* layer) -> FusedLayer* {
     NEUROMOD_CHECK(layer != nullptr && layer->weight().dim() == 2,
                    "fused masked MLP: layers must be linear");
-    Layer l;
-    l.layer = layer;
-    l.out = layer->weight().size(0);
-    l.in = layer->weight().size(1);
-    l.effective_weight.resize(static_cast<size_t>(l.out * l.in));
-    l.scratch.resize(static_cast<size_t>(l.out * l.in));
-    return l;
+    layers_.push_back(std::make_unique<Layer>(layer));
+    return layers_.back().get();
   };
-  for (MaskedLayer* layer : trunk) trunk_.push_back(make(layer));
-  for (MaskedLayer* layer : heads) heads_.push_back(make(layer));
-  for (size_t i = 1; i < trunk_.size(); ++i) {
-    NEUROMOD_CHECK(trunk_[i].in == trunk_[i - 1].out, "fused masked MLP: trunk shapes differ");
-  }
-  for (const Layer& h : heads_) {
-    NEUROMOD_CHECK(h.in == trunk_.back().out, "fused masked MLP: head input size differs");
-  }
-  activations_.resize(trunk_.size());
+  std::vector<FusedLayer*> trunk_layers, head_layers;
+  for (MaskedLayer* layer : trunk) trunk_layers.push_back(make(layer));
+  for (MaskedLayer* layer : heads) head_layers.push_back(make(layer));
+  mlp_ = std::make_unique<FusedMlp>(std::move(trunk_layers), std::move(head_layers));
 }
 
-void FusedMaskedMlp::Refresh(Layer& l) {
-  MaskedLayer& layer = *l.layer;
+FusedMaskedMlp::~FusedMaskedMlp() = default;
+
+void FusedMaskedMlp::Forward(const float* x, int64_t batch, std::span<float* const> head_outputs) {
+  mlp_->Forward(x, batch, head_outputs);
+}
+
+void FusedMaskedMlp::Backward(std::span<const float* const> head_output_grads) {
+  mlp_->Backward(head_output_grads);
+}
+
+void FusedMaskedMlp::Layer::Refresh() {
+  MaskedLayer& layer = *layer_;
   const int t = layer.task();
   const bool combination = layer.UsesCombination();
   const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
@@ -66,12 +97,12 @@ void FusedMaskedMlp::Refresh(Layer& l) {
   const float* previous = combination ? layer.PreviousScores().data_ptr<float>() : nullptr;
   const void* beta_data = combination ? layer.beta().data_ptr() : nullptr;
   const int64_t beta_version = combination ? layer.beta()._version() : -1;
-  if (l.task == t && l.combination == combination && l.own_data == own.data_ptr() &&
-      l.own_version == own._version() && l.beta_data == beta_data &&
-      l.beta_version == beta_version && l.previous == previous) {
+  if (task_ == t && combination_ == combination && own_data_ == own.data_ptr() &&
+      own_version_ == own._version() && beta_data_ == beta_data && beta_version_ == beta_version &&
+      previous_ == previous) {
     return;
   }
-  const int64_t n = l.out * l.in;
+  const int64_t n = out() * in();
   const float* own_p = own.data_ptr<float>();
   const float* source = own_p;
   if (combination) {
@@ -81,120 +112,56 @@ void FusedMaskedMlp::Refresh(Layer& l) {
     for (int j = 1; j <= t; ++j) top = std::max(top, static_cast<double>(beta_row[j]));
     double sum = 0.0;
     for (int j = 0; j <= t; ++j) sum += std::exp(static_cast<double>(beta_row[j]) - top);
-    l.coefficients.resize(static_cast<size_t>(t) + 1);
+    coefficients_.resize(static_cast<size_t>(t) + 1);
     for (int j = 0; j <= t; ++j) {
-      l.coefficients[static_cast<size_t>(j)] =
+      coefficients_[static_cast<size_t>(j)] =
           static_cast<float>(std::exp(static_cast<double>(beta_row[j]) - top) / sum);
     }
-    const float c_t = l.coefficients[static_cast<size_t>(t)];
-    float* s = l.scratch.data();
+    const float c_t = coefficients_[static_cast<size_t>(t)];
+    float* s = scratch_.data();
     nn::kernels::Scale(c_t, own_p, n, s);
     // S_eff += Pᵀ c[0..t−1] with P stacked [t, n].
-    blas::Gemv(/*trans=*/true, t, n, 1.0f, previous, l.coefficients.data(), 1.0f, s);
+    blas::Gemv(/*trans=*/true, t, n, 1.0f, previous, coefficients_.data(), 1.0f, s);
     source = s;
   }
   // A NaN score gives a zero mask entry here (LibTorch's path gives NaN), but a NaN can only come
   // from a non-finite gradient, which PPO's update stops at before it reaches the scores.
   nn::kernels::MaskedProduct(source, layer.weight().data_ptr<float>(), n,
-                             MaskFunctionOf(layer.options()), l.effective_weight.data());
-  l.task = t;
-  l.combination = combination;
-  l.own_data = own.data_ptr();
-  l.own_version = own._version();
-  l.beta_data = beta_data;
-  l.beta_version = beta_version;
-  l.previous = previous;
+                             MaskFunctionOf(layer.options()), effective_weight_.data());
+  task_ = t;
+  combination_ = combination;
+  own_data_ = own.data_ptr();
+  own_version_ = own._version();
+  beta_data_ = beta_data;
+  beta_version_ = beta_version;
+  previous_ = previous;
 }
 
-void FusedMaskedMlp::Forward(const float* x, int64_t batch, std::span<float* const> head_outputs) {
-  NEUROMOD_CHECK(batch > 0, "fused masked MLP: empty batch");
-  NEUROMOD_CHECK(head_outputs.size() == heads_.size(), "fused masked MLP: expected ", heads_.size(),
-                 " head outputs");
-  batch_ = batch;
-  const int64_t in0 = trunk_.front().in;
-  Grow(input_, batch * in0);
-  std::copy(x, x + batch * in0, input_.begin());
-  const float* h = input_.data();
-  for (size_t i = 0; i < trunk_.size(); ++i) {
-    Layer& l = trunk_[i];
-    Refresh(l);
-    std::vector<float>& y = activations_[i];
-    Grow(y, batch * l.out);
-    blas::Gemm(false, true, batch, l.out, l.in, 1.0f, h, l.in, l.effective_weight.data(), l.in,
-               0.0f, y.data(), l.out);
-    nn::kernels::ReluInPlace(y.data(), batch * l.out);
-    h = y.data();
-  }
-  for (size_t k = 0; k < heads_.size(); ++k) {
-    Layer& l = heads_[k];
-    Refresh(l);
-    blas::Gemm(false, true, batch, l.out, l.in, 1.0f, h, l.in, l.effective_weight.data(), l.in,
-               0.0f, head_outputs[k], l.out);
-  }
-}
-
-void FusedMaskedMlp::AccumulateParameterGradients(Layer& l) {
-  MaskedLayer& layer = *l.layer;
+void FusedMaskedMlp::Layer::AccumulateParameterGradients() {
+  MaskedLayer& layer = *layer_;
   const int t = layer.task();
-  const int64_t n = l.out * l.in;
+  const int64_t n = out() * in();
   const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
   float* grad = GradPointer(own, "the task's scores");
   const float* weight = layer.weight().data_ptr<float>();
-  float* d = l.scratch.data();  // ∂L/∂W_eff on entry, d = ∂L/∂W_eff ⊙ W after
-  if (!l.combination) {
+  float* d = scratch_.data();  // ∂L/∂W_eff on entry, d = ∂L/∂W_eff ⊙ W after
+  if (!combination_) {
     nn::kernels::StraightThroughAccumulate(d, weight, 1.0f, grad, n);
     return;
   }
-  nn::kernels::StraightThroughAccumulate(d, weight, l.coefficients[static_cast<size_t>(t)], grad,
-                                         n);
-  l.dots.resize(static_cast<size_t>(t) + 1);
-  blas::Gemv(/*trans=*/false, t, n, 1.0f, l.previous, d, 0.0f, l.dots.data());
-  l.dots[static_cast<size_t>(t)] = blas::Dot(n, d, own.data_ptr<float>());
+  nn::kernels::StraightThroughAccumulate(d, weight, coefficients_[static_cast<size_t>(t)], grad, n);
+  dots_.resize(static_cast<size_t>(t) + 1);
+  blas::Gemv(/*trans=*/false, t, n, 1.0f, previous_, d, 0.0f, dots_.data());
+  dots_[static_cast<size_t>(t)] = blas::Dot(n, d, own.data_ptr<float>());
   double mean = 0.0;
   for (int j = 0; j <= t; ++j) {
-    mean += static_cast<double>(l.coefficients[static_cast<size_t>(j)]) *
-            static_cast<double>(l.dots[static_cast<size_t>(j)]);
+    mean += static_cast<double>(coefficients_[static_cast<size_t>(j)]) *
+            static_cast<double>(dots_[static_cast<size_t>(j)]);
   }
   float* beta_grad = GradPointer(layer.beta(), "beta") + t * layer.beta().size(1);
   for (int j = 0; j <= t; ++j) {
-    beta_grad[j] +=
-        static_cast<float>(static_cast<double>(l.coefficients[static_cast<size_t>(j)]) *
-                           (static_cast<double>(l.dots[static_cast<size_t>(j)]) - mean));
-  }
-}
-
-void FusedMaskedMlp::Backward(std::span<const float* const> head_output_grads) {
-  NEUROMOD_CHECK(batch_ > 0, "fused masked MLP: Backward without Forward");
-  NEUROMOD_CHECK(head_output_grads.size() == heads_.size(), "fused masked MLP: expected ",
-                 heads_.size(), " head gradients");
-  const int64_t batch = batch_;
-  const int64_t hidden = trunk_.back().out;
-  Grow(grad_hidden_, batch * hidden);
-  const float* h_last = activations_.back().data();
-  for (size_t k = 0; k < heads_.size(); ++k) {
-    Layer& l = heads_[k];
-    // ∂L/∂W_eff = dYᵀ·h; ∂L/∂h (+)= dY·W_eff.
-    blas::Gemm(true, false, l.out, l.in, batch, 1.0f, head_output_grads[k], l.out, h_last, l.in,
-               0.0f, l.scratch.data(), l.in);
-    blas::Gemm(false, false, batch, l.in, l.out, 1.0f, head_output_grads[k], l.out,
-               l.effective_weight.data(), l.in, k == 0 ? 0.0f : 1.0f, grad_hidden_.data(), l.in);
-    AccumulateParameterGradients(l);
-  }
-  for (size_t i = trunk_.size(); i-- > 0;) {
-    Layer& l = trunk_[i];
-    const std::vector<float>& y = activations_[i];
-    float* dz = grad_hidden_.data();
-    nn::kernels::ReluBackwardInPlace(y.data(), dz, batch * l.out);
-    const float* x = i == 0 ? input_.data() : activations_[i - 1].data();
-    blas::Gemm(true, false, l.out, l.in, batch, 1.0f, dz, l.out, x, l.in, 0.0f, l.scratch.data(),
-               l.in);
-    if (i > 0) {
-      Grow(grad_hidden_next_, batch * l.in);
-      blas::Gemm(false, false, batch, l.in, l.out, 1.0f, dz, l.out, l.effective_weight.data(), l.in,
-                 0.0f, grad_hidden_next_.data(), l.in);
-    }
-    AccumulateParameterGradients(l);
-    if (i > 0) std::swap(grad_hidden_, grad_hidden_next_);
+    beta_grad[j] += static_cast<float>(static_cast<double>(coefficients_[static_cast<size_t>(j)]) *
+                                       (static_cast<double>(dots_[static_cast<size_t>(j)]) - mean));
   }
 }
 

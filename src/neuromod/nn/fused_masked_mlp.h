@@ -10,13 +10,17 @@
 // combination), and for LC/BLC g_j = <d, P_j> (GEMV), g_t = <d, S_t>,
 // ∂L/∂β[t, j] += c_j (g_j − Σ_k c_k g_k) — the same maths as the autograd path of MaskedLayer
 // (tested against it). Gradients are added to the parameters' `.grad()` buffers, which must exist
-// (FlatRmsprop binds them). Buffers grow to the largest batch seen and are then reused.
+// (FlatRmsprop binds them). The layers are FusedLayers of the generic driver (nn/fused_mlp.h),
+// which does the GEMMs and ReLUs.
 #ifndef NEUROMOD_NN_FUSED_MASKED_MLP_H_
 #define NEUROMOD_NN_FUSED_MASKED_MLP_H_
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
+
+#include "neuromod/nn/fused_mlp.h"
 
 namespace neuromod::nn {
 
@@ -27,6 +31,7 @@ class FusedMaskedMlp {
   // `trunk` layers (ReLU after each) feed every one of `heads`; all are linear masked layers with
   // weights [out, in]. The layers must outlive this object.
   FusedMaskedMlp(std::vector<MaskedLayer*> trunk, std::vector<MaskedLayer*> heads);
+  ~FusedMaskedMlp();
 
   // x: [batch, in] row-major; head_outputs[h]: [batch, out_h]. Keeps the activations for
   // Backward.
@@ -36,32 +41,9 @@ class FusedMaskedMlp {
   void Backward(std::span<const float* const> head_output_grads);
 
  private:
-  struct Layer {
-    MaskedLayer* layer = nullptr;
-    int64_t out = 0, in = 0;
-    std::vector<float> effective_weight;  // W ⊙ g(S_eff), [out, in]
-    std::vector<float> scratch;           // S_eff, then ∂L/∂W_eff
-    std::vector<float> coefficients;      // softmax(β[t, 0..t]) when combining
-    std::vector<float> dots;              // g_0 .. g_t
-    bool combination = false;
-    // Cache key of effective_weight.
-    int task = -1;
-    const void* own_data = nullptr;
-    int64_t own_version = -1;
-    const void* beta_data = nullptr;
-    int64_t beta_version = -1;
-    const float* previous = nullptr;  // the layer's stacked previous scores (combining only)
-  };
-
-  void Refresh(Layer& l);
-  void AccumulateParameterGradients(Layer& l);
-
-  std::vector<Layer> trunk_;
-  std::vector<Layer> heads_;
-  int64_t batch_ = 0;
-  std::vector<float> input_;                     // x of the last Forward
-  std::vector<std::vector<float>> activations_;  // per trunk layer, after ReLU
-  std::vector<float> grad_hidden_, grad_hidden_next_;
+  class Layer;  // a FusedLayer over one MaskedLayer (fused_masked_mlp.cc)
+  std::vector<std::unique_ptr<Layer>> layers_;
+  std::unique_ptr<FusedMlp> mlp_;
 };
 
 }  // namespace neuromod::nn

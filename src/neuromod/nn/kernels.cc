@@ -70,6 +70,41 @@ NEUROMOD_CLONES double SumOfSquares(const float* x, int64_t n) {
   return sum;
 }
 
+NEUROMOD_CLONES void AddColumnSums(const float* x, int64_t rows, int64_t cols, float* out) {
+  for (int64_t r = 0; r < rows; ++r) {
+    const float* row = x + r * cols;
+    for (int64_t c = 0; c < cols; ++c) out[c] += row[c];
+  }
+}
+
+NEUROMOD_CLONES void AccumulateScaledSquares(const float* g, float scale, float* out, int64_t n) {
+  for (int64_t e = 0; e < n; ++e) out[e] += scale * (g[e] * g[e]);
+}
+
+NEUROMOD_CLONES double QuadraticPenalty(const float* theta, const float* anchor,
+                                        const float* fisher, float grad_scale, float* grad,
+                                        int64_t n) {
+  float partial[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int64_t e = 0;
+  for (; e + 8 <= n; e += 8) {
+    for (int k = 0; k < 8; ++k) {
+      const float d = theta[e + k] - anchor[e + k];
+      const float w = fisher[e + k] * d;
+      grad[e + k] += grad_scale * w;
+      partial[k] += w * d;
+    }
+  }
+  double sum = 0.0;
+  for (; e < n; ++e) {
+    const float d = theta[e] - anchor[e];
+    const float w = fisher[e] * d;
+    grad[e] += grad_scale * w;
+    sum += static_cast<double>(w) * d;
+  }
+  for (float p : partial) sum += p;
+  return sum;
+}
+
 NEUROMOD_CLONES void RmspropStep(const float* g, float alpha, float eps, float lr, float* v,
                                  float* theta, int64_t n) {
   const float one_minus_alpha = 1.0f - alpha;

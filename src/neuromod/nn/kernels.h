@@ -1,9 +1,9 @@
-// Element-wise loops of the hand-differentiated masked layers and the flat RMSprop step (thesis
-// §5.4; see nn/fused_masked_mlp.h and rl/flat_rmsprop.h), kept in one place so that each is
-// compiled for AVX2 as well as the x86-64 baseline and picked at run time (GCC target clones).
-// Every variant performs the same IEEE operations per element (no contraction into FMA: the
-// project builds with -ffp-contract=off) and the one reduction has a fixed lane structure, so the
-// results do not depend on which variant runs.
+// Element-wise loops of the hand-differentiated networks, the flat RMSprop step and the EWC
+// penalty/Fisher (thesis §5.4, §5.5; see nn/fused_mlp.h, rl/flat_rmsprop.h, agents/ewc_agent.h),
+// kept in one place so that each is compiled for AVX2 as well as the x86-64 baseline and picked at
+// run time (GCC target clones). Every variant performs the same IEEE operations per element (no
+// contraction into FMA: the project builds with -ffp-contract=off) and the reductions have a
+// fixed lane structure, so the results do not depend on which variant runs.
 #ifndef NEUROMOD_NN_KERNELS_H_
 #define NEUROMOD_NN_KERNELS_H_
 
@@ -25,6 +25,14 @@ void ReluBackwardInPlace(const float* y, float* dz, int64_t n);
 void StraightThroughAccumulate(float* g, const float* w, float c, float* grad, int64_t n);
 // Σ x² (eight float partial sums, combined in double).
 double SumOfSquares(const float* x, int64_t n);
+// out[c] += Σ_r x[r, c] for x [rows, cols] row-major, rows added in order (bias gradients).
+void AddColumnSums(const float* x, int64_t rows, int64_t cols, float* out);
+// out += scale · g² (the EWC Fisher diagonal of one minibatch).
+void AccumulateScaledSquares(const float* g, float scale, float* out, int64_t n);
+// The EWC penalty's pieces in one pass: d = θ − θ*, w = F ⊙ d; grad += grad_scale · w; returns
+// Σ w ⊙ d (eight float partial sums, combined in double).
+double QuadraticPenalty(const float* theta, const float* anchor, const float* fisher,
+                        float grad_scale, float* grad, int64_t n);
 // RMSprop without momentum: v ← αv + (1−α)g²; θ ← θ − lr·g / (√v + eps).
 void RmspropStep(const float* g, float alpha, float eps, float lr, float* v, float* theta,
                  int64_t n);

@@ -62,5 +62,34 @@ TEST(VectorMath, RmspropStepMatchesHandComputedValues) {
   EXPECT_NEAR(theta[0], 1.0 - 0.02 / std::sqrt(1.3), 1e-7);
 }
 
+TEST(VectorMath, ColumnSumsAddToTheBiasGradient) {
+  const float x[6] = {1.0f, 2.0f, 3.0f, -4.0f, 0.5f, 10.0f};  // [2, 3]
+  float out[3] = {1.0f, 0.0f, -1.0f};
+  AddColumnSums(x, 2, 3, out);
+  EXPECT_EQ(out[0], -2.0f);  // 1 + 1 − 4
+  EXPECT_EQ(out[1], 2.5f);   // 0 + 2 + 0.5
+  EXPECT_EQ(out[2], 12.0f);  // −1 + 3 + 10
+}
+
+TEST(VectorMath, ScaledSquaresAccumulate) {
+  const float g[2] = {3.0f, -2.0f};
+  float out[2] = {1.0f, 0.5f};
+  AccumulateScaledSquares(g, 0.125f, out, 2);
+  EXPECT_EQ(out[0], 2.125f);  // 1 + 9/8
+  EXPECT_EQ(out[1], 1.0f);    // 0.5 + 4/8
+}
+
+TEST(VectorMath, QuadraticPenaltyValueAndGradient) {
+  // 11 elements (one block of 8 and a tail of 3): θ = i, θ* = 1, F = 0.5 → d = i − 1,
+  // Σ F d² = 0.5 · Σ_{k=-1..9} k² = 0.5 · 286 = 143; grad += 2λ F d with 2λ = 4 → 2(i − 1).
+  std::vector<float> theta(11), anchor(11, 1.0f), fisher(11, 0.5f), grad(11, 1.0f);
+  for (int i = 0; i < 11; ++i) theta[static_cast<size_t>(i)] = static_cast<float>(i);
+  EXPECT_DOUBLE_EQ(
+      QuadraticPenalty(theta.data(), anchor.data(), fisher.data(), 4.0f, grad.data(), 11), 143.0);
+  for (int i = 0; i < 11; ++i) {
+    EXPECT_EQ(grad[static_cast<size_t>(i)], 1.0f + 2.0f * static_cast<float>(i - 1)) << i;
+  }
+}
+
 }  // namespace
 }  // namespace neuromod::nn::kernels

@@ -59,13 +59,43 @@ CategoricalActorCriticNetImpl::CategoricalActorCriticNetImpl(const ActorCriticNe
         register_module(HeadName("value", h, options.num_heads()),
                         MakeLinear(in, 1, options.head_init_scale(), generator)));
   }
+  auto fused = [this](const torch::nn::Linear& layer) {
+    fused_layers_.push_back(std::make_unique<nn::DenseFusedLayer>(layer->weight, layer->bias));
+    return static_cast<nn::FusedLayer*>(fused_layers_.back().get());
+  };
+  std::vector<nn::FusedLayer*> trunk;
+  for (const auto& layer : trunk_) trunk.push_back(fused(layer));
+  for (int h = 0; h < options.num_heads(); ++h) {
+    fused(actor_heads_[static_cast<size_t>(h)]);
+    fused(value_heads_[static_cast<size_t>(h)]);
+  }
+  fused_ = std::make_unique<nn::FusedMlp>(std::move(trunk), FusedHeads());
+}
+
+std::vector<nn::FusedLayer*> CategoricalActorCriticNetImpl::FusedHeads() const {
+  const size_t first = trunk_.size() + 2 * static_cast<size_t>(head_);
+  return {fused_layers_[first].get(), fused_layers_[first + 1].get()};
+}
+
+void CategoricalActorCriticNetImpl::ManualForward(const float* encoded, int64_t batch,
+                                                  float* logits, float* value) {
+  float* outputs[2] = {logits, value};
+  fused_->Forward(encoded, batch, outputs);
+}
+
+void CategoricalActorCriticNetImpl::ManualBackward(const float* grad_logits,
+                                                   const float* grad_value) {
+  const float* grads[2] = {grad_logits, grad_value};
+  fused_->Backward(grads);
 }
 
 void CategoricalActorCriticNetImpl::SetTask(int task_index, bool new_task) {
   if (options_.num_heads() == 1) return;
   NEUROMOD_CHECK(task_index >= 0 && task_index < options_.num_heads(), "head ", task_index,
                  " out of range");
+  if (head_ == task_index) return;
   head_ = task_index;
+  fused_->SetHeads(FusedHeads());
 }
 
 ActorCriticOutput CategoricalActorCriticNetImpl::Forward(const torch::Tensor& encoded_obs) {

@@ -430,30 +430,31 @@ PpoSamples Ppo::ProcessRollout() const {
           s.log_probs.reshape({m}).clone(), ra.returns.reshape({m}), ra.advantages.reshape({m})};
 }
 
-PpoLossValues Ppo::MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin,
-                                            int64_t length) {
-  if (!network_->has_manual_gradients()) {
-    const PpoLoss loss = ComputePpoLossFused(*network_, shuffled.Slice(begin, length), options_);
+PpoLossValues PpoMinibatchGradient::operator()(ActorCriticImpl& net, const PpoSamples& samples,
+                                               int64_t begin, int64_t length,
+                                               const PpoOptions& options) {
+  if (!net.has_manual_gradients()) {
+    const PpoLoss loss = ComputePpoLossFused(net, samples.Slice(begin, length), options);
     const torch::Tensor figures =
         torch::stack({loss.total, loss.policy, loss.value, loss.entropy}).detach();
     const float* f = figures.data_ptr<float>();
     if (std::isfinite(f[0])) loss.total.backward();
     return {f[0], f[1], f[2], f[3]};
   }
-  const int64_t width = shuffled.states.size(1);
-  const int64_t num_actions = network_->manual_num_actions();
+  const int64_t width = samples.states.size(1);
+  const int64_t num_actions = net.manual_num_actions();
   Grow(logits_, length * num_actions);
   Grow(grad_logits_, length * num_actions);
   Grow(values_, length);
   Grow(grad_values_, length);
-  network_->ManualForward(shuffled.states.data_ptr<float>() + begin * width, length, logits_.data(),
-                          values_.data());
+  net.ManualForward(samples.states.data_ptr<float>() + begin * width, length, logits_.data(),
+                    values_.data());
   const PpoLossValues f = PpoLossAndGradient(
-      logits_.data(), values_.data(), shuffled.actions.data_ptr<int64_t>() + begin,
-      shuffled.old_log_probs.data_ptr<float>() + begin, shuffled.returns.data_ptr<float>() + begin,
-      shuffled.advantages.data_ptr<float>() + begin, length, num_actions, options_,
+      logits_.data(), values_.data(), samples.actions.data_ptr<int64_t>() + begin,
+      samples.old_log_probs.data_ptr<float>() + begin, samples.returns.data_ptr<float>() + begin,
+      samples.advantages.data_ptr<float>() + begin, length, num_actions, options,
       grad_logits_.data(), grad_values_.data());
-  if (std::isfinite(f.total)) network_->ManualBackward(grad_logits_.data(), grad_values_.data());
+  if (std::isfinite(f.total)) net.ManualBackward(grad_logits_.data(), grad_values_.data());
   return f;
 }
 
@@ -496,7 +497,7 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty, PpoIteration
     for (int64_t begin = 0; begin < plan.num_samples; begin += plan.batch_size) {
       const int64_t length = std::min(plan.batch_size, plan.num_samples - begin);
       optimizer_->ZeroGrad();
-      const PpoLossValues f = MinibatchLossAndGradient(shuffled, begin, length);
+      const PpoLossValues f = minibatch_gradient_(*network_, shuffled, begin, length, options_);
       double pen = 0.0;
       if (std::isfinite(f.total) && penalty) {
         torch::NoGradGuard no_grad;

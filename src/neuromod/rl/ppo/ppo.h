@@ -150,6 +150,19 @@ PpoLossValues PpoLossAndGradient(const float* logits, const float* values, const
                                  const float* advantages, int64_t batch, int64_t num_actions,
                                  const PpoOptions& options, float* grad_logits, float* grad_value);
 
+// The loss of minibatch samples[begin, begin + length) with its gradient added to the trainable
+// parameters' `.grad()` buffers when the loss is finite: the network's manual path when it has
+// one, autograd over ComputePpoLossFused otherwise. The update and EWC's Fisher use it; scratch
+// buffers are kept between calls.
+class PpoMinibatchGradient {
+ public:
+  PpoLossValues operator()(ActorCriticImpl& net, const PpoSamples& samples, int64_t begin,
+                           int64_t length, const PpoOptions& options);
+
+ private:
+  std::vector<float> logits_, values_, grad_logits_, grad_values_;
+};
+
 // The permutations an iteration's update walks through: minibatch k of epoch e is
 // permutations[e][k·batch_size, (k+1)·batch_size) (the last one may be shorter).
 struct MinibatchPlan {
@@ -216,9 +229,7 @@ class Ppo {
   at::Generator generator_;
   ObservationEncoder encoder_;
   std::unique_ptr<RolloutStorage> storage_;
-  // One minibatch's loss; its gradient is added to the parameters' grads when finite. Uses the
-  // network's manual backward when it has one, autograd otherwise.
-  PpoLossValues MinibatchLossAndGradient(const PpoSamples& shuffled, int64_t begin, int64_t length);
+  PpoMinibatchGradient minibatch_gradient_;
   // logits_ / values_ of `batch` encoded rows; returns the number of actions.
   int64_t InferenceForward(const float* encoded, int64_t batch);
   // Puts the parameters and RMSprop state back and throws RuntimeFailure(what).
@@ -231,7 +242,7 @@ class Ppo {
   std::vector<int64_t> action_buffer_;
   // Scratch reused across steps and minibatches (grown, never shrunk).
   std::vector<float> bootstrap_rows_, eval_rows_;
-  std::vector<float> logits_, values_, grad_logits_, grad_values_;
+  std::vector<float> logits_, values_;
   std::vector<float> truncated_rows_;
   std::vector<int> truncated_workers_;
 };

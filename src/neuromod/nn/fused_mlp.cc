@@ -1,0 +1,153 @@
+#include "neuromod/nn/fused_mlp.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+
+#include "neuromod/core/error.h"
+#include "neuromod/nn/blas.h"
+#include "neuromod/nn/kernels.h"
+
+namespace neuromod::nn {
+
+namespace {
+
+void Grow(std::vector<float>& v, int64_t n) {
+  if (static_cast<int64_t>(v.size()) < n) v.resize(static_cast<size_t>(n));
+}
+
+float* GradPointer(const torch::Tensor& param, const char* what) {
+  const torch::Tensor& grad = param.grad();
+  NEUROMOD_CHECK(grad.defined() && grad.is_contiguous(), "fused MLP: the ", what,
+                 " has no contiguous gradient buffer (bind the parameters to an optimiser)");
+  return grad.data_ptr<float>();
+}
+
+}  // namespace
+
+DenseFusedLayer::DenseFusedLayer(const at::Tensor& weight, const at::Tensor& bias)
+    : FusedLayer(weight.size(0), weight.dim() == 2 ? weight.size(1) : 0),
+      weight_(weight),
+      bias_(bias) {
+  NEUROMOD_CHECK(weight.dim() == 2 && weight.scalar_type() == torch::kFloat,
+                 "dense fused layer: the weight must be a float32 matrix");
+  NEUROMOD_CHECK(
+      bias.dim() == 1 && bias.size(0) == weight.size(0) && bias.scalar_type() == torch::kFloat,
+      "dense fused layer: the bias must be a float32 vector of ", weight.size(0));
+}
+
+const float* DenseFusedLayer::Weight() {
+  NEUROMOD_CHECK(weight_.is_contiguous(), "dense fused layer: weight not contiguous");
+  return weight_.data_ptr<float>();
+}
+
+const float* DenseFusedLayer::Bias() {
+  NEUROMOD_CHECK(bias_.is_contiguous(), "dense fused layer: bias not contiguous");
+  return bias_.data_ptr<float>();
+}
+
+FusedLayer::GradientTarget DenseFusedLayer::Gradients() {
+  return {GradPointer(weight_, "weight"), /*accumulate=*/true, GradPointer(bias_, "bias")};
+}
+
+FusedMlp::FusedMlp(std::vector<FusedLayer*> trunk, std::vector<FusedLayer*> heads)
+    : trunk_(std::move(trunk)) {
+  NEUROMOD_CHECK(!trunk_.empty(), "fused MLP needs a trunk");
+  for (size_t i = 0; i < trunk_.size(); ++i) {
+    NEUROMOD_CHECK(trunk_[i] != nullptr, "fused MLP: null trunk layer");
+    NEUROMOD_CHECK(i == 0 || trunk_[i]->in() == trunk_[i - 1]->out(),
+                   "fused MLP: trunk shapes differ");
+  }
+  activations_.resize(trunk_.size());
+  CheckHeads(heads);
+  heads_ = std::move(heads);
+}
+
+void FusedMlp::CheckHeads(const std::vector<FusedLayer*>& heads) const {
+  NEUROMOD_CHECK(!heads.empty(), "fused MLP needs heads");
+  NEUROMOD_CHECK(heads_.empty() || heads.size() == heads_.size(), "fused MLP: expected ",
+                 heads_.size(), " heads");
+  for (const FusedLayer* h : heads) {
+    NEUROMOD_CHECK(h != nullptr && h->in() == trunk_.back()->out(),
+                   "fused MLP: head input size differs");
+  }
+}
+
+void FusedMlp::SetHeads(std::vector<FusedLayer*> heads) {
+  CheckHeads(heads);
+  heads_ = std::move(heads);
+  batch_ = 0;  // a Backward needs a Forward through these heads
+}
+
+void FusedMlp::Linear(FusedLayer& layer, const float* x, int64_t batch, float* y) {
+  const float* weight = layer.Weight();
+  const float* bias = layer.Bias();
+  const int64_t out = layer.out();
+  if (bias != nullptr) {
+    for (int64_t r = 0; r < batch; ++r) std::copy(bias, bias + out, y + r * out);
+  }
+  blas::Gemm(false, true, batch, out, layer.in(), 1.0f, x, layer.in(), weight, layer.in(),
+             bias != nullptr ? 1.0f : 0.0f, y, out);
+}
+
+void FusedMlp::Forward(const float* x, int64_t batch, std::span<float* const> head_outputs) {
+  NEUROMOD_CHECK(batch > 0, "fused MLP: empty batch");
+  NEUROMOD_CHECK(head_outputs.size() == heads_.size(), "fused MLP: expected ", heads_.size(),
+                 " head outputs");
+  batch_ = batch;
+  const int64_t in0 = trunk_.front()->in();
+  Grow(input_, batch * in0);
+  std::copy(x, x + batch * in0, input_.begin());
+  const float* h = input_.data();
+  for (size_t i = 0; i < trunk_.size(); ++i) {
+    std::vector<float>& y = activations_[i];
+    Grow(y, batch * trunk_[i]->out());
+    Linear(*trunk_[i], h, batch, y.data());
+    kernels::ReluInPlace(y.data(), batch * trunk_[i]->out());
+    h = y.data();
+  }
+  for (size_t k = 0; k < heads_.size(); ++k) Linear(*heads_[k], h, batch, head_outputs[k]);
+}
+
+void FusedMlp::LayerGradients(FusedLayer& layer, const float* dy, const float* x, int64_t batch) {
+  const FusedLayer::GradientTarget target = layer.Gradients();
+  // ∂L/∂W = dYᵀ·x; ∂L/∂b = Σ_rows dY.
+  blas::Gemm(true, false, layer.out(), layer.in(), batch, 1.0f, dy, layer.out(), x, layer.in(),
+             target.accumulate ? 1.0f : 0.0f, target.weight, layer.in());
+  if (target.bias != nullptr) kernels::AddColumnSums(dy, batch, layer.out(), target.bias);
+  layer.GradientsWritten();
+}
+
+void FusedMlp::Backward(std::span<const float* const> head_output_grads) {
+  NEUROMOD_CHECK(batch_ > 0, "fused MLP: Backward without Forward");
+  NEUROMOD_CHECK(head_output_grads.size() == heads_.size(), "fused MLP: expected ", heads_.size(),
+                 " head gradients");
+  const int64_t batch = batch_;
+  const int64_t hidden = trunk_.back()->out();
+  Grow(grad_hidden_, batch * hidden);
+  const float* h_last = activations_.back().data();
+  // The weights are those of the last Forward (the layers' caches are still valid: nothing has
+  // changed the parameters since).
+  for (size_t k = 0; k < heads_.size(); ++k) {
+    FusedLayer& l = *heads_[k];
+    LayerGradients(l, head_output_grads[k], h_last, batch);
+    // ∂L/∂h (+)= dY·W.
+    blas::Gemm(false, false, batch, l.in(), l.out(), 1.0f, head_output_grads[k], l.out(),
+               l.Weight(), l.in(), k == 0 ? 0.0f : 1.0f, grad_hidden_.data(), l.in());
+  }
+  for (size_t i = trunk_.size(); i-- > 0;) {
+    FusedLayer& l = *trunk_[i];
+    float* dz = grad_hidden_.data();
+    kernels::ReluBackwardInPlace(activations_[i].data(), dz, batch * l.out());
+    const float* x = i == 0 ? input_.data() : activations_[i - 1].data();
+    LayerGradients(l, dz, x, batch);
+    if (i > 0) {
+      Grow(grad_hidden_next_, batch * l.in());
+      blas::Gemm(false, false, batch, l.in(), l.out(), 1.0f, dz, l.out(), l.Weight(), l.in(), 0.0f,
+                 grad_hidden_next_.data(), l.in());
+      std::swap(grad_hidden_, grad_hidden_next_);
+    }
+  }
+}
+
+}  // namespace neuromod::nn
