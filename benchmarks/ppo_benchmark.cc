@@ -31,11 +31,12 @@ const bool kSingleThread = [] {
 constexpr int64_t kInput = 152;
 constexpr int64_t kActions = 3;
 
-// kind 0: plain; 1: masked, BLC on its second task (combination active); 2: masked, first task.
+// kind 0: plain (hand-differentiated); 1: masked, BLC on its second task (combination active);
+// 2: masked, first task; 3: plain on LibTorch autograd (the reference path).
 std::shared_ptr<ActorCriticImpl> MakeNet(int64_t kind, at::Generator gen) {
-  if (kind == 0) {
-    return std::make_shared<CategoricalActorCriticNetImpl>(ActorCriticNetOptions(kInput, kActions),
-                                                           gen);
+  if (kind == 0 || kind == 3) {
+    return std::make_shared<CategoricalActorCriticNetImpl>(
+        ActorCriticNetOptions(kInput, kActions).manual_gradients(kind == 0), gen);
   }
   auto net = std::make_shared<systems::masks::MaskActorCriticNetImpl>(
       systems::masks::MaskNetOptions(kInput, kActions)
@@ -67,22 +68,24 @@ void BM_PpoUpdate(benchmark::State& state) {
     ppo.Update(samples, {}, stats);
     benchmark::DoNotOptimize(stats.policy_loss);
   }
-  const char* labels[] = {"plain", "masked (BLC, task 1)", "masked (task 0, no combination)"};
+  const char* labels[] = {"plain", "masked (BLC, task 1)", "masked (task 0, no combination)",
+                          "plain, LibTorch autograd"};
   state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(BM_PpoUpdate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoUpdate)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 void BM_RolloutInference(benchmark::State& state) {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(1);
   auto net = MakeNet(state.range(0), gen);
   const torch::Tensor x = torch::rand({128, 4, kInput}, gen);
   torch::NoGradGuard no_grad;
+  // The forward PPO's rollout runs: the hand-written one (both networks have it).
+  float logits[4 * kActions], values[4];
   for (auto _ : state) {
     for (int64_t t = 0; t < 128; ++t) {
-      const auto out = net->Forward(x[t]);
-      const auto logp = torch::log_softmax(out.logits, -1);
+      net->ManualForward(x.data_ptr<float>() + t * 4 * kInput, 4, logits, values);
       benchmark::DoNotOptimize(torch::rand({4}, gen).data_ptr<float>());
-      benchmark::DoNotOptimize(logp.data_ptr<float>());
+      benchmark::DoNotOptimize(logits[0]);
     }
   }
   state.SetLabel(state.range(0) ? "masked, 128 steps x 4 workers" : "plain, 128 steps x 4 workers");

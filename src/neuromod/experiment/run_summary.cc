@@ -26,6 +26,8 @@ void RunSummary::WriteTo(Json& out) const {
                    {"seconds_inference", timing.seconds_inference},
                    {"seconds_update", timing.seconds_update},
                    {"seconds_evaluation", timing.seconds_evaluation},
+                   {"seconds_task_end", timing.seconds_task_end},
+                   {"seconds_checkpoint", timing.seconds_checkpoint},
                    {"env_steps_per_second", timing.env_steps_per_second}};
 }
 
@@ -48,6 +50,8 @@ RunSummary RunSummary::ReadFrom(const Json& j, const std::string& file) {
       s.timing.seconds_inference = t.value("seconds_inference", 0.0);
       s.timing.seconds_update = t.value("seconds_update", 0.0);
       s.timing.seconds_evaluation = t.value("seconds_evaluation", 0.0);
+      s.timing.seconds_task_end = t.value("seconds_task_end", 0.0);
+      s.timing.seconds_checkpoint = t.value("seconds_checkpoint", 0.0);
       s.timing.env_steps_per_second = t.value("env_steps_per_second", 0.0);
     }
   } catch (const Json::exception& e) {

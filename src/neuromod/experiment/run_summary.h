@@ -18,6 +18,10 @@ struct RunTiming {
   double seconds_inference = 0.0;   // acting (rollouts)
   double seconds_update = 0.0;      // learning updates
   double seconds_evaluation = 0.0;  // evaluation episodes
+  // Agent work at task boundaries (EWC's Fisher, mask consolidation) and checkpoint writing, of
+  // the process that finished the run (not carried across a resume).
+  double seconds_task_end = 0.0;
+  double seconds_checkpoint = 0.0;
   double env_steps_per_second = 0.0;
 };
 

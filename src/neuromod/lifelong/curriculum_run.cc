@@ -121,7 +121,9 @@ class CurriculumRun {
         }
       }
       try {
+        const auto t0 = Clock::now();
         agent_->EndTask();
+        seconds_task_end_ += Since(t0);
       } catch (const RuntimeFailure& e) {
         return Fail(e.what(), "end of task " + std::to_string(task_));
       }
@@ -300,6 +302,7 @@ class CurriculumRun {
   }
 
   void SaveCheckpoint(int next_task, const env::VectorEnv* envs) {
+    const auto t0 = Clock::now();
     const bool agent_needed = agent_ && !(ste_ && envs == nullptr);
     Json eval = Json::array(), train = Json::array();
     for (const auto& r : eval_rows_) eval.push_back(ToJson(r));
@@ -328,6 +331,7 @@ class CurriculumRun {
     });
     last_checkpoint_task_ = envs != nullptr ? next_task : next_task - 1;
     last_checkpoint_iteration_ = global_iteration_;
+    seconds_checkpoint_ += Since(t0);
     FlushLogs();
   }
 
@@ -440,6 +444,8 @@ class CurriculumRun {
     s.run.timing.seconds_inference = seconds_inference_;
     s.run.timing.seconds_update = seconds_update_;
     s.run.timing.seconds_evaluation = seconds_eval_;
+    s.run.timing.seconds_task_end = seconds_task_end_;
+    s.run.timing.seconds_checkpoint = seconds_checkpoint_;
     s.run.timing.env_steps_per_second =
         s.run.wall_seconds > 0 ? total_steps_ / s.run.wall_seconds : 0.0;
     for (const auto& row : eval_rows_) {
@@ -537,6 +543,7 @@ class CurriculumRun {
   Clock::time_point start_ = Clock::now();
   double previous_wall_ = 0;
   double seconds_env_ = 0, seconds_inference_ = 0, seconds_update_ = 0, seconds_eval_ = 0;
+  double seconds_task_end_ = 0, seconds_checkpoint_ = 0;  // this process only (not checkpointed)
 };
 
 }  // namespace
