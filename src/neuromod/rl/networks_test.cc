@@ -46,18 +46,15 @@ TEST_P(PlainManualGradients, MatchAutograd) {
   optimizer.ZeroGrad();
   std::vector<float> logits(rows * kActions), values(rows), dlogits(rows * kActions), dvalues(rows);
   net->ManualForward(batch.states.data_ptr<float>(), rows, logits.data(), values.data());
-  torch::Tensor reference_logits, reference_values;
   {
     torch::NoGradGuard no_grad;
     const ActorCriticOutput out = net->Forward(batch.states);
-    reference_logits = out.logits.contiguous();
-    reference_values = out.value.contiguous();
-  }
-  for (int64_t i = 0; i < rows * kActions; ++i) {
-    EXPECT_NEAR(logits[static_cast<size_t>(i)], reference_logits.data_ptr<float>()[i], 1e-5);
-  }
-  for (int64_t i = 0; i < rows; ++i) {
-    EXPECT_NEAR(values[static_cast<size_t>(i)], reference_values.data_ptr<float>()[i], 1e-5);
+    const torch::Tensor manual_logits = torch::from_blob(logits.data(), {rows, kActions});
+    const torch::Tensor manual_values = torch::from_blob(values.data(), {rows});
+    EXPECT_TRUE(torch::allclose(manual_logits, out.logits, 0.0, 1e-5))
+        << "max |Δ| = " << MaxAbsDifference(manual_logits, out.logits);
+    EXPECT_TRUE(torch::allclose(manual_values, out.value, 0.0, 1e-5))
+        << "max |Δ| = " << MaxAbsDifference(manual_values, out.value);
   }
   const PpoLossValues f = PpoLossAndGradient(
       logits.data(), values.data(), batch.actions.data_ptr<int64_t>(),
