@@ -16,15 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 using neuromod::testing::Cli;
 using neuromod::testing::Json;
+using neuromod::testing::ReadText;
 using neuromod::testing::Result;
 using neuromod::testing::TempDir;
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // A short CT8 run command: 2 iterations of 512 steps per task, checkpoints every iteration.
 std::string ShortCt8(const std::string& methods, const fs::path& out,
@@ -144,7 +138,7 @@ TEST(CliHardening, RuntimeFailureExitsOneAndSaysWhatWasKept) {
 TEST(CliHardening, ResumeRefusesAChangedConfiguration) {
   const fs::path out = TempDir("hard_resume_cfg");
   ASSERT_EQ(Cli(ShortCt8("mask-ri", out)).status, 0);
-  const std::string before = Read(out / "experiment.yaml");
+  const std::string before = ReadText(out / "experiment.yaml");
   const Result steps =
       Cli("run ct8 --method mask-ri --seed 0 --steps-per-task 2048 --quiet "
           "--set checkpoint_interval=1 --resume --out " +
@@ -154,7 +148,7 @@ TEST(CliHardening, ResumeRefusesAChangedConfiguration) {
   const Result set = Cli(ShortCt8("mask-ri", out, "--resume --set agent.ppo.entropy_weight=0.2"));
   EXPECT_EQ(set.status, 2);
   EXPECT_NE(set.err.find("entropy_weight"), std::string::npos) << set.err;
-  EXPECT_EQ(Read(out / "experiment.yaml"), before);  // not rewritten
+  EXPECT_EQ(ReadText(out / "experiment.yaml"), before);  // not rewritten
   EXPECT_EQ(Cli(ShortCt8("mask-ri", out, "--resume")).status, 0);
   EXPECT_EQ(Cli(ShortCt8("mask-ri", out,
                          "--resume --allow-config-change "
@@ -166,7 +160,7 @@ TEST(CliHardening, ResumeRefusesAChangedConfiguration) {
 
 // Bit-for-bit files of a run, timing aside.
 Json SummaryWithoutTiming(const fs::path& run) {
-  Json s = Json::parse(Read(run / "summary.json"));
+  Json s = Json::parse(ReadText(run / "summary.json"));
   s.erase("wall_seconds");
   s.erase("timing");
   return s;
@@ -179,7 +173,7 @@ TEST(CliHardening, CorruptCheckpointsAreNamedNotCrashedOn) {
   fs::remove(run / "summary.json");
   // One flipped byte in the agent's parameters.
   const fs::path agent = run / "checkpoint" / "agent" / "agent.pt";
-  const std::string original = Read(agent);
+  const std::string original = ReadText(agent);
   std::string bytes = original;
   ASSERT_GT(bytes.size(), 2000u);
   bytes[bytes.size() / 2] ^= 0x10;
@@ -213,11 +207,11 @@ TEST(CliHardening, ResumeAndEvalOnlyReproduceTheUninterruptedRun) {
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_FALSE(fs::exists(run_r / "eval.csv.tmp.4242"));
   EXPECT_EQ(SummaryWithoutTiming(run_a), SummaryWithoutTiming(run_r));
-  EXPECT_EQ(Read(run_a / "eval.csv"), Read(run_r / "eval.csv"));
-  EXPECT_EQ(Read(run_a / "analysis.json"), Read(run_r / "analysis.json"));
+  EXPECT_EQ(ReadText(run_a / "eval.csv"), ReadText(run_r / "eval.csv"));
+  EXPECT_EQ(ReadText(run_a / "analysis.json"), ReadText(run_r / "analysis.json"));
   const Result eval = Cli(ShortCt8("mask-blc", r, "--eval-only"));
   ASSERT_EQ(eval.status, 0) << eval.err;
-  const Json e = Json::parse(Read(run_r / "eval_only.json"));
+  const Json e = Json::parse(ReadText(run_r / "eval_only.json"));
   EXPECT_EQ(e["eval"], SummaryWithoutTiming(run_a)["final_eval"]);
   fs::remove_all(a);
   fs::remove_all(r);
@@ -252,9 +246,10 @@ TEST(CliHardening, CtrlCCheckpointsAndTheResumedRunEndsIdentically) {
   EXPECT_FALSE(fs::exists(b / "mask-lc" / "seed0" / "summary.json"));
   const Result resumed = Cli(args + b.string() + " --set checkpoint_interval=1 --resume");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
-  EXPECT_EQ(Read(a / "mask-lc" / "seed0" / "eval.csv"), Read(b / "mask-lc" / "seed0" / "eval.csv"));
-  EXPECT_EQ(Read(a / "mask-lc" / "seed0" / "train.csv"),
-            Read(b / "mask-lc" / "seed0" / "train.csv"));
+  EXPECT_EQ(ReadText(a / "mask-lc" / "seed0" / "eval.csv"),
+            ReadText(b / "mask-lc" / "seed0" / "eval.csv"));
+  EXPECT_EQ(ReadText(a / "mask-lc" / "seed0" / "train.csv"),
+            ReadText(b / "mask-lc" / "seed0" / "train.csv"));
   fs::remove_all(a);
   fs::remove_all(b);
 }

@@ -14,6 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 using neuromod::testing::Cli;
 using neuromod::testing::Json;
+using neuromod::testing::ReadText;
 using neuromod::testing::Result;
 
 // A seconds-long version of metarl-ct-d2: 2 iterations of 2 tasks × 3 trajectories, a small
@@ -23,13 +24,6 @@ const std::string kSmall =
     "--set test_batch=3 --set test_every=1 --set checkpoint_interval=1 "
     "--set policy.hidden_size=16 --set policy.nm_size=3 --set analysis.trajectories=2 "
     "--quiet --seeds 2 --policy spn,npn";
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(MetaRlCli, ShortMetaTrainingRunWritesTheContractsFilesAndReport) {
   const fs::path out = neuromod::testing::TempDir("metarl_short");
@@ -43,7 +37,7 @@ TEST(MetaRlCli, ShortMetaTrainingRunWritesTheContractsFilesAndReport) {
                             "analysis.json", "checkpoint/MANIFEST.json"}) {
         EXPECT_TRUE(fs::exists(dir / f)) << dir / f;
       }
-      const Json summary = Json::parse(Read(dir / "summary.json"));
+      const Json summary = Json::parse(ReadText(dir / "summary.json"));
       EXPECT_EQ(summary["experiment"], "metarl-ct-d2");
       EXPECT_EQ(summary["method"], policy);
       ASSERT_EQ(summary["meta_test"].size(), 5u);
@@ -55,8 +49,8 @@ TEST(MetaRlCli, ShortMetaTrainingRunWritesTheContractsFilesAndReport) {
       EXPECT_EQ(summary["iterations"], 2);
     }
   }
-  const Json spn = Json::parse(Read(out / "spn/seed0/summary.json"));
-  const Json npn = Json::parse(Read(out / "npn/seed0/summary.json"));
+  const Json spn = Json::parse(ReadText(out / "spn/seed0/summary.json"));
+  const Json npn = Json::parse(ReadText(out / "npn/seed0/summary.json"));
   // d2: observation 17 + context 5 = 22 inputs, hidden 16, 3 actions. SPN: (22·16 + 16) +
   // (16·16 + 16) + (16·3 + 3) = 368 + 272 + 51 = 691. The NPN adds per layer W_g (in × 3 + 3)
   // and W_m (3 × 16 + 16): (22·3 + 3 + 64) + (16·3 + 3 + 64) = 133 + 115 = 248, so 939.
@@ -85,16 +79,16 @@ TEST(MetaRlCli, ShortMetaTrainingRunWritesTheContractsFilesAndReport) {
   ASSERT_EQ(single.status, 0) << single.err;
   EXPECT_NE(single.err.find("policy npn has 939 parameters"), std::string::npos) << single.err;
   for (const char* run_dir : {"spn/seed0", "spn/seed1", "npn/seed0", "npn/seed1"}) {
-    EXPECT_EQ(Read(one / run_dir / "meta_test.csv"), Read(out / run_dir / "meta_test.csv"))
+    EXPECT_EQ(ReadText(one / run_dir / "meta_test.csv"), ReadText(out / run_dir / "meta_test.csv"))
         << run_dir;
   }
   // A finished directory is refused without --resume; --resume leaves it as it is.
   const Result again = Cli("run " + kSmall + " --out " + out.string());
   EXPECT_EQ(again.status, 2);
-  const std::string before = Read(out / "npn/seed1/meta_test.csv");
+  const std::string before = ReadText(out / "npn/seed1/meta_test.csv");
   const Result resumed = Cli("run " + kSmall + " --resume --out " + out.string());
   ASSERT_EQ(resumed.status, 0) << resumed.err;
-  EXPECT_EQ(Read(out / "npn/seed1/meta_test.csv"), before);
+  EXPECT_EQ(ReadText(out / "npn/seed1/meta_test.csv"), before);
   fs::remove_all(out);
   fs::remove_all(one);
 }

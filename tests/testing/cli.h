@@ -1,5 +1,5 @@
 // Runs the `neuromod` CLI binary from tests and captures its output, for the end-to-end suites
-// (tests/cli_test.cc, tests/cli_hardening_test.cc).
+// (tests/*cli*_test.cc).
 #ifndef NEUROMOD_TESTS_TESTING_CLI_H_
 #define NEUROMOD_TESTS_TESTING_CLI_H_
 
@@ -56,6 +56,14 @@ inline std::vector<Json> JsonLines(const std::string& text) {
     if (!line.empty()) out.push_back(Json::parse(line));
   }
   return out;
+}
+
+// The whole file as text ("" when it does not exist).
+inline std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 inline fs::path TempDir(const std::string& name) {

@@ -28,6 +28,7 @@
 #include "neuromod/evolution/communicator.h"
 #include "neuromod/experiment/experiment.h"
 #include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_jobs.h"
 #include "neuromod/nn/runtime.h"
 
 namespace neuromod::cli {
@@ -119,7 +120,7 @@ void CheckResumedConfig(const std::string& out_dir, const Json& resolved, bool a
 
 void RecordStatuses(const std::string& out_dir, const experiment::RunResults& results) {
   for (const auto& r : results.runs) {
-    const std::string dir = out_dir + "/" + r.method + "/seed" + std::to_string(r.seed);
+    const std::string dir = experiment::RunDirectoryOf(out_dir, r.method, r.seed);
     const std::string status = dir + "/status.json";
     if (r.status == experiment::RunStatus::kCompleted) {
       if (fs::exists(status)) fs::remove(status);

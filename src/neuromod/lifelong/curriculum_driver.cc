@@ -2,12 +2,8 @@
 // (`threads` runs side by side on the core thread pool), attaches forward transfer against the
 // single-task experts, and reports through lifelong/curriculum_report.h.
 #include <atomic>
-#include <filesystem>
-#include <mutex>
 
-#include "neuromod/core/parallel.h"
-#include "neuromod/core/progress.h"
-#include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_jobs.h"
 #include "neuromod/lifelong/agent.h"
 #include "neuromod/lifelong/curriculum.h"
 #include "neuromod/lifelong/curriculum_report.h"
@@ -113,68 +109,37 @@ experiment::RunResults RunCurriculum(const Json& resolved_in,
   if (!request.methods.empty()) options.methods = request.methods;
   const auto tasks = ParseTasks(options.tasks, root, options.label_dim);
 
-  struct Job {
-    std::string method;
-    uint64_t seed;
-  };
   // Single-task experts first, so forward transfer can be computed as soon as others finish.
-  std::vector<Job> jobs;
+  std::vector<std::string> ordered;
   for (bool experts : {true, false}) {
     for (const auto& m : options.methods) {
-      if (IsSingleTaskExpert(m) != experts) continue;
-      for (auto s : request.seeds) jobs.push_back({m, s});
+      if (IsSingleTaskExpert(m) == experts) ordered.push_back(m);
     }
   }
+  const auto jobs = experiment::PlanRunJobs(request.out_dir, ordered, request.seeds);
 
   std::atomic<int64_t> steps_done{0};
-  std::atomic<int> started{0};
-  experiment::RunResults results;
-  results.runs.resize(jobs.size());
-  const int64_t total_steps = static_cast<int64_t>(jobs.size()) * options.steps_per_task *
-                              static_cast<int64_t>(tasks.size());
-  const int threads = std::max(1, std::min<int>(request.threads, static_cast<int>(jobs.size())));
-  ThreadPool pool(threads);
-  Progress progress(options.experiment, total_steps, request.quiet || request.eval_only);
-  ThreadPool::ForOptions for_options;
-  for_options.on_tick = [&] {
-    progress.Update(steps_done.load(),
-                    std::to_string(std::min<size_t>(started.load(), jobs.size())) + "/" +
-                        std::to_string(jobs.size()) + " runs started");
-  };
-  pool.ParallelFor(
-      static_cast<int64_t>(jobs.size()),
-      [&](int64_t i, int) {
-        const Job& job = jobs[static_cast<size_t>(i)];
-        auto& line = results.runs[static_cast<size_t>(i)];
-        line.method = job.method;
-        line.seed = job.seed;
-        if (experiment::StopRequested()) {  // not started: resume runs it
-          line.status = experiment::RunStatus::kInterrupted;
-          line.message = "not started before the stop";
-          return;
-        }
-        ++started;
+  experiment::JobProgress progress;
+  progress.label = options.experiment;
+  progress.total = static_cast<int64_t>(jobs.size()) * options.steps_per_task *
+                   static_cast<int64_t>(tasks.size());
+  progress.done = &steps_done;
+  progress.quiet = request.quiet || request.eval_only;
+  experiment::RunResults results = experiment::RunJobsSideBySide(
+      jobs, request.threads, progress, [&](const experiment::RunJob& job) {
         RunSpec spec;
         spec.options = &options;
         spec.tasks = &tasks;
         spec.method = job.method;
         spec.method_config = MethodConfig(options, job.method);
         spec.seed = job.seed;
-        spec.dir = request.out_dir + "/" + job.method + "/seed" + std::to_string(job.seed);
+        spec.dir = job.dir;
         spec.resume = request.existing == experiment::ExistingDirectory::kResume;
         spec.eval_only = request.eval_only;
         spec.steps_done = &steps_done;
-        try {
-          const RunOutcome outcome = ExecuteRun(spec);
-          line.status = outcome.status;
-          line.message = outcome.error;
-        } catch (const std::exception& e) {
-          line.status = experiment::RunStatus::kFailed;
-          line.message = e.what();
-        }
-      },
-      for_options);
-  progress.Finish(std::to_string(jobs.size()) + " runs");
+        const RunOutcome outcome = ExecuteRun(spec);
+        return experiment::JobResult{outcome.status, outcome.error};
+      });
   if (!request.eval_only) AttachForwardTransfer(request.out_dir, tasks.size());
   return results;
 }

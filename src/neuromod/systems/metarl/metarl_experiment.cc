@@ -11,10 +11,8 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
-#include "neuromod/core/parallel.h"
-#include "neuromod/core/progress.h"
 #include "neuromod/experiment/experiment.h"
-#include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_jobs.h"
 #include "neuromod/systems/metarl/metarl_job.h"
 #include "neuromod/systems/metarl/metarl_report.h"
 #include "neuromod/systems/metarl/metarl_run.h"
@@ -131,67 +129,35 @@ experiment::RunResults RunMetaRl(const Json& resolved_in, const experiment::RunR
   const std::vector<std::string> policies =
       request.methods.empty() ? ParsePolicies(head) : request.methods;
 
-  struct Job {
-    std::string policy;
-    uint64_t seed;
-  };
-  std::vector<Job> jobs;
   for (const auto& p : policies) {
     const PolicyKind kind = PolicyFromConfig(p, "methods");
     if (!request.quiet) {
       std::cerr << name << ": policy " << p << " has " << ParameterCount(PolicySpec(config, kind))
                 << " parameters\n";
     }
-    for (auto s : request.seeds) jobs.push_back({p, s});
   }
+  const auto jobs = experiment::PlanRunJobs(request.out_dir, policies, request.seeds);
 
   std::atomic<int64_t> iterations_done{0};
-  std::atomic<int> started{0};
-  experiment::RunResults results;
-  results.runs.resize(jobs.size());
-  const int threads = std::max(1, std::min<int>(request.threads, static_cast<int>(jobs.size())));
-  ThreadPool pool(threads);
-  Progress progress(name, static_cast<int64_t>(jobs.size()) * config.iterations,
-                    request.quiet || request.eval_only);
-  ThreadPool::ForOptions for_options;
-  for_options.on_tick = [&] {
-    progress.Update(iterations_done.load(),
-                    std::to_string(std::min<size_t>(started.load(), jobs.size())) + "/" +
-                        std::to_string(jobs.size()) + " runs started");
-  };
-  pool.ParallelFor(
-      static_cast<int64_t>(jobs.size()),
-      [&](int64_t i, int) {
-        const Job& job = jobs[static_cast<size_t>(i)];
-        auto& line = results.runs[static_cast<size_t>(i)];
-        line.method = job.policy;
-        line.seed = job.seed;
-        if (experiment::StopRequested()) {  // not started: resume runs it
-          line.status = experiment::RunStatus::kInterrupted;
-          line.message = "not started before the stop";
-          return;
-        }
-        ++started;
+  experiment::JobProgress progress;
+  progress.label = name;
+  progress.total = static_cast<int64_t>(jobs.size()) * config.iterations;
+  progress.done = &iterations_done;
+  progress.quiet = request.quiet || request.eval_only;
+  experiment::RunResults results = experiment::RunJobsSideBySide(
+      jobs, request.threads, progress, [&](const experiment::RunJob& job) {
         MetaRlJobSpec spec;
         spec.experiment = name;
         spec.config = &config;
-        spec.policy = ParsePolicyKind(job.policy);
+        spec.policy = ParsePolicyKind(job.method);
         spec.seed = job.seed;
-        spec.dir = request.out_dir + "/" + job.policy + "/seed" + std::to_string(job.seed);
+        spec.dir = job.dir;
         spec.resume = request.existing == experiment::ExistingDirectory::kResume;
         spec.eval_only = request.eval_only;
         spec.iterations_done = &iterations_done;
-        try {
-          const MetaRlJobOutcome outcome = RunMetaRlJob(spec);
-          line.status = outcome.status;
-          line.message = outcome.message;
-        } catch (const std::exception& e) {
-          line.status = experiment::RunStatus::kFailed;
-          line.message = e.what();
-        }
-      },
-      for_options);
-  progress.Finish(std::to_string(jobs.size()) + " runs");
+        const MetaRlJobOutcome outcome = RunMetaRlJob(spec);
+        return experiment::JobResult{outcome.status, outcome.message};
+      });
   return results;
 }
 

@@ -10,26 +10,16 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/files.h"
+#include "testing/metarl_fixtures.h"
 
 namespace neuromod::metarl {
 namespace {
 namespace fs = std::filesystem;
 
+// The shared small configuration, with a smaller CKA analysis.
 MetaRlConfig SmallCtConfig() {
-  MetaRlConfig c = MetaRlSchema().Parse(ParseYaml(R"(
-env: ctgraph
-iterations: 6
-meta_batch: 3
-batch: 4
-test_every: 2
-test_tasks: 2
-test_batch: 3
-checkpoint_interval: 3
-policy: {context_size: 2, hidden_size: 12, nm_size: 3}
-analysis: {trajectories: 2}
-)"));
-  c.env_config =
-      LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/envs/ctgraph/metarl_d2.yaml");
+  MetaRlConfig c = testing::SmallCtMetaRlConfig();
+  c.analysis.trajectories = 2;
   return c;
 }
 

@@ -6,26 +6,12 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
+#include "testing/metarl_fixtures.h"
 
 namespace neuromod::metarl {
 namespace {
 
-MetaRlConfig SmallCtConfig() {
-  MetaRlConfig c = MetaRlSchema().Parse(ParseYaml(R"(
-env: ctgraph
-iterations: 6
-meta_batch: 3
-batch: 4
-test_every: 2
-test_tasks: 2
-test_batch: 3
-checkpoint_interval: 3
-policy: {context_size: 2, hidden_size: 12, nm_size: 3}
-)"));
-  c.env_config =
-      LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/envs/ctgraph/metarl_d2.yaml");
-  return c;
-}
+MetaRlConfig SmallCtConfig() { return testing::SmallCtMetaRlConfig(); }
 
 TEST(MetaRlConfig, DefaultsAndBadValuesNameTheKey) {
   const MetaRlConfig d = MetaRlSchema().Parse(Json::object());

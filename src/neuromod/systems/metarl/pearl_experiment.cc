@@ -4,9 +4,7 @@
 #include <atomic>
 
 #include "neuromod/core/error.h"
-#include "neuromod/core/parallel.h"
-#include "neuromod/core/progress.h"
-#include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_jobs.h"
 #include "neuromod/systems/metarl/pearl_run.h"
 
 namespace neuromod::metarl {
@@ -24,53 +22,25 @@ experiment::RunResults RunPearlExperiment(const Json& resolved_in,
   PearlExperimentOptions options = PearlExperimentSchema().Parse(resolved);
   const std::vector<std::string> policies =
       request.methods.empty() ? options.methods : request.methods;
-  struct Job {
-    std::string policy;
-    uint64_t seed;
-  };
-  std::vector<Job> jobs;
-  for (const auto& p : policies) {
-    for (auto s : request.seeds) jobs.push_back({p, s});
-  }
-  experiment::RunResults results;
-  results.runs.resize(jobs.size());
+  const auto jobs = experiment::PlanRunJobs(request.out_dir, policies, request.seeds);
   std::atomic<int64_t> iterations_done{0};
-  const int threads = std::max(1, std::min<int>(request.threads, static_cast<int>(jobs.size())));
-  ThreadPool pool(threads);
-  Progress progress(options.experiment, static_cast<int64_t>(jobs.size()) * options.iterations,
-                    request.quiet);
-  ThreadPool::ForOptions for_options;
-  for_options.on_tick = [&] { progress.Update(iterations_done.load(), "iterations"); };
-  pool.ParallelFor(
-      static_cast<int64_t>(jobs.size()),
-      [&](int64_t i, int) {
-        const Job& job = jobs[static_cast<size_t>(i)];
-        auto& line = results.runs[static_cast<size_t>(i)];
-        line.method = job.policy;
-        line.seed = job.seed;
-        if (experiment::StopRequested()) {
-          line.status = experiment::RunStatus::kInterrupted;
-          line.message = "not started before the stop";
-          return;
-        }
+  experiment::JobProgress progress;
+  progress.label = options.experiment;
+  progress.total = static_cast<int64_t>(jobs.size()) * options.iterations;
+  progress.done = &iterations_done;
+  progress.quiet = request.quiet;
+  experiment::RunResults results = experiment::RunJobsSideBySide(
+      jobs, request.threads, progress, [&](const experiment::RunJob& job) {
         PearlRunSpec spec;
         spec.experiment = &options;
-        spec.policy = job.policy;
+        spec.policy = job.method;
         spec.seed = job.seed;
-        spec.dir = request.out_dir + "/" + job.policy + "/seed" + std::to_string(job.seed);
+        spec.dir = job.dir;
         spec.resume = request.existing == experiment::ExistingDirectory::kResume;
         spec.iterations_done = &iterations_done;
-        try {
-          const PearlRunOutcome outcome = ExecutePearlRun(spec);
-          line.status = outcome.status;
-          line.message = outcome.message;
-        } catch (const std::exception& e) {
-          line.status = experiment::RunStatus::kFailed;
-          line.message = e.what();
-        }
-      },
-      for_options);
-  progress.Finish(std::to_string(jobs.size()) + " runs");
+        const PearlRunOutcome outcome = ExecutePearlRun(spec);
+        return experiment::JobResult{outcome.status, outcome.message};
+      });
   return results;
 }
 

@@ -6,7 +6,7 @@
 
 #include "neuromod/core/progress.h"
 #include "neuromod/evolution/communicator.h"
-#include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_jobs.h"
 #include "neuromod/systems/penna/penna_report.h"
 #include "neuromod/systems/penna/penna_run.h"
 
@@ -34,38 +34,30 @@ experiment::RunResults Run(const Json& resolved, const experiment::RunRequest& r
   std::atomic<int64_t> done{0};
   Progress progress(e.experiment, total, request.quiet || comm.rank() != 0);
   experiment::RunResults results;
+  // Seeds one after the other, each on all `--threads` (and every MPI rank), in this thread: the
+  // MPI calls must come from the thread that initialised MPI.
   for (const uint64_t seed : request.seeds) {
     for (const auto& method : request.methods) {
-      experiment::RunOutcomeLine line;
-      line.method = method;
-      line.seed = seed;
-      if (experiment::StopRequested()) {
-        line.status = experiment::RunStatus::kInterrupted;
-        line.message = "not started before the stop";
-        results.runs.push_back(line);
-        continue;
-      }
-      PennaRunSpec spec;
-      spec.experiment = &e;
-      spec.seed = seed;
-      spec.dir = request.out_dir + "/" + method + "/seed" + std::to_string(seed);
-      spec.threads = request.threads;
-      spec.resume = request.existing == experiment::ExistingDirectory::kResume;
-      spec.comm = &comm;
-      spec.generations_done = &done;
-      spec.on_generation = [&](const GenerationRow& row) {
-        progress.Update(done.load(), "seed " + std::to_string(seed) + " generation " +
-                                         std::to_string(row.generation) + " best " +
-                                         std::to_string(row.best) + " mean " +
-                                         std::to_string(row.mean));
-      };
-      try {
-        line = ExecutePennaRun(spec);
-      } catch (const std::exception& error) {
-        line.status = experiment::RunStatus::kFailed;
-        line.message = error.what();
-      }
-      results.runs.push_back(line);
+      const experiment::RunJob job{method, seed,
+                                   experiment::RunDirectoryOf(request.out_dir, method, seed)};
+      results.runs.push_back(experiment::RunOneJob(job, [&](const experiment::RunJob& j) {
+        PennaRunSpec spec;
+        spec.experiment = &e;
+        spec.seed = j.seed;
+        spec.dir = j.dir;
+        spec.threads = request.threads;
+        spec.resume = request.existing == experiment::ExistingDirectory::kResume;
+        spec.comm = &comm;
+        spec.generations_done = &done;
+        spec.on_generation = [&](const GenerationRow& row) {
+          progress.Update(done.load(), "seed " + std::to_string(j.seed) + " generation " +
+                                           std::to_string(row.generation) + " best " +
+                                           std::to_string(row.best) + " mean " +
+                                           std::to_string(row.mean));
+        };
+        const experiment::RunOutcomeLine line = ExecutePennaRun(spec);
+        return experiment::JobResult{line.status, line.message};
+      }));
     }
   }
   progress.Finish(std::to_string(results.runs.size()) + " runs");
