@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/files.h"
+#include "neuromod/systems/metarl/run_files.h"
 #include "testing/metarl_fixtures.h"
 
 namespace neuromod::metarl {
@@ -116,6 +119,28 @@ TEST(MetaRlJob, ACheckpointOfAnotherPolicyIsRefusedByName) {
   } catch (const RuntimeFailure& e) {
     EXPECT_NE(std::string(e.what()).find("policy"), std::string::npos) << e.what();
   }
+  fs::remove_all(dir);
+}
+
+TEST(MetaRlJob, ACheckpointWithANonFiniteParameterIsRefusedByFile) {
+  const std::string dir = TempDir("nan");
+  fs::create_directories(dir);
+  const std::string path = dir + "/theta.bin";
+  std::vector<float> theta = {0.5f, -1.0f, std::numeric_limits<float>::infinity()};
+  WriteFileAtomic(
+      path, std::string(reinterpret_cast<const char*>(theta.data()), theta.size() * sizeof(float)));
+  try {
+    ReadParameters(path, 3);
+    ADD_FAILURE() << "no error";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("non-finite parameter (index 2)"), std::string::npos)
+        << e.what();
+  }
+  theta[2] = 2.0f;
+  WriteFileAtomic(
+      path, std::string(reinterpret_cast<const char*>(theta.data()), theta.size() * sizeof(float)));
+  EXPECT_EQ(ReadParameters(path, 3), theta);
   fs::remove_all(dir);
 }
 

@@ -253,6 +253,15 @@ double MeanOffDiagonal(const std::vector<std::vector<double>>& m) {
   return count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
 }
 
+// CKA is undefined when an activity is constant over every sample (e.g. a hard gate stuck at +1
+// for every task): its centred Gram matrix is zero. Such entries are skipped; all of them → n/a.
+std::string CkaCell(double mean) {
+  if (!std::isfinite(mean)) return "n/a";
+  char cell[16];
+  std::snprintf(cell, sizeof(cell), "%.3f", mean);
+  return cell;
+}
+
 std::string CkaSummary(const Loaded& l) {
   std::ostringstream md;
   bool any = false;
@@ -262,7 +271,8 @@ std::string CkaSummary(const Loaded& l) {
     if (!any) {
       md << "\nRepresentation similarity across tasks (linear CKA, final policy of the first "
             "seed): mean off-diagonal entry of the tasks × tasks matrix, before (update 0) and "
-            "after the last inner update; lower = more distinct representations per task.\n\n"
+            "after the last inner update; lower = more distinct representations per task (n/a: the "
+            "activity is constant over every sample, where CKA is undefined).\n\n"
             "| Policy | seed | tasks | layer | activity | update 0 | after updates |\n"
             "|---|---|---|---|---|---|---|\n";
       any = true;
@@ -271,13 +281,10 @@ std::string CkaSummary(const Loaded& l) {
     const auto kinds = a.at("kinds").get<std::vector<std::string>>();
     for (int64_t layer = 0; layer < a.at("layers").get<int64_t>(); ++layer) {
       for (size_t k = 0; k < kinds.size(); ++k) {
-        char cells[64];
-        std::snprintf(cells, sizeof(cells), "%.3f | %.3f",
-                      MeanOffDiagonal(CkaMatrix(a, 0, layer, k)),
-                      MeanOffDiagonal(CkaMatrix(a, updates - 1, layer, k)));
         md << "| " << p.policy << " | " << a["_seed"].get<uint64_t>() << " | "
-           << a["tasks"].get<int64_t>() << " | " << layer + 1 << " | " << kinds[k] << " | " << cells
-           << " |\n";
+           << a["tasks"].get<int64_t>() << " | " << layer + 1 << " | " << kinds[k] << " | "
+           << CkaCell(MeanOffDiagonal(CkaMatrix(a, 0, layer, k))) << " | "
+           << CkaCell(MeanOffDiagonal(CkaMatrix(a, updates - 1, layer, k))) << " |\n";
       }
     }
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 
 #include "neuromod/core/config_io.h"
@@ -88,6 +89,30 @@ TEST(MetaRlRun, AnalysisUsesEveryLeaf) {
   EXPECT_EQ(sim.tasks, 4);
   EXPECT_EQ(sim.updates, 5);
   EXPECT_EQ(sim.kinds.size(), 3u);
+}
+
+TEST(MetaRlRun, NonFiniteParametersStopTrainingNamingTheIteration) {
+  const MetaRlConfig config = SmallCtConfig();
+  MetaRlRun run(config, PolicyKind::kSpn, 2);
+  run.Train(1, {});
+  MetaRlState poisoned = run.state();
+  poisoned.theta[0] = std::numeric_limits<float>::quiet_NaN();
+  run.Restore(poisoned);
+  // A NaN parameter makes every loss NaN: TRPO accepts no step and restores it, and the check
+  // after the iteration stops the run before the NaN reaches a checkpoint.
+  int checkpoints = 0;
+  try {
+    run.Train(6, {.iteration = {}, .meta_test = {}, .checkpoint = [&](const MetaRlState&) {
+                    ++checkpoints;
+                  }});
+    ADD_FAILURE() << "no error";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite policy parameters after iteration 1"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(checkpoints, 0);
+  EXPECT_EQ(run.state().next_iteration, 1);  // not advanced past the failed iteration
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "neuromod/systems/metarl/run_files.h"
 
+#include <cmath>
 #include <cstring>
 #include <iomanip>
 #include <sstream>
@@ -30,6 +31,14 @@ std::vector<float> BytesToFloats(const std::string& bytes, int64_t expected,
   }
   std::vector<float> v(static_cast<size_t>(expected));
   std::memcpy(v.data(), bytes.data(), bytes.size());
+  // Only finite parameters are ever checkpointed (the run stops first), so anything else is
+  // corruption the checksum did not catch (e.g. a file rewritten together with its manifest).
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      throw RuntimeFailure(internal::Concat("checkpoint file ", path, " holds a non-finite ",
+                                            "parameter (index ", i, ")"));
+    }
+  }
   return v;
 }
 
