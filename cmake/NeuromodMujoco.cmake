@@ -53,5 +53,9 @@ function(neuromod_link_mujoco)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/envs/mujoco/model_file.cc
       PROPERTIES COMPILE_DEFINITIONS
       "NEUROMOD_SOURCE_CONFIG_DIR=\"${PROJECT_SOURCE_DIR}/configs\";NEUROMOD_INSTALL_CONFIG_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/neuromod/configs\"")
+    # The meta-RL task families (systems/metarl/tasks.cc) know the Half-Cheetah tasks only when
+    # the environment is built; a per-file definition keeps every other compile line unchanged.
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/systems/metarl/tasks.cc
+      PROPERTIES COMPILE_DEFINITIONS "NEUROMOD_WITH_MUJOCO=1")
   endif()
 endfunction()

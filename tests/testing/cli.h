@@ -1,18 +1,21 @@
 // Runs the `neuromod` CLI binary from tests and captures its output, for the end-to-end suites
-// (tests/cli_test.cc, tests/cli_hardening_test.cc).
+// (tests/cli_test.cc, tests/cli_hardening_test.cc, tests/resume_cli_test.cc).
 #ifndef NEUROMOD_TESTS_TESTING_CLI_H_
 #define NEUROMOD_TESTS_TESTING_CLI_H_
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace neuromod::testing {
@@ -46,6 +49,38 @@ inline Result Cli(const std::string& args) {
   r.err = ss.str();
   fs::remove(err_path);
   return r;
+}
+
+// Starts the CLI with `args` (one string per argument, stdout and stderr discarded), sends it
+// `signal` as soon as `wait_for` exists (a checkpoint file), and returns its exit status (-1 if
+// it did not exit normally; `wait_for` not appearing within `timeout_seconds` still signals).
+inline int InterruptWhenExists(const std::vector<std::string>& args, const fs::path& wait_for,
+                               int signal, double timeout_seconds = 60.0) {
+  std::vector<char*> argv;
+  std::string program = NEUROMOD_CLI_PATH;
+  argv.push_back(program.data());
+  std::vector<std::string> copies = args;
+  for (auto& a : copies) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child < 0) return -1;
+  if (child == 0) {
+    std::FILE* null_out = std::freopen("/dev/null", "w", stdout);
+    std::FILE* null_err = std::freopen("/dev/null", "w", stderr);
+    (void)null_out;
+    (void)null_err;
+    ::execv(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(timeout_seconds);
+  while (!fs::exists(wait_for) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(child, signal);
+  int raw = 0;
+  ::waitpid(child, &raw, 0);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
 inline std::vector<Json> JsonLines(const std::string& text) {

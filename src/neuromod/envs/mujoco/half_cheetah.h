@@ -95,6 +95,7 @@ class HalfCheetahEnv : public env::Environment {
   void SetTask(double value);
   double task_value() const { return task_value_; }
   CheetahTask task() const { return task_; }
+  const CheetahOptions& options() const { return options_; }
   const HalfCheetahModel& model() const { return *model_; }
   // Seconds per action (frame_skip physics steps).
   double dt() const { return dt_; }

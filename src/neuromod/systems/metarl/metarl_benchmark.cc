@@ -1,9 +1,9 @@
-// One CAVIA meta-training iteration at the reference settings of `metarl-nav2d` and
-// `metarl-ct-d2/d3/d4` (nm-metarl's train_*.sh, docs/metarl.md: e.g. nav2d 20 tasks × 20
-// trajectories, context 5, hidden 100 × 2, NM 4, hard gate), with the per-phase split as counters
-// (seconds per iteration): sampling (pre and post, batched inference and environment steps),
-// baseline fit (with GAE and packing), inner step, TRPO gradient, Hessian products + CG, line
-// search. `BM_MatmulFloor` replays the exact GEMM shapes of one iteration (recorded from the
+// One CAVIA meta-training iteration at the reference settings of `metarl-nav2d`,
+// `metarl-ct-d2/d3/d4` and `metarl-cheetah-dir` (nm-metarl's train_*.sh, docs/metarl.md: e.g. nav2d
+// 20 tasks × 20 trajectories, context 5, hidden 100 × 2, NM 4, hard gate), with the per-phase split
+// as counters (seconds per iteration): sampling (pre and post, batched inference and environment
+// steps), baseline fit (with GAE and packing), inner step, TRPO gradient, Hessian products + CG,
+// line search. `BM_MatmulFloor` replays the exact GEMM shapes of one iteration (recorded from the
 // engine) on bare BLAS: the floor the engine's arithmetic cannot beat. One thread (intra-op and
 // OpenBLAS), as a run uses. The policy is trained a few iterations first so that trajectories
 // and line searches are representative rather than those of the initial policy.
@@ -34,11 +34,29 @@ struct Setting {
   EnvironmentFactory make_env;
   MlpSpec spec;
   int64_t meta_batch = 20, batch = 20, test_batch = 40;
+  double fast_lr = 0.5;
 };
 
-// The reference settings (nm-metarl's train_*.sh): 0 2D navigation, 1–3 CT-graph depth 2–4.
+constexpr int kCheetah = 4;
+bool CheetahBuilt() { return env::EnvironmentRegistry::Global().Contains("cheetah-dir"); }
+
+// The reference settings (nm-metarl's train_*.sh): 0 2D navigation, 1–3 CT-graph depth 2–4,
+// 4 Half-Cheetah direction (MuJoCo builds only).
 Setting MakeSetting(int which, bool neuromodulated) {
   Setting s;
+  if (which == kCheetah) {  // metarl-cheetah-dir: context 50, 200 × 2, NM 32, soft gate, lr 10
+    s.make_env = [] { return env::MakeEnvironment("cheetah-dir", Json::object()); };
+    s.spec.obs_dim = 20;
+    s.spec.context_dim = 50;
+    s.spec.hidden = {200, 200};
+    s.spec.nm_size = neuromodulated ? 32 : 0;
+    s.spec.gate = nn::NMGate::kSoft;
+    s.spec.head = HeadKind::kGaussian;
+    s.spec.action_dim = 6;
+    s.meta_batch = 40;
+    s.fast_lr = 10.0;
+    return s;
+  }
   if (which == 0) {
     s.make_env = [] { return env::MakeEnvironment("nav2d", Json::object()); };
     s.spec.obs_dim = 2;
@@ -90,7 +108,8 @@ std::vector<float> InitialTheta(const Setting& s) {
 }
 
 std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup) {
-  MetaTrainerOptions options;  // fast lr 0.5, TRPO defaults
+  MetaTrainerOptions options;  // TRPO defaults
+  options.objective.fast_lr = s.fast_lr;
   options.meta_batch = s.meta_batch;
   options.batch = s.batch;
   auto trainer =
@@ -102,9 +121,12 @@ std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup) {
 // state.range(0): 0 navigation, 1–3 CT-graph depth 2–4; range(1): 1 NPN, 0 SPN.
 void BM_CaviaIteration(benchmark::State& state) {
   (void)kSingleThread;
+  if (state.range(0) == kCheetah && !CheetahBuilt()) return state.SkipWithError("no MuJoCo");
   const Setting s = MakeSetting(static_cast<int>(state.range(0)), state.range(1) == 1);
-  auto trainer = MakeTrainer(s, 5);
-  int64_t it = 5;
+  // A cheetah iteration takes a minute: measured from the initial policy.
+  const int warmup = state.range(0) == kCheetah ? 0 : 5;
+  auto trainer = MakeTrainer(s, warmup);
+  int64_t it = warmup;
   double sampling = 0, baseline = 0, inner = 0, gradient = 0, cg = 0, line = 0, steps = 0,
          tries = 0;
   for (auto _ : state) {
@@ -134,14 +156,23 @@ BENCHMARK(BM_CaviaIteration)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
+BENCHMARK(BM_CaviaIteration)
+    ->ArgsProduct({{kCheetah}, {1, 0}})
+    ->ArgNames({"setting", "npn"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_MatmulFloor(benchmark::State& state) {
   (void)kSingleThread;
+  if (state.range(0) == kCheetah && !CheetahBuilt()) return state.SkipWithError("no MuJoCo");
   const Setting s = MakeSetting(static_cast<int>(state.range(0)), state.range(1) == 1);
-  auto trainer = MakeTrainer(s, 5);
+  const int warmup = state.range(0) == kCheetah ? 0 : 5;
+  auto trainer = MakeTrainer(s, warmup);
   engine_internal::GemmShapeRecorder recorder;
   engine_internal::GemmShapeRecorder::active = &recorder;
-  trainer->Iterate(5);
+  trainer->Iterate(warmup);
   engine_internal::GemmShapeRecorder::active = nullptr;
   int64_t largest = 0;
   double macs = 0;
@@ -164,7 +195,7 @@ void BM_MatmulFloor(benchmark::State& state) {
       2.0 * macs, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }
 BENCHMARK(BM_MatmulFloor)
-    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}})
+    ->ArgsProduct({{0, 1, 2, 3, kCheetah}, {1, 0}})
     ->ArgNames({"setting", "npn"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()

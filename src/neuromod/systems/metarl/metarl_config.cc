@@ -59,8 +59,9 @@ const Schema<AnalysisConfig>& AnalysisSchema() {
 const Schema<MetaRlConfig>& MetaRlSchema() {
   static const auto* schema =
       &(new Schema<MetaRlConfig>)
-           ->Add("env", &MetaRlConfig::env, "environment (nav2d or ctgraph)",
-                 OneOf({"nav2d", "ctgraph"}))
+           ->Add("env", &MetaRlConfig::env,
+                 "environment (nav2d, ctgraph, or cheetah-dir/cheetah-vel with MuJoCo)",
+                 OneOf({"nav2d", "ctgraph", "cheetah-dir", "cheetah-vel"}))
            .Add("env_config", &MetaRlConfig::env_config, "the environment's config")
            .Add("algorithm", &MetaRlConfig::algorithm, "cavia (context) or maml (all parameters)",
                 OneOf({"cavia", "maml"}))

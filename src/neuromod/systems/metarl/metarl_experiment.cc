@@ -18,6 +18,7 @@
 #include "neuromod/systems/metarl/metarl_job.h"
 #include "neuromod/systems/metarl/metarl_report.h"
 #include "neuromod/systems/metarl/metarl_run.h"
+#include "neuromod/systems/metarl/tasks.h"
 
 namespace neuromod::metarl {
 namespace {
@@ -109,6 +110,11 @@ Json ResolveMetaRl(const Json& config) {
   const std::string against = StringKey(head, "against", "spn");
   PolicyFromConfig(against, "against");
   for (const auto& p : policies) PolicySpec(c, ParsePolicyKind(p));  // env and sizes valid
+  try {  // the environment has a task distribution (e.g. a cheetah config with task_set cavia)
+    MakeTaskFamily(*MakeEnvironmentFactory(c)());
+  } catch (const UsageError& e) {
+    throw ConfigError(std::string("config key 'env_config': ") + e.what());
+  }
   Json resolved = MetaRlSchema().ToJson(c);
   resolved["experiment"] = StringKey(head, "experiment", "metarl");
   resolved["kind"] = "metarl";
@@ -237,5 +243,13 @@ NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
     "Chapter 4 meta-RL: CT-graph depth 4, SPN, NPN and size-matched SPN controls (Figs. 4.6c, "
     "4.13)",
     "experiments/metarl-ct-d4.yaml"}));
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "metarl-cheetah-dir",
+    "Chapter 4 meta-RL: MuJoCo Half-Cheetah direction, SPN vs NPN with CAVIA (Fig. 4.2b-c)",
+    "experiments/metarl-cheetah-dir.yaml"}));
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "metarl-cheetah-vel",
+    "Chapter 4 meta-RL: MuJoCo Half-Cheetah velocity, SPN vs NPN with CAVIA (Fig. 4.2b-c)",
+    "experiments/metarl-cheetah-vel.yaml"}));
 
 }  // namespace neuromod::metarl

@@ -242,6 +242,15 @@ class MetaRlJob {
     summary["iterations"] = config_.iterations;
     summary["num_parameters"] = run_.num_parameters();
     summary["meta_test"] = MetaTestJson(final_test);
+    // The final meta-test per task (e.g. the two Half-Cheetah directions separately).
+    Json per_task = Json::array();
+    for (size_t i = 0; i < final_test.tasks.size(); ++i) {
+      Json returns = Json::array();
+      for (const auto& update : final_test.task_returns) returns.push_back(update[i]);
+      per_task.push_back(
+          {{"task", run_.task_family().ToJson(final_test.tasks[i])}, {"mean_return", returns}});
+    }
+    summary["meta_test_tasks"] = per_task;
     summary["meta_test_best"] = best;
     summary["best_iteration"] = s.best_iteration;
     summary["best_return"] = s.best_iteration >= 0 ? Json(s.best_return) : Json(nullptr);

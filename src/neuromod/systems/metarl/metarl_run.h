@@ -48,6 +48,7 @@ class MetaRlRun {
   const MlpLayout& layout() const { return layout_; }
   int64_t num_parameters() const { return layout_.size(); }
   PolicyKind kind() const { return kind_; }
+  const TaskFamily& task_family() const { return tester_->task_family(); }
   MetaRlState& state() { return state_; }
   // Replaces the state (resuming); θ must have num_parameters() values.
   void Restore(const MetaRlState& state);

@@ -1,11 +1,22 @@
 #include "neuromod/systems/metarl/tasks.h"
 
+#include <sstream>
+
 #include "neuromod/core/error.h"
 #include "neuromod/envs/ctgraph/ctgraph.h"
 #include "neuromod/envs/nav2d/nav2d.h"
+#if NEUROMOD_WITH_MUJOCO
+#include "neuromod/envs/mujoco/half_cheetah.h"
+#endif
 
 namespace neuromod::metarl {
 namespace {
+
+#if NEUROMOD_WITH_MUJOCO
+constexpr bool kCheetahBuilt = true;
+#else
+constexpr bool kCheetahBuilt = false;
+#endif
 
 class NavigationTasks : public TaskFamily {
  public:
@@ -70,6 +81,53 @@ class GraphTasks : public TaskFamily {
   int64_t leaves_;
 };
 
+#if NEUROMOD_WITH_MUJOCO
+// CAVIA's Half-Cheetah tasks (cavia 91f093a `rl/envs/mujoco/half_cheetah.py: sample_tasks`):
+// direction 2·Bernoulli(0.5) − 1, or target velocity U[velocity_low, velocity_high] (U[0, 2]).
+class CheetahTasks : public TaskFamily {
+ public:
+  using Env = envs::mujoco::HalfCheetahEnv;
+  explicit CheetahTasks(const Env& env) : task_(env.task()), options_(env.options()) {}
+  std::string name() const override {
+    if (direction()) return "cheetah-dir directions ±1";
+    std::ostringstream s;
+    s << "cheetah-vel target velocities U[" << options_.velocity_low << ", "
+      << options_.velocity_high << "]";
+    return s.str();
+  }
+  std::vector<MetaTask> Sample(int64_t count, Rng& rng) const override {
+    std::vector<MetaTask> tasks(static_cast<size_t>(count));
+    for (auto& t : tasks) t.values = {envs::mujoco::SampleCaviaCheetahTask(task_, options_, rng)};
+    return tasks;
+  }
+  void Apply(const MetaTask& task, env::Environment& env) const override {
+    auto* cheetah = dynamic_cast<Env*>(&env);
+    NEUROMOD_CHECK(cheetah != nullptr && cheetah->task() == task_ && task.values.size() == 1,
+                   "half-cheetah task on ", env.name());
+    cheetah->SetTask(task.values[0]);
+  }
+  // The reference defines no success for Half-Cheetah; for the report's success column a
+  // direction task counts as solved when the return is positive (net progress in the task's
+  // direction after the control cost); velocity tasks have no success criterion (always 0).
+  bool Success(double episode_return, bool) const override {
+    return direction() && episode_return > 0.0;
+  }
+  // Directions: both, backwards first. Velocities: `count` targets drawn from the distribution.
+  std::vector<MetaTask> AnalysisTasks(int64_t count, Rng& rng) const override {
+    if (direction()) return {{{-1.0}}, {{1.0}}};
+    return Sample(count, rng);
+  }
+  nlohmann::json ToJson(const MetaTask& task) const override {
+    return {{direction() ? "direction" : "velocity", task.values[0]}};
+  }
+
+ private:
+  bool direction() const { return task_ == envs::mujoco::CheetahTask::kDirection; }
+  envs::mujoco::CheetahTask task_;
+  envs::mujoco::CheetahOptions options_;
+};
+#endif
+
 }  // namespace
 
 std::unique_ptr<TaskFamily> MakeTaskFamily(const env::Environment& env) {
@@ -81,8 +139,21 @@ std::unique_ptr<TaskFamily> MakeTaskFamily(const env::Environment& env) {
   if (const auto* graph = dynamic_cast<const envs::ctgraph::CTGraph*>(&env)) {
     return std::make_unique<GraphTasks>(graph->num_leaves());
   }
+#if NEUROMOD_WITH_MUJOCO
+  if (const auto* cheetah = dynamic_cast<const envs::mujoco::HalfCheetahEnv*>(&env)) {
+    if (cheetah->options().task_set != "cavia" || cheetah->options().task_index >= 0) {
+      throw UsageError(internal::Concat(
+          "meta-RL on ", env.name(),
+          " samples CAVIA's task distribution: its env_config needs task_set 'cavia' and no "
+          "task_index (got task_set '",
+          cheetah->options().task_set, "', task_index ", cheetah->options().task_index, ")"));
+    }
+    return std::make_unique<CheetahTasks>(*cheetah);
+  }
+#endif
   throw UsageError(internal::Concat("meta-RL has no task distribution for environment '",
-                                    env.name(), "'; supported: nav2d, ctgraph"));
+                                    env.name(), "'; supported: nav2d, ctgraph",
+                                    kCheetahBuilt ? ", cheetah-dir, cheetah-vel" : ""));
 }
 
 }  // namespace neuromod::metarl

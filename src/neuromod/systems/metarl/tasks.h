@@ -6,6 +6,9 @@
 //  - CT-graph (`envs/ctgraph.py`): every goal leaf `itertools.product(range(B), repeat=D)` is a
 //    task, drawn uniformly with replacement (`np.random.randint`); train and test share the pool;
 //    success = return > 0 (only the goal leaf pays; the reference computes no success rate).
+//  - Half-Cheetah (`envs/mujoco/half_cheetah.py: sample_tasks`, §4.6.1 "Half-Cheetah"; built with
+//    MuJoCo only): direction 2·Bernoulli(0.5) − 1 or target velocity U[0, 2]; success (not in the
+//    reference) = return > 0 for directions, none for velocities.
 // Draws come from the caller's seeded Rng (the reference uses the environment's and numpy's
 // global generators), so task sequences differ from the reference's while the distribution is
 // the same.
@@ -43,7 +46,7 @@ class TaskFamily {
   virtual nlohmann::json ToJson(const MetaTask& task) const = 0;
 };
 
-// The family of environment `env` (nav2d or ctgraph; UsageError otherwise).
+// The family of environment `env` (nav2d, ctgraph, cheetah-dir/-vel; UsageError otherwise).
 std::unique_ptr<TaskFamily> MakeTaskFamily(const env::Environment& env);
 
 }  // namespace neuromod::metarl
