@@ -1,0 +1,90 @@
+// The "penna-compare" experiment kind (thesis §3.5.1, Figs. 3.4 and 3.5; penna_compare.h): runs
+// the seeds × methods one after the other and reports them together. Built-in experiment:
+// penna-compare-ct-d2 (configs/experiments/).
+#include <filesystem>
+
+#include "neuromod/core/progress.h"
+#include "neuromod/evolution/communicator.h"
+#include "neuromod/experiment/interrupt.h"
+#include "neuromod/systems/penna/penna_compare.h"
+
+namespace neuromod::systems::penna {
+namespace {
+
+std::string ConfigRootOf(const Json& tree) {
+  return tree.is_object() && tree.contains("_config_root") ? tree["_config_root"].get<std::string>()
+                                                           : ".";
+}
+
+experiment::RunResults Run(const Json& resolved, const experiment::RunRequest& request) {
+  const PennaCompare c = ParsePennaCompare(resolved);
+  evolution::Communicator& comm = evolution::WorldCommunicator();
+  const int64_t ready = 1;
+  comm.AllGather(std::span<const int64_t>(&ready, 1));
+  const int64_t total = static_cast<int64_t>(request.seeds.size() * request.methods.size());
+  Progress progress(c.experiment, total, request.quiet || comm.rank() != 0);
+  experiment::RunResults results;
+  int64_t done = 0;
+  for (const uint64_t seed : request.seeds) {
+    for (const auto& method : request.methods) {
+      experiment::RunOutcomeLine line;
+      line.method = method;
+      line.seed = seed;
+      const std::string dir = request.out_dir + "/" + method + "/seed" + std::to_string(seed);
+      if (experiment::StopRequested()) {
+        line.status = experiment::RunStatus::kInterrupted;
+        line.message = "not started before the stop";
+        results.runs.push_back(line);
+        continue;
+      }
+      // --resume keeps the method runs that finished (compare.json written) and reruns the
+      // others from the start.
+      if (request.existing == experiment::ExistingDirectory::kResume &&
+          std::filesystem::exists(dir + "/compare.json")) {
+        results.runs.push_back(line);
+        progress.Update(++done, method + " seed " + std::to_string(seed) + " kept");
+        continue;
+      }
+      if (request.existing == experiment::ExistingDirectory::kResume) {
+        std::filesystem::remove_all(dir);
+      }
+      progress.Update(done, method + " seed " + std::to_string(seed));
+      try {
+        line = RunCompareMethod(c, method, seed, dir, request.threads, request.quiet);
+      } catch (const std::exception& error) {
+        line.status = experiment::RunStatus::kFailed;
+        line.message = error.what();
+      }
+      results.runs.push_back(line);
+      progress.Update(++done, method + " seed " + std::to_string(seed) + " done");
+    }
+  }
+  progress.Finish(std::to_string(results.runs.size()) + " runs");
+  return results;
+}
+
+}  // namespace
+
+NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
+    "penna-compare",
+    "PENN-A against MAML, CAVIA and RL² on the same CT-graph trials (Chapter 3, Figs. 3.4-3.5)",
+    {},
+    [](const Json& config) { return ResolvePennaCompare(config, ConfigRootOf(config)); },
+    [](const Json& resolved) { return resolved.at("methods").get<std::vector<std::string>>(); },
+    Run,
+    ReportPennaCompare,
+    [] {
+      return std::vector<experiment::ExperimentKind::CatalogEntry>{
+          {"method", "penna", "PENN-A (the penna kind's run)"},
+          {"method", "maml", "MAML meta-trained by systems/metarl, adapted within each trial"},
+          {"method", "cavia", "CAVIA meta-trained by systems/metarl, adapted within each trial"},
+          {"method", "rl2", "RL²: GRU over whole trials, recurrent PPO, observation only"},
+          {"method", "rl2-extra", "RL² with previous reward, done and action as extra input"}};
+    }}));
+
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "penna-compare-ct-d2",
+    "Chapter 3 Figs. 3.4/3.5: PENN-A vs MAML, CAVIA, RL² (± extra input) on CT-graph depth 2",
+    "experiments/penna-compare-ct-d2.yaml"}));
+
+}  // namespace neuromod::systems::penna
