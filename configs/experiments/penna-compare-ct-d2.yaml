@@ -19,7 +19,7 @@ penna: {generations: 200, population: 600, trials: 4, seed: 1001}
 # inner lr 0.01), a plain (SPN) policy; the built-in meta-test of systems/metarl is kept small
 # (our trial evaluation replaces it).
 maml:
-  iterations: 150
+  iterations: 501
   meta_batch: 20
   batch: 20
   fast_lr: 0.01
@@ -29,7 +29,7 @@ maml:
   test_batch: 2
   test_updates: 1
 cavia:
-  iterations: 150
+  iterations: 501
   meta_batch: 20
   batch: 20
   fast_lr: 0.5
@@ -42,15 +42,15 @@ eval_every: 10
 eval_trials: 8
 adapt_every: 10
 rl2:
-  episodes: 300000
-  streams: 16
+  episodes: 400000
+  streams: 32
   rollout_steps: 128
   hidden_size: 128
-  log_every: 5000
+  log_every: 10000
   ppo: {gamma: 0.99, gae_lambda: 0.95, clip: 0.2, entropy_weight: 0.01, value_loss_weight: 0.5,
-        learning_rate: 0.0005, epochs: 4, minibatches: 4, gradient_clip: 0.5}
+        learning_rate: 0.001, epochs: 4, minibatches: 2, gradient_clip: 0.5}
 reference:
-  source: "thesis Figs. 3.4 and 3.5 (figures only, no numbers given)"
+  source: "Figs. 3.4 and 3.5 (figures only, no numbers given)"
   claims:
     - "PENN-A near optimal; MAML, CAVIA and observation-only RL² below it (Fig. 3.4)"
     - "RL² with the extra input (reward, done, previous action) near optimal (Fig. 3.5)"

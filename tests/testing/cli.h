@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +28,7 @@ struct Result {
 
 // Runs the CLI with `args` (a shell-quoted string), capturing stdout and stderr.
 inline Result Cli(const std::string& args) {
-  static int counter = 0;
+  static std::atomic<int> counter{0};  // Cli may be called from several threads
   const fs::path err_path =
       fs::temp_directory_path() / ("neuromod_cli_test_" + std::to_string(::getpid()) + "_" +
                                    std::to_string(counter++) + ".err");

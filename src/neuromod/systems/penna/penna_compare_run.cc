@@ -147,7 +147,7 @@ MethodResult RunRl2(const PennaCompare& c, const std::string& method, uint64_t s
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> window;
   int64_t next_log = c.rl2.log_every;
-  double entropy = 0.0;
+  double entropy = 0.0, seconds_rollout = 0.0, seconds_update = 0.0;
   while (trainer.episodes() < c.rl2.episodes) {
     if (experiment::StopRequested()) {
       out.interrupted = true;
@@ -156,6 +156,8 @@ MethodResult RunRl2(const PennaCompare& c, const std::string& method, uint64_t s
     const Rl2Iteration it = trainer.Iterate();
     out.env_steps += it.env_steps;
     entropy = it.update.entropy;
+    seconds_rollout += it.seconds_rollout;
+    seconds_update += it.seconds_update;
     if (!std::isfinite(it.update.policy_loss) || !std::isfinite(it.update.value_loss)) {
       throw RuntimeFailure("RL²: non-finite loss after " + std::to_string(trainer.episodes()) +
                            " episodes");
@@ -174,6 +176,8 @@ MethodResult RunRl2(const PennaCompare& c, const std::string& method, uint64_t s
                  {"rollout_steps", c.rl2.rollout_steps},
                  {"hidden_size", c.rl2.hidden_size},
                  {"final_entropy", entropy},
+                 {"seconds_rollout", seconds_rollout},
+                 {"seconds_update", seconds_update},
                  {"curve", "mean reward of the training trials ended since the previous point"}};
   return out;
 }

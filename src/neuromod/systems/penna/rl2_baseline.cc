@@ -3,6 +3,7 @@
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "neuromod/core/error.h"
 
@@ -78,6 +79,7 @@ void Rl2Trainer::WriteInput(const Stream& s, float* row) const {
 
 Rl2Iteration Rl2Trainer::Iterate() {
   torch::NoGradGuard no_grad;
+  const auto start = std::chrono::steady_clock::now();
   Rl2Iteration out;
   const int64_t n = options_.streams;
   rl::GruActorCriticImpl& net = *ppo_->net();
@@ -154,10 +156,14 @@ Rl2Iteration Rl2Trainer::Iterate() {
   const rl::RecurrentOutput last = act(steps, false);
   std::copy_n(last.values.data_ptr<float>(), n, values + steps * n);
   episodes_ += out.episodes;
+  const auto collected = std::chrono::steady_clock::now();
+  out.seconds_rollout = std::chrono::duration<double>(collected - start).count();
   {
     torch::AutoGradMode enable(true);
     out.update = ppo_->Update(rollout_);
   }
+  out.seconds_update =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - collected).count();
   return out;
 }
 

@@ -45,6 +45,8 @@ struct Rl2Iteration {
   int64_t episodes = 0;               // episodes finished this iteration
   std::vector<double> trial_rewards;  // summed rewards of the trials finished this iteration
   rl::RecurrentPpoStats update;
+  double seconds_rollout = 0.0;  // acting and environment steps
+  double seconds_update = 0.0;   // the PPO update
 };
 
 class Rl2Trainer {
