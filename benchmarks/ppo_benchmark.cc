@@ -32,7 +32,8 @@ constexpr int64_t kInput = 152;
 constexpr int64_t kActions = 3;
 
 // kind 0: plain (hand-differentiated); 1: masked, BLC on its second task (combination active);
-// 2: masked, first task; 3: plain on LibTorch autograd (the reference path).
+// 2: masked, first task; 3: plain on LibTorch autograd (the reference path); 4: masked, BLC on its
+// eighth task.
 std::shared_ptr<ActorCriticImpl> MakeNet(int64_t kind, at::Generator gen) {
   if (kind == 0 || kind == 3) {
     return std::make_shared<CategoricalActorCriticNetImpl>(
@@ -45,8 +46,12 @@ std::shared_ptr<ActorCriticImpl> MakeNet(int64_t kind, at::Generator gen) {
       gen);
   net->SetTask(0, true);
   if (kind == 2) return net;
-  net->EndTask();
-  net->SetTask(1, true);
+  // kind 1: the second task; kind 4: the last of 8 (seven previous score tensors to combine).
+  const int task = kind == 4 ? 7 : 1;
+  for (int t = 1; t <= task; ++t) {
+    net->EndTask();
+    net->SetTask(t, true);
+  }
   return net;
 }
 
@@ -69,10 +74,10 @@ void BM_PpoUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(stats.policy_loss);
   }
   const char* labels[] = {"plain", "masked (BLC, task 1)", "masked (task 0, no combination)",
-                          "plain, LibTorch autograd"};
+                          "plain, LibTorch autograd", "masked (BLC, task 7)"};
   state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(BM_PpoUpdate)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoUpdate)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond);
 
 void BM_RolloutInference(benchmark::State& state) {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(1);

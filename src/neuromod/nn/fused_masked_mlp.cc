@@ -9,6 +9,7 @@
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/kernels.h"
 #include "neuromod/nn/masked_layer.h"
+#include "neuromod/nn/small_matmul.h"
 
 namespace neuromod::nn {
 
@@ -44,16 +45,23 @@ class FusedMaskedMlp::Layer : public FusedLayer {
   }
   GradientTarget Gradients() override { return {scratch_.data(), /*accumulate=*/false, nullptr}; }
   void GradientsWritten() override { AccumulateParameterGradients(); }
+  // Small batches: ∂L/∂W_eff is never stored; one pass forms it, the straight-through score
+  // gradient and the combination's dot products (nn/small_matmul.h).
+  void AccumulateGradients(const float* dy, const float* x, int64_t batch) override;
 
  private:
   void Refresh();
   void AccumulateParameterGradients();
+  // ∂L/∂β[t, j] += c_j (g_j − Σ_k c_k g_k) from dots_ = g_0 .. g_t.
+  void AccumulateBetaGradient();
 
   MaskedLayer* layer_;
   std::vector<float> effective_weight_;  // W ⊙ g(S_eff), [out, in]
   std::vector<float> scratch_;           // S_eff, then ∂L/∂W_eff
   std::vector<float> coefficients_;      // softmax(β[t, 0..t]) when combining
   std::vector<float> dots_;              // g_0 .. g_t
+  std::vector<double> wide_dots_;        // g_0 .. g_t of the single-pass backward
+  std::vector<float> lanes_;             // its eight-lane partial sums
   bool combination_ = false;
   // Cache key of effective_weight_.
   int task_ = -1;
@@ -117,17 +125,16 @@ void FusedMaskedMlp::Layer::Refresh() {
       coefficients_[static_cast<size_t>(j)] =
           static_cast<float>(std::exp(static_cast<double>(beta_row[j]) - top) / sum);
     }
-    const float c_t = coefficients_[static_cast<size_t>(t)];
-    float* s = scratch_.data();
-    nn::kernels::Scale(c_t, own_p, n, s);
-    // S_eff += Pᵀ c[0..t−1] with P stacked [t, n].
-    blas::Gemv(/*trans=*/true, t, n, 1.0f, previous, coefficients_.data(), 1.0f, s);
-    source = s;
+    // S_eff = c_t·S_t + Σ_j c_j P_j (P stacked [t, n]) and W ⊙ g(S_eff) in one pass.
+    small_matmul::CombinedMaskedWeight(coefficients_[static_cast<size_t>(t)], own_p, previous,
+                                       coefficients_.data(), t, layer.weight().data_ptr<float>(), n,
+                                       MaskFunctionOf(layer.options()), effective_weight_.data());
+  } else {
+    // A NaN score gives a zero mask entry here (LibTorch's path gives NaN), but a NaN can only
+    // come from a non-finite gradient, which PPO's update stops at before it reaches the scores.
+    nn::kernels::MaskedProduct(source, layer.weight().data_ptr<float>(), n,
+                               MaskFunctionOf(layer.options()), effective_weight_.data());
   }
-  // A NaN score gives a zero mask entry here (LibTorch's path gives NaN), but a NaN can only come
-  // from a non-finite gradient, which PPO's update stops at before it reaches the scores.
-  nn::kernels::MaskedProduct(source, layer.weight().data_ptr<float>(), n,
-                             MaskFunctionOf(layer.options()), effective_weight_.data());
   task_ = t;
   combination_ = combination;
   own_data_ = own.data_ptr();
@@ -153,6 +160,39 @@ void FusedMaskedMlp::Layer::AccumulateParameterGradients() {
   dots_.resize(static_cast<size_t>(t) + 1);
   blas::Gemv(/*trans=*/false, t, n, 1.0f, previous_, d, 0.0f, dots_.data());
   dots_[static_cast<size_t>(t)] = blas::Dot(n, d, own.data_ptr<float>());
+  AccumulateBetaGradient();
+}
+
+void FusedMaskedMlp::Layer::AccumulateGradients(const float* dy, const float* x, int64_t batch) {
+  if (batch > small_matmul::kMaxRows) {
+    FusedLayer::AccumulateGradients(dy, x, batch);  // G into scratch_, then the passes above
+    return;
+  }
+  MaskedLayer& layer = *layer_;
+  const int t = layer.task();
+  const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
+  float* grad = GradPointer(own, "the task's scores");
+  const float* weight = layer.weight().data_ptr<float>();
+  if (!combination_) {
+    small_matmul::MaskedWeightGradient(dy, x, batch, out(), in(), weight, 1.0f, grad, nullptr,
+                                       nullptr, 0, nullptr, nullptr);
+    return;
+  }
+  wide_dots_.resize(static_cast<size_t>(t) + 1);
+  lanes_.resize(8 * (static_cast<size_t>(t) + 1) + static_cast<size_t>(in()));
+  small_matmul::MaskedWeightGradient(
+      dy, x, batch, out(), in(), weight, coefficients_[static_cast<size_t>(t)], grad,
+      own.data_ptr<float>(), previous_, t, wide_dots_.data(), lanes_.data());
+  dots_.resize(static_cast<size_t>(t) + 1);
+  for (int j = 0; j <= t; ++j) {
+    dots_[static_cast<size_t>(j)] = static_cast<float>(wide_dots_[static_cast<size_t>(j)]);
+  }
+  AccumulateBetaGradient();
+}
+
+void FusedMaskedMlp::Layer::AccumulateBetaGradient() {
+  MaskedLayer& layer = *layer_;
+  const int t = layer.task();
   double mean = 0.0;
   for (int j = 0; j <= t; ++j) {
     mean += static_cast<double>(coefficients_[static_cast<size_t>(j)]) *

@@ -7,6 +7,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/kernels.h"
+#include "neuromod/nn/small_matmul.h"
 
 namespace neuromod::nn {
 
@@ -79,10 +80,27 @@ void FusedMlp::SetHeads(std::vector<FusedLayer*> heads) {
   batch_ = 0;  // a Backward needs a Forward through these heads
 }
 
+void FusedLayer::AccumulateGradients(const float* dy, const float* x, int64_t batch) {
+  const GradientTarget target = Gradients();
+  // ∂L/∂W = dYᵀ·x; ∂L/∂b = Σ_rows dY.
+  if (batch <= small_matmul::kMaxRows) {
+    small_matmul::WeightGradient(dy, x, batch, out(), in(), target.accumulate, target.weight);
+  } else {
+    blas::Gemm(true, false, out(), in(), batch, 1.0f, dy, out(), x, in(),
+               target.accumulate ? 1.0f : 0.0f, target.weight, in());
+  }
+  if (target.bias != nullptr) kernels::AddColumnSums(dy, batch, out(), target.bias);
+  GradientsWritten();
+}
+
 void FusedMlp::Linear(FusedLayer& layer, const float* x, int64_t batch, float* y) {
   const float* weight = layer.Weight();
   const float* bias = layer.Bias();
   const int64_t out = layer.out();
+  if (batch <= small_matmul::kMaxRows) {
+    small_matmul::Forward(x, batch, layer.in(), weight, out, bias, y);
+    return;
+  }
   if (bias != nullptr) {
     for (int64_t r = 0; r < batch; ++r) std::copy(bias, bias + out, y + r * out);
   }
@@ -109,13 +127,15 @@ void FusedMlp::Forward(const float* x, int64_t batch, std::span<float* const> he
   for (size_t k = 0; k < heads_.size(); ++k) Linear(*heads_[k], h, batch, head_outputs[k]);
 }
 
-void FusedMlp::LayerGradients(FusedLayer& layer, const float* dy, const float* x, int64_t batch) {
-  const FusedLayer::GradientTarget target = layer.Gradients();
-  // ∂L/∂W = dYᵀ·x; ∂L/∂b = Σ_rows dY.
-  blas::Gemm(true, false, layer.out(), layer.in(), batch, 1.0f, dy, layer.out(), x, layer.in(),
-             target.accumulate ? 1.0f : 0.0f, target.weight, layer.in());
-  if (target.bias != nullptr) kernels::AddColumnSums(dy, batch, layer.out(), target.bias);
-  layer.GradientsWritten();
+void FusedMlp::InputGradient(FusedLayer& layer, const float* dy, int64_t batch, bool accumulate,
+                             float* dx) {
+  // ∂L/∂x (+)= dY·W.
+  if (batch <= small_matmul::kMaxRows) {
+    small_matmul::InputGradient(dy, batch, layer.out(), layer.Weight(), layer.in(), accumulate, dx);
+    return;
+  }
+  blas::Gemm(false, false, batch, layer.in(), layer.out(), 1.0f, dy, layer.out(), layer.Weight(),
+             layer.in(), accumulate ? 1.0f : 0.0f, dx, layer.in());
 }
 
 void FusedMlp::Backward(std::span<const float* const> head_output_grads) {
@@ -130,21 +150,18 @@ void FusedMlp::Backward(std::span<const float* const> head_output_grads) {
   // changed the parameters since).
   for (size_t k = 0; k < heads_.size(); ++k) {
     FusedLayer& l = *heads_[k];
-    LayerGradients(l, head_output_grads[k], h_last, batch);
-    // ∂L/∂h (+)= dY·W.
-    blas::Gemm(false, false, batch, l.in(), l.out(), 1.0f, head_output_grads[k], l.out(),
-               l.Weight(), l.in(), k == 0 ? 0.0f : 1.0f, grad_hidden_.data(), l.in());
+    l.AccumulateGradients(head_output_grads[k], h_last, batch);
+    InputGradient(l, head_output_grads[k], batch, /*accumulate=*/k > 0, grad_hidden_.data());
   }
   for (size_t i = trunk_.size(); i-- > 0;) {
     FusedLayer& l = *trunk_[i];
     float* dz = grad_hidden_.data();
     kernels::ReluBackwardInPlace(activations_[i].data(), dz, batch * l.out());
     const float* x = i == 0 ? input_.data() : activations_[i - 1].data();
-    LayerGradients(l, dz, x, batch);
+    l.AccumulateGradients(dz, x, batch);
     if (i > 0) {
       Grow(grad_hidden_next_, batch * l.in());
-      blas::Gemm(false, false, batch, l.in(), l.out(), 1.0f, dz, l.out(), l.Weight(), l.in(), 0.0f,
-                 grad_hidden_next_.data(), l.in());
+      InputGradient(l, dz, batch, /*accumulate=*/false, grad_hidden_next_.data());
       std::swap(grad_hidden_, grad_hidden_next_);
     }
   }

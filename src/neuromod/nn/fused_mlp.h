@@ -7,8 +7,9 @@
 // a plain parameter with a bias (`DenseFusedLayer`, PPO/EWC/STE), or a masked backbone
 // W ⊙ g(S_eff) whose gradient flows straight through to the scores (nn/fused_masked_mlp.h). The
 // driver does the rest: per layer y = x·Wᵀ (+ b) (GEMM), ReLU on the trunk; backward
-// ∂L/∂W = dYᵀ·x, ∂L/∂b = Σ_rows dY, ∂L/∂x = dY·W (GEMMs). Buffers grow to the largest batch seen
-// and are then reused (no allocation per call after the first).
+// ∂L/∂W = dYᵀ·x, ∂L/∂b = Σ_rows dY, ∂L/∂x = dY·W (GEMMs: nn/small_matmul.h for batches of up to
+// 32 rows, BLAS above). Buffers grow to the largest batch seen and are then reused (no allocation
+// per call after the first).
 #ifndef NEUROMOD_NN_FUSED_MLP_H_
 #define NEUROMOD_NN_FUSED_MLP_H_
 
@@ -43,6 +44,10 @@ class FusedLayer {
   virtual GradientTarget Gradients() = 0;
   // Called once the backward has written this layer's target.
   virtual void GradientsWritten() {}
+  // The backward's step for this layer's parameters, given its output gradient dy [batch, out]
+  // and input x [batch, in]: by default ∂L/∂W = dyᵀ·x and ∂L/∂b = Σ_rows dy into Gradients(),
+  // then GradientsWritten(). A layer may fold its own chain rule into this pass instead.
+  virtual void AccumulateGradients(const float* dy, const float* x, int64_t batch);
 
  private:
   int64_t out_, in_;
@@ -81,8 +86,8 @@ class FusedMlp {
   void CheckHeads(const std::vector<FusedLayer*>& heads) const;
   // y = x·Wᵀ (+ b) for `batch` rows.
   void Linear(FusedLayer& layer, const float* x, int64_t batch, float* y);
-  // The layer's parameter gradients from its output gradient dy and input x.
-  void LayerGradients(FusedLayer& layer, const float* dy, const float* x, int64_t batch);
+  // dx = dy·W, or dx += dy·W when `accumulate`.
+  void InputGradient(FusedLayer& layer, const float* dy, int64_t batch, bool accumulate, float* dx);
 
   std::vector<FusedLayer*> trunk_;
   std::vector<FusedLayer*> heads_;

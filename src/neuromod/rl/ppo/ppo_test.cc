@@ -251,7 +251,10 @@ TEST(Ppo, TruncationBootstrapsFromTheFinalObservationWhenAsked) {
     const auto& u = f.ppo->storage().truncation_values;
     // Steps 1 and 3 end their episodes by truncation (rows [t, worker]); u holds V(final obs)
     // there when bootstrapping and is never written otherwise.
-    EXPECT_FLOAT_EQ(u[1][0].item<float>(), bootstrap ? v_final : 0.0f);
+    // The rollout's value comes from the network's fast path (nn/small_matmul.h), v_final from
+    // LibTorch: the same sums in another order, so equal to float rounding of the O(0.1) terms
+    // (the value itself is near 0, so a relative tolerance would not do).
+    EXPECT_NEAR(u[1][0].item<float>(), bootstrap ? v_final : 0.0f, 1e-6);
     EXPECT_FLOAT_EQ(u[0][0].item<float>(), 0.0f);
     // R_1 = r_1 + γ·u_1 (the episode's value is cut, not continued into the next one).
     const float r1 = samples.returns[1 * 2 + 0].item<float>();
