@@ -1,376 +1,55 @@
 #include "neuromod/nn/small_matmul.h"
 
-#include <cstring>
-
-// One AVX2 clone next to the baseline one, dispatched once at load time (glibc ifunc). The
-// kernels use GCC vector types, which the baseline lowers to pairs of SSE operations with the same
-// per-lane IEEE results (no FMA contraction: the project builds with -ffp-contract=off).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define NEUROMOD_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define NEUROMOD_CLONES
-#endif
-#define NEUROMOD_INLINE __attribute__((always_inline)) inline
-
-// The 32-byte vector helpers below are always inlined into their callers, so the ABI note GCC
-// gives for passing them in the baseline (non-AVX) clone does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
+#include "neuromod/nn/small_matmul_variants.h"
 
 namespace neuromod::nn::small_matmul {
 
 namespace {
-
-using V8f = float __attribute__((vector_size(32)));
-constexpr int64_t kLanes = 8;
-
-NEUROMOD_INLINE V8f Load(const float* p) {
-  V8f v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
+// Chosen once: the AVX2 + FMA build where the CPU has both (both builds give the same bits).
+bool Avx2Fma() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  static const bool supported = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }();
+  return supported;
+#else
+  return false;
+#endif
 }
-NEUROMOD_INLINE void Store(float* p, V8f v) { std::memcpy(p, &v, sizeof(v)); }
-NEUROMOD_INLINE V8f Splat(float x) { return V8f{} + x; }
-// ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)): a fixed order.
-NEUROMOD_INLINE float Sum(V8f v) {
-  return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
-}
-
-// y[r, o] for R rows and O outputs at a time: R·O accumulators of eight lanes along `in`, the
-// in % 8 tail added after the lanes are summed.
-template <int R, int O>
-NEUROMOD_INLINE void ForwardBlock(const float* x, int64_t in, const float* w, int64_t o,
-                                  const float* bias, int64_t out, float* y) {
-  V8f acc[R][O];
-  for (int r = 0; r < R; ++r) {
-    for (int q = 0; q < O; ++q) acc[r][q] = V8f{};
-  }
-  const int64_t main = in / kLanes * kLanes;
-  for (int64_t i = 0; i < main; i += kLanes) {
-    V8f wv[O];
-    for (int q = 0; q < O; ++q) wv[q] = Load(w + (o + q) * in + i);
-    for (int r = 0; r < R; ++r) {
-      const V8f xv = Load(x + r * in + i);
-      for (int q = 0; q < O; ++q) acc[r][q] += xv * wv[q];
-    }
-  }
-  for (int r = 0; r < R; ++r) {
-    for (int q = 0; q < O; ++q) {
-      float s = Sum(acc[r][q]);
-      for (int64_t i = main; i < in; ++i) s += x[r * in + i] * w[(o + q) * in + i];
-      if (bias != nullptr) s += bias[o + q];
-      y[r * out + o + q] = s;
-    }
-  }
-}
-
-template <int R>
-NEUROMOD_INLINE void ForwardRows(const float* x, int64_t in, const float* w, int64_t out,
-                                 const float* bias, float* y) {
-  // Two outputs per pass when the rows leave registers for it (more independent additions).
-  constexpr int O = R <= 4 ? 2 : 1;
-  int64_t o = 0;
-  for (; o + O <= out; o += O) ForwardBlock<R, O>(x, in, w, o, bias, out, y);
-  for (; o < out; ++o) ForwardBlock<R, 1>(x, in, w, o, bias, out, y);
-}
-
-// dx[r, i..i+8) over R rows: Σ_o dy[r, o]·W[o, i..i+8) in order of o.
-template <int R>
-NEUROMOD_INLINE void InputGradientRows(const float* dy, int64_t out, const float* w, int64_t in,
-                                       bool accumulate, float* dx) {
-  const int64_t main = in / kLanes * kLanes;
-  for (int64_t i = 0; i < main; i += kLanes) {
-    V8f acc[R];
-    for (int r = 0; r < R; ++r) acc[r] = V8f{};
-    for (int64_t o = 0; o < out; ++o) {
-      const V8f wv = Load(w + o * in + i);
-      for (int r = 0; r < R; ++r) acc[r] += Splat(dy[r * out + o]) * wv;
-    }
-    for (int r = 0; r < R; ++r) {
-      float* p = dx + r * in + i;
-      Store(p, accumulate ? Load(p) + acc[r] : acc[r]);
-    }
-  }
-  for (int64_t i = main; i < in; ++i) {
-    for (int r = 0; r < R; ++r) {
-      float s = 0.0f;
-      for (int64_t o = 0; o < out; ++o) s += dy[r * out + o] * w[o * in + i];
-      dx[r * in + i] = accumulate ? dx[r * in + i] + s : s;
-    }
-  }
-}
-
-// Rows r0.. of a batch in blocks of at most 8, each block through Kernel<R>.
-template <template <int> class Kernel, class... Args>
-NEUROMOD_INLINE void ForRowBlocks(int64_t m, int64_t x_stride, int64_t y_stride, const float* x,
-                                  float* y, Args... args) {
-  for (int64_t r0 = 0; r0 < m; r0 += 8) {
-    const float* xb = x + r0 * x_stride;
-    float* yb = y + r0 * y_stride;
-    switch (m - r0 >= 8 ? 8 : m - r0) {
-      case 8:
-        Kernel<8>::Run(xb, yb, args...);
-        break;
-      case 7:
-        Kernel<7>::Run(xb, yb, args...);
-        break;
-      case 6:
-        Kernel<6>::Run(xb, yb, args...);
-        break;
-      case 5:
-        Kernel<5>::Run(xb, yb, args...);
-        break;
-      case 4:
-        Kernel<4>::Run(xb, yb, args...);
-        break;
-      case 3:
-        Kernel<3>::Run(xb, yb, args...);
-        break;
-      case 2:
-        Kernel<2>::Run(xb, yb, args...);
-        break;
-      default:
-        Kernel<1>::Run(xb, yb, args...);
-        break;
-    }
-  }
-}
-
-template <int R>
-struct ForwardKernel {
-  NEUROMOD_INLINE static void Run(const float* x, float* y, int64_t in, const float* w, int64_t out,
-                                  const float* bias) {
-    ForwardRows<R>(x, in, w, out, bias, y);
-  }
-};
-
-template <int R>
-struct InputGradientKernel {
-  NEUROMOD_INLINE static void Run(const float* dy, float* dx, int64_t out, const float* w,
-                                  int64_t in, bool accumulate) {
-    InputGradientRows<R>(dy, out, w, in, accumulate, dx);
-  }
-};
-
-// G[o, i..i+8) = Σ_r dy[r, o]·x[r, i..i+8), rows in order (R = m, or 0: m rows known only at
-// run time); the tail (in % 8) one by one.
-template <int R>
-NEUROMOD_INLINE V8f GradientLanes(const float* dy, const float* x, int64_t m, int64_t out,
-                                  int64_t in, int64_t o, int64_t i) {
-  const int64_t rows = R > 0 ? R : m;
-  V8f g = Splat(dy[o]) * Load(x + i);
-  for (int64_t r = 1; r < rows; ++r) g += Splat(dy[r * out + o]) * Load(x + r * in + i);
-  return g;
-}
-NEUROMOD_INLINE float GradientScalar(const float* dy, const float* x, int64_t m, int64_t out,
-                                     int64_t in, int64_t o, int64_t i) {
-  float g = dy[o] * x[i];
-  for (int64_t r = 1; r < m; ++r) g += dy[r * out + o] * x[r * in + i];
-  return g;
-}
-
-template <int R>
-NEUROMOD_INLINE void WeightGradientImpl(const float* dy, const float* x, int64_t m, int64_t out,
-                                        int64_t in, bool accumulate, float* dw) {
-  const int64_t main = in / kLanes * kLanes;
-  for (int64_t o = 0; o < out; ++o) {
-    float* row = dw + o * in;
-    for (int64_t i = 0; i < main; i += kLanes) {
-      const V8f g = GradientLanes<R>(dy, x, m, out, in, o, i);
-      Store(row + i, accumulate ? Load(row + i) + g : g);
-    }
-    for (int64_t i = main; i < in; ++i) {
-      const float g = GradientScalar(dy, x, m, out, in, o, i);
-      row[i] = accumulate ? row[i] + g : g;
-    }
-  }
-}
-
-// g(s): 1[s ≥ 0], 1[s > 0] or max(s, 0).
-NEUROMOD_INLINE V8f Gate(V8f s, kernels::MaskFunction f) {
-  const V8f zero{};
-  const V8f one = Splat(1.0f);
-  switch (f) {
-    case kernels::MaskFunction::kBinary:
-      return s >= zero ? one : zero;
-    case kernels::MaskFunction::kBinaryStrict:
-      return s > zero ? one : zero;
-    default:
-      return s > zero ? s : zero;
-  }
-}
-
-// <d_row, src[0, in)> added to the eight lanes at `acc` (two register chains over alternate
-// chunks; the in % 8 tail into lane 0), a fixed order.
-NEUROMOD_INLINE void AddRowDot(const float* d_row, const float* src, int64_t in, float* acc) {
-  const int64_t main = in / kLanes * kLanes;
-  V8f a0{}, a1{};
-  int64_t i = 0;
-  for (; i + 2 * kLanes <= main; i += 2 * kLanes) {
-    a0 += Load(d_row + i) * Load(src + i);
-    a1 += Load(d_row + i + kLanes) * Load(src + i + kLanes);
-  }
-  if (i < main) a0 += Load(d_row + i) * Load(src + i);
-  V8f sum = Load(acc) + (a0 + a1);
-  for (i = main; i < in; ++i) sum[0] += d_row[i] * src[i];
-  Store(acc, sum);
-}
-
-template <int R>
-NEUROMOD_INLINE void MaskedWeightGradientImpl(const float* dy, const float* x, int64_t m,
-                                              int64_t out, int64_t in, const float* w, float c_t,
-                                              float* own_grad, const float* own,
-                                              const float* previous, int t, float* lanes,
-                                              float* d_row) {
-  const int64_t n = out * in;
-  const int64_t main = in / kLanes * kLanes;
-  const V8f cv = Splat(c_t);
-  const bool scaled = c_t != 1.0f;
-  for (int64_t o = 0; o < out; ++o) {
-    const int64_t base = o * in;
-    for (int64_t i = 0; i < main; i += kLanes) {
-      const int64_t e = base + i;
-      const V8f d = GradientLanes<R>(dy, x, m, out, in, o, i) * Load(w + e);
-      Store(own_grad + e, Load(own_grad + e) + (scaled ? cv * d : d));
-      if (lanes != nullptr) Store(d_row + i, d);
-    }
-    for (int64_t i = main; i < in; ++i) {
-      const int64_t e = base + i;
-      const float d = GradientScalar(dy, x, m, out, in, o, i) * w[e];
-      own_grad[e] += scaled ? c_t * d : d;
-      if (lanes != nullptr) d_row[i] = d;
-    }
-    if (lanes == nullptr) continue;
-    // The row of d (in L1) against the row of every previous score tensor and of own.
-    for (int j = 0; j < t; ++j) AddRowDot(d_row, previous + j * n + base, in, lanes + j * kLanes);
-    AddRowDot(d_row, own + base, in, lanes + t * kLanes);
-  }
-}
-
-// Calls F<R>::Run(args...) with R = m for 1 <= m <= 8, R = 0 (run-time row count) otherwise.
-template <template <int> class F, class... Args>
-NEUROMOD_INLINE void ByRows(int64_t m, Args... args) {
-  switch (m) {
-    case 1:
-      F<1>::Run(args...);
-      break;
-    case 2:
-      F<2>::Run(args...);
-      break;
-    case 3:
-      F<3>::Run(args...);
-      break;
-    case 4:
-      F<4>::Run(args...);
-      break;
-    case 5:
-      F<5>::Run(args...);
-      break;
-    case 6:
-      F<6>::Run(args...);
-      break;
-    case 7:
-      F<7>::Run(args...);
-      break;
-    case 8:
-      F<8>::Run(args...);
-      break;
-    default:
-      F<0>::Run(args...);
-      break;
-  }
-}
-
-template <int R>
-struct WeightGradientKernel {
-  NEUROMOD_INLINE static void Run(const float* dy, const float* x, int64_t m, int64_t out,
-                                  int64_t in, bool accumulate, float* dw) {
-    WeightGradientImpl<R>(dy, x, m, out, in, accumulate, dw);
-  }
-};
-
-template <int R>
-struct MaskedWeightGradientKernel {
-  NEUROMOD_INLINE static void Run(const float* dy, const float* x, int64_t m, int64_t out,
-                                  int64_t in, const float* w, float c_t, float* own_grad,
-                                  const float* own, const float* previous, int t, float* lanes,
-                                  float* d_row) {
-    MaskedWeightGradientImpl<R>(dy, x, m, out, in, w, c_t, own_grad, own, previous, t, lanes,
-                                d_row);
-  }
-};
-
 }  // namespace
 
-NEUROMOD_CLONES void Forward(const float* x, int64_t m, int64_t in, const float* w, int64_t out,
-                             const float* bias, float* y) {
-  ForRowBlocks<ForwardKernel>(m, in, out, x, y, in, w, out, bias);
+void Forward(const float* x, int64_t m, int64_t in, const float* w, int64_t out, const float* bias,
+             float* y) {
+  Avx2Fma() ? avx2::Forward(x, m, in, w, out, bias, y)
+            : baseline::Forward(x, m, in, w, out, bias, y);
 }
 
-NEUROMOD_CLONES void InputGradient(const float* dy, int64_t m, int64_t out, const float* w,
-                                   int64_t in, bool accumulate, float* dx) {
-  ForRowBlocks<InputGradientKernel>(m, out, in, dy, dx, out, w, in, accumulate);
+void InputGradient(const float* dy, int64_t m, int64_t out, const float* w, int64_t in,
+                   bool accumulate, float* dx) {
+  Avx2Fma() ? avx2::InputGradient(dy, m, out, w, in, accumulate, dx)
+            : baseline::InputGradient(dy, m, out, w, in, accumulate, dx);
 }
 
-NEUROMOD_CLONES void WeightGradient(const float* dy, const float* x, int64_t m, int64_t out,
-                                    int64_t in, bool accumulate, float* dw) {
-  ByRows<WeightGradientKernel>(m, dy, x, m, out, in, accumulate, dw);
+void WeightGradient(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,
+                    bool accumulate, float* dw) {
+  Avx2Fma() ? avx2::WeightGradient(dy, x, m, out, in, accumulate, dw)
+            : baseline::WeightGradient(dy, x, m, out, in, accumulate, dw);
 }
 
-NEUROMOD_CLONES void CombinedMaskedWeight(float c_t, const float* own, const float* previous,
-                                          const float* c, int t, const float* w, int64_t n,
-                                          kernels::MaskFunction f, float* w_eff) {
-  constexpr int64_t kChunks = 4;  // independent sums in flight per pass over the t tensors
-  int64_t e = 0;
-  for (; e + kChunks * kLanes <= n; e += kChunks * kLanes) {
-    V8f s[kChunks];
-    for (int64_t k = 0; k < kChunks; ++k) s[k] = Splat(c_t) * Load(own + e + k * kLanes);
-    for (int j = 0; j < t; ++j) {
-      const V8f cj = Splat(c[j]);
-      const float* p = previous + j * n + e;
-      for (int64_t k = 0; k < kChunks; ++k) s[k] += cj * Load(p + k * kLanes);
-    }
-    for (int64_t k = 0; k < kChunks; ++k) {
-      Store(w_eff + e + k * kLanes, Load(w + e + k * kLanes) * Gate(s[k], f));
-    }
-  }
-  for (; e + kLanes <= n; e += kLanes) {
-    V8f s = Splat(c_t) * Load(own + e);
-    for (int j = 0; j < t; ++j) s += Splat(c[j]) * Load(previous + j * n + e);
-    Store(w_eff + e, Load(w + e) * Gate(s, f));
-  }
-  for (; e < n; ++e) {
-    float s = c_t * own[e];
-    for (int j = 0; j < t; ++j) s += c[j] * previous[j * n + e];
-    float g;
-    switch (f) {
-      case kernels::MaskFunction::kBinary:
-        g = s >= 0.0f ? 1.0f : 0.0f;
-        break;
-      case kernels::MaskFunction::kBinaryStrict:
-        g = s > 0.0f ? 1.0f : 0.0f;
-        break;
-      default:
-        g = s > 0.0f ? s : 0.0f;
-        break;
-    }
-    w_eff[e] = w[e] * g;
-  }
+void CombinedMaskedWeight(float c_t, const float* own, const float* previous, const float* c, int t,
+                          const float* w, int64_t n, kernels::MaskFunction f, float* w_eff) {
+  Avx2Fma() ? avx2::CombinedMaskedWeight(c_t, own, previous, c, t, w, n, f, w_eff)
+            : baseline::CombinedMaskedWeight(c_t, own, previous, c, t, w, n, f, w_eff);
 }
 
-NEUROMOD_CLONES void MaskedWeightGradient(const float* dy, const float* x, int64_t m, int64_t out,
-                                          int64_t in, const float* w, float c_t, float* own_grad,
-                                          const float* own, const float* previous, int t,
-                                          double* dots, float* lanes) {
-  if (dots == nullptr) lanes = nullptr;
-  if (lanes != nullptr) std::memset(lanes, 0, sizeof(float) * kLanes * static_cast<size_t>(t + 1));
-  ByRows<MaskedWeightGradientKernel>(m, dy, x, m, out, in, w, c_t, own_grad, own, previous, t,
-                                     lanes, lanes == nullptr ? nullptr : lanes + kLanes * (t + 1));
-  if (lanes == nullptr) return;
-  for (int j = 0; j <= t; ++j) {
-    double s = 0.0;
-    for (int64_t k = 0; k < kLanes; ++k) s += lanes[j * kLanes + k];
-    dots[j] = s;
-  }
+void MaskedWeightGradient(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,
+                          const float* w, float c_t, float* own_grad, const float* own,
+                          const float* previous, int t, double* dots, float* lanes) {
+  Avx2Fma() ? avx2::MaskedWeightGradient(dy, x, m, out, in, w, c_t, own_grad, own, previous, t,
+                                         dots, lanes)
+            : baseline::MaskedWeightGradient(dy, x, m, out, in, w, c_t, own_grad, own, previous, t,
+                                             dots, lanes);
 }
 
 }  // namespace neuromod::nn::small_matmul

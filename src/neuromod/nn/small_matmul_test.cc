@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include "neuromod/core/rng.h"
+#include "neuromod/nn/small_matmul_variants.h"
 
 namespace neuromod::nn::small_matmul {
 namespace {
@@ -158,6 +161,52 @@ TEST(SmallMatmul, MaskedWeightGradient) {
       }
     }
     for (int j = 0; j <= t; ++j) EXPECT_NEAR(dots2[j], expected_dots[j], Tolerance(n * m));
+  }
+}
+
+// The AVX2 + FMA build and the baseline build give the same bits (determinism does not depend on
+// which one the CPU picks).
+TEST(SmallMatmul, VariantsAgreeBitForBit) {
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
+    GTEST_SKIP() << "no AVX2 + FMA on this CPU";
+  }
+  for (auto [m, in, out] : {std::tuple<int64_t, int64_t, int64_t>{8, 152, 200},
+                            {4, 200, 3},
+                            {11, 13, 6},
+                            {1, 200, 1}}) {
+    const int t = 2;
+    const int64_t n = out * in;
+    const auto x = RandomVector(m * in, 21), w = RandomVector(n, 22), b = RandomVector(out, 23),
+               dy = RandomVector(m * out, 24), own = RandomVector(n, 25),
+               prev = RandomVector(t * n, 26);
+    const std::vector<float> c{0.3f, 0.2f};
+    auto run = [&](auto forward, auto input_gradient, auto weight_gradient, auto combine,
+                   auto masked_gradient) {
+      std::vector<float> y(static_cast<size_t>(m * out)), dx(static_cast<size_t>(m * in)),
+          dw(static_cast<size_t>(n)), w_eff(static_cast<size_t>(n)),
+          grad(static_cast<size_t>(n), 0.5f), lanes(8 * (t + 1) + in);
+      std::vector<double> dots(t + 1);
+      forward(x.data(), m, in, w.data(), out, b.data(), y.data());
+      input_gradient(dy.data(), m, out, w.data(), in, false, dx.data());
+      weight_gradient(dy.data(), x.data(), m, out, in, false, dw.data());
+      combine(0.5f, own.data(), prev.data(), c.data(), t, w.data(), n,
+              kernels::MaskFunction::kContinuous, w_eff.data());
+      masked_gradient(dy.data(), x.data(), m, out, in, w.data(), 0.5f, grad.data(), own.data(),
+                      prev.data(), t, dots.data(), lanes.data());
+      std::vector<float> all = y;
+      for (const auto* v : {&dx, &dw, &w_eff, &grad}) all.insert(all.end(), v->begin(), v->end());
+      for (double d : dots) all.push_back(static_cast<float>(d));
+      return all;
+    };
+    const auto fast = run(avx2::Forward, avx2::InputGradient, avx2::WeightGradient,
+                          avx2::CombinedMaskedWeight, avx2::MaskedWeightGradient);
+    const auto base = run(baseline::Forward, baseline::InputGradient, baseline::WeightGradient,
+                          baseline::CombinedMaskedWeight, baseline::MaskedWeightGradient);
+    ASSERT_EQ(fast.size(), base.size());
+    for (size_t k = 0; k < fast.size(); ++k) {
+      ASSERT_EQ(std::bit_cast<uint32_t>(fast[k]), std::bit_cast<uint32_t>(base[k]))
+          << m << " " << in << " " << out << " at " << k;
+    }
   }
 }
 
