@@ -5,14 +5,14 @@
 #include "neuromod/core/error.h"
 #include "neuromod/envs/ctgraph/ctgraph.h"
 #include "neuromod/envs/nav2d/nav2d.h"
-#if NEUROMOD_WITH_MUJOCO
+#ifdef NEUROMOD_WITH_MUJOCO
 #include "neuromod/envs/mujoco/half_cheetah.h"
 #endif
 
 namespace neuromod::metarl {
 namespace {
 
-#if NEUROMOD_WITH_MUJOCO
+#ifdef NEUROMOD_WITH_MUJOCO
 constexpr bool kCheetahBuilt = true;
 #else
 constexpr bool kCheetahBuilt = false;
@@ -81,7 +81,7 @@ class GraphTasks : public TaskFamily {
   int64_t leaves_;
 };
 
-#if NEUROMOD_WITH_MUJOCO
+#ifdef NEUROMOD_WITH_MUJOCO
 // CAVIA's Half-Cheetah tasks (cavia 91f093a `rl/envs/mujoco/half_cheetah.py: sample_tasks`):
 // direction 2·Bernoulli(0.5) − 1, or target velocity U[velocity_low, velocity_high] (U[0, 2]).
 class CheetahTasks : public TaskFamily {
@@ -139,7 +139,7 @@ std::unique_ptr<TaskFamily> MakeTaskFamily(const env::Environment& env) {
   if (const auto* graph = dynamic_cast<const envs::ctgraph::CTGraph*>(&env)) {
     return std::make_unique<GraphTasks>(graph->num_leaves());
   }
-#if NEUROMOD_WITH_MUJOCO
+#ifdef NEUROMOD_WITH_MUJOCO
   if (const auto* cheetah = dynamic_cast<const envs::mujoco::HalfCheetahEnv*>(&env)) {
     if (cheetah->options().task_set != "cavia" || cheetah->options().task_index >= 0) {
       throw UsageError(internal::Concat(
