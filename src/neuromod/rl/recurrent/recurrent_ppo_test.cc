@@ -1,6 +1,7 @@
 #include "neuromod/rl/recurrent/recurrent_ppo.h"
 
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
 #include <cmath>
 

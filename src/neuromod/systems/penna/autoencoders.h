@@ -59,7 +59,7 @@ class Autoencoder : public evolution::FeatureExtractor {
   int latent_size() const override { return latent_size_; }
   void Encode(std::span<const uint8_t> observations, int n, std::span<float> latents) override;
   double Train(const evolution::ObservationBuffer& buffer, const PixelLookup& pixels,
-             Rng& rng) override;
+               Rng& rng) override;
   void Save(std::ostream& out) const override;
   void Load(std::istream& in) override;
 

@@ -60,6 +60,8 @@ class Rl2Trainer {
   int64_t episodes() const { return episodes_; }
   int64_t input_size() const { return input_size_; }
   rl::GruActorCritic& net() { return ppo_->net(); }
+  // The last iteration's rollout (inputs, actions, rewards, sequence marks).
+  const rl::RecurrentRollout& rollout() const { return rollout_; }
 
  private:
   struct Stream {
