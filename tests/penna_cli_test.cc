@@ -24,15 +24,9 @@
 namespace {
 namespace fs = std::filesystem;
 using neuromod::testing::Json;
+using neuromod::testing::ReadText;
 using neuromod::testing::Result;
 using neuromod::testing::TempDir;
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 constexpr int kParallel = 4;
 std::counting_semaphore<kParallel>& Slots() {
@@ -63,7 +57,7 @@ std::string ShortRun(const fs::path& out, const std::string& extra = "",
 
 // generations.csv without the timing columns (the last five).
 std::string CsvWithoutTiming(const fs::path& csv) {
-  std::istringstream in(Read(csv));
+  std::istringstream in(ReadText(csv));
   std::string line, out;
   while (std::getline(in, line)) {
     size_t cut = line.size();
@@ -74,7 +68,7 @@ std::string CsvWithoutTiming(const fs::path& csv) {
 }
 
 Json SummaryWithoutTiming(const fs::path& run) {
-  Json s = Json::parse(Read(run / "summary.json"));
+  Json s = Json::parse(ReadText(run / "summary.json"));
   for (const char* k :
        {"wall_seconds", "timing", "time_split", "episodes_per_second", "generations_per_second"}) {
     s.erase(k);
@@ -258,7 +252,7 @@ TEST_F(PennaCli, ShortRunWritesTheContractsRunDirectoryAndReports) {
                           "checkpoint/autoencoder.pt", "checkpoint/MANIFEST.json"}) {
       EXPECT_TRUE(fs::exists(run / f)) << run / f;
     }
-    const Json s = Json::parse(Read(run / "summary.json"));
+    const Json s = Json::parse(ReadText(run / "summary.json"));
     EXPECT_EQ(s["experiment"], "penna-ct-d2");
     EXPECT_EQ(s["method"], "penna");
     EXPECT_EQ(s["seed"], seed);
@@ -272,7 +266,7 @@ TEST_F(PennaCli, ShortRunWritesTheContractsRunDirectoryAndReports) {
     EXPECT_GE(s["env_steps"].get<int64_t>(), 2 * s["episodes"].get<int64_t>());  // ≥ 2 per episode
     EXPECT_GT(s["wall_seconds"].get<double>(), 0.0);
     // generations.csv agrees with the summary, and the ranks of its statistics are sane.
-    std::istringstream csv(Read(run / "generations.csv"));
+    std::istringstream csv(ReadText(run / "generations.csv"));
     std::string line;
     std::getline(csv, line);
     EXPECT_EQ(line.rfind("generation,best_fitness,mean_fitness,median_fitness,worst_fitness", 0),
@@ -294,7 +288,7 @@ TEST_F(PennaCli, ShortRunWritesTheContractsRunDirectoryAndReports) {
       steps += static_cast<int64_t>(v[9]);
     }
     EXPECT_EQ(steps, s["env_steps"].get<int64_t>());
-    const Json best = Json::parse(Read(run / "best_genome.json"));
+    const Json best = Json::parse(ReadText(run / "best_genome.json"));
     EXPECT_EQ(best["generation"], 3);
     EXPECT_EQ(best["fitness"], s["best_fitness"][3]);
     EXPECT_EQ(best["genome"]["num_inputs"], 16);
@@ -339,11 +333,11 @@ TEST_F(PennaCli, StoppedAndResumedRunEqualsTheUninterruptedOne) {
     EXPECT_EQ(CsvWithoutTiming(run / "generations.csv"),
               CsvWithoutTiming(run_c / "generations.csv"));
     EXPECT_EQ(SummaryWithoutTiming(run), SummaryWithoutTiming(run_c));
-    EXPECT_EQ(Read(run / "best_genome.json"), Read(run_c / "best_genome.json"));
-    EXPECT_EQ(Read(run / "checkpoint" / "population.bin"),
-              Read(run_c / "checkpoint" / "population.bin"));
-    EXPECT_EQ(Read(run / "checkpoint" / "autoencoder.pt").size(),
-              Read(run_c / "checkpoint" / "autoencoder.pt").size());
+    EXPECT_EQ(ReadText(run / "best_genome.json"), ReadText(run_c / "best_genome.json"));
+    EXPECT_EQ(ReadText(run / "checkpoint" / "population.bin"),
+              ReadText(run_c / "checkpoint" / "population.bin"));
+    EXPECT_EQ(ReadText(run / "checkpoint" / "autoencoder.pt").size(),
+              ReadText(run_c / "checkpoint" / "autoencoder.pt").size());
   }
 }
 
@@ -363,7 +357,7 @@ TEST_F(PennaCli, DivergingAutoencoderFailsWithExitOneAndSaysWhatWasKept) {
   const Result& r = runs_->nan_run.get();
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
-  const Json status = Json::parse(Read(out / "penna" / "seed0" / "status.json"));
+  const Json status = Json::parse(ReadText(out / "penna" / "seed0" / "status.json"));
   EXPECT_EQ(status["status"], "failed");
   EXPECT_NE(status["message"].get<std::string>().find("checkpoint"), std::string::npos);
   EXPECT_FALSE(fs::exists(out / "penna" / "seed0" / "summary.json"));
@@ -374,11 +368,12 @@ TEST_F(PennaCli, TwoMpiRanksThroughTheCliEqualOneProcess) {
   if (!runs_->mpi_chain.valid()) GTEST_SKIP() << "no mpirun";
   const std::vector<Result>& r = runs_->mpi_chain.get();
   ASSERT_EQ(r[0].status, 0) << r[0].err;
-  ASSERT_EQ(r[1].status, 0) << Read(runs_->two.string() + ".log");
+  ASSERT_EQ(r[1].status, 0) << ReadText(runs_->two.string() + ".log");
   const fs::path a = runs_->one / "penna" / "seed0", b = runs_->two / "penna" / "seed0";
   EXPECT_EQ(CsvWithoutTiming(a / "generations.csv"), CsvWithoutTiming(b / "generations.csv"));
   EXPECT_EQ(SummaryWithoutTiming(a), SummaryWithoutTiming(b));
-  EXPECT_EQ(Read(a / "checkpoint" / "population.bin"), Read(b / "checkpoint" / "population.bin"));
+  EXPECT_EQ(ReadText(a / "checkpoint" / "population.bin"),
+            ReadText(b / "checkpoint" / "population.bin"));
 }
 
 TEST_F(PennaCli, ShortComparisonRunsEveryMethodAndReports) {
@@ -388,14 +383,14 @@ TEST_F(PennaCli, ShortComparisonRunsEveryMethodAndReports) {
   for (const char* method : {"penna", "maml", "cavia", "rl2", "rl2-extra"}) {
     for (int seed : {0, 1}) {
       const fs::path run = out / method / ("seed" + std::to_string(seed));
-      const Json s = Json::parse(Read(run / "compare.json"));
+      const Json s = Json::parse(ReadText(run / "compare.json"));
       EXPECT_EQ(s["method"], method);
       EXPECT_EQ(s["seed"], seed);
       EXPECT_DOUBLE_EQ(s["optimal_trial_reward"].get<double>(), 96.5);  // as PENN-A's optimum
       EXPECT_GT(s["env_steps"].get<int64_t>(), 0);
       // curve.csv: increasing episode counts; trial rewards within [−40, 100] (crash −0.4 at
       // worst in each of 100 episodes; at most one reward per episode).
-      std::istringstream csv(Read(run / "curve.csv"));
+      std::istringstream csv(ReadText(run / "curve.csv"));
       std::string line;
       std::getline(csv, line);
       EXPECT_EQ(line, "episodes,trial_reward,seconds");
@@ -416,7 +411,8 @@ TEST_F(PennaCli, ShortComparisonRunsEveryMethodAndReports) {
     }
   }
   // MAML/CAVIA: 2 iterations of 4 tasks × 10 trajectories, pre and post update.
-  EXPECT_EQ(Json::parse(Read(out / "maml" / "seed0" / "compare.json"))["training_episodes"], 160);
+  EXPECT_EQ(Json::parse(ReadText(out / "maml" / "seed0" / "compare.json"))["training_episodes"],
+            160);
   // The report (its plots and report.md removed first) names every method and the optimum.
   ASSERT_EQ(r[1].status, 0) << r[1].err;
   for (const char* label :

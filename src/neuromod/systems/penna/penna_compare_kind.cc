@@ -6,6 +6,7 @@
 #include "neuromod/core/progress.h"
 #include "neuromod/evolution/communicator.h"
 #include "neuromod/experiment/interrupt.h"
+#include "neuromod/experiment/run_jobs.h"
 #include "neuromod/systems/penna/penna_compare.h"
 
 namespace neuromod::systems::penna {
@@ -27,36 +28,28 @@ experiment::RunResults Run(const Json& resolved, const experiment::RunRequest& r
   int64_t done = 0;
   for (const uint64_t seed : request.seeds) {
     for (const auto& method : request.methods) {
-      experiment::RunOutcomeLine line;
-      line.method = method;
-      line.seed = seed;
-      const std::string dir = request.out_dir + "/" + method + "/seed" + std::to_string(seed);
-      if (experiment::StopRequested()) {
-        line.status = experiment::RunStatus::kInterrupted;
-        line.message = "not started before the stop";
-        results.runs.push_back(line);
-        continue;
-      }
+      const experiment::RunJob job{method, seed,
+                                   experiment::RunDirectoryOf(request.out_dir, method, seed)};
       // --resume keeps the method runs that finished (compare.json written) and reruns the
       // others from the start.
-      if (request.existing == experiment::ExistingDirectory::kResume &&
-          std::filesystem::exists(dir + "/compare.json")) {
-        results.runs.push_back(line);
+      if (!experiment::StopRequested() &&
+          request.existing == experiment::ExistingDirectory::kResume &&
+          std::filesystem::exists(job.dir + "/compare.json")) {
+        results.runs.push_back({method, seed, experiment::RunStatus::kCompleted, ""});
         progress.Update(++done, method + " seed " + std::to_string(seed) + " kept");
         continue;
       }
-      if (request.existing == experiment::ExistingDirectory::kResume) {
-        std::filesystem::remove_all(dir);
-      }
-      progress.Update(done, method + " seed " + std::to_string(seed));
-      try {
-        line = RunCompareMethod(c, method, seed, dir, request.threads, request.quiet);
-      } catch (const std::exception& error) {
-        line.status = experiment::RunStatus::kFailed;
-        line.message = error.what();
-      }
-      results.runs.push_back(line);
-      progress.Update(++done, method + " seed " + std::to_string(seed) + " done");
+      const bool started = !experiment::StopRequested();
+      results.runs.push_back(experiment::RunOneJob(job, [&](const experiment::RunJob& j) {
+        if (request.existing == experiment::ExistingDirectory::kResume) {
+          std::filesystem::remove_all(j.dir);
+        }
+        progress.Update(done, j.method + " seed " + std::to_string(j.seed));
+        const experiment::RunOutcomeLine line =
+            RunCompareMethod(c, j.method, j.seed, j.dir, request.threads, request.quiet);
+        return experiment::JobResult{line.status, line.message};
+      }));
+      if (started) progress.Update(++done, method + " seed " + std::to_string(seed) + " done");
     }
   }
   progress.Finish(std::to_string(results.runs.size()) + " runs");
