@@ -21,11 +21,6 @@ using report::ResultRow;
 using report::SignificanceCell;
 using report::SignificanceRow;
 
-std::optional<metrics::MeanInterval> Interval(const std::vector<double>& values) {
-  if (values.empty()) return std::nullopt;
-  return metrics::MeanCI95(values);
-}
-
 std::vector<double> TotalEval(const MethodRuns& m) {
   std::vector<double> out;
   for (const auto& s : m.summaries) {
@@ -214,9 +209,10 @@ CurriculumReport BuildCurriculumReport(const std::vector<std::string>& dirs,
     min_seeds = std::min(min_seeds, m.summaries.size());
     ResultRow row;
     row.method = m.method;
-    row.cells.push_back(Interval(TotalEval(m)));
-    row.cells.push_back(m.reports_forward_transfer ? Interval(PooledForwardTransfer(m, training))
-                                                   : std::nullopt);
+    row.cells.push_back(report::IntervalCell(TotalEval(m)));
+    row.cells.push_back(m.reports_forward_transfer
+                            ? report::IntervalCell(PooledForwardTransfer(m, training))
+                            : std::nullopt);
     if (with_thesis) {
       const Json entry = reference["methods"].value(m.method, Json::object());
       row.extra.push_back(

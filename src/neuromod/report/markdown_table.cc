@@ -10,15 +10,6 @@ namespace {
 
 constexpr const char* kDash = "\u2014";
 
-std::string Fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  std::string text(buffer);
-  // Avoid "-0.0": a value that rounds to zero prints without a sign.
-  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
-  return text;
-}
-
 std::string Bold(const std::string& text, bool bold) { return bold ? "**" + text + "**" : text; }
 
 std::string Line(const std::vector<std::string>& cells) {
@@ -35,9 +26,22 @@ std::string Separator(size_t columns) {
 
 }  // namespace
 
+std::string FormatFixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
+  std::string text(buffer);
+  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
+  return text;
+}
+
+std::optional<metrics::MeanInterval> IntervalCell(std::span<const double> values) {
+  if (values.empty()) return std::nullopt;
+  return metrics::MeanCI95(values);
+}
+
 std::string FormatMeanInterval(const metrics::MeanInterval& value, int decimals) {
-  if (std::isnan(value.half_width)) return Fixed(value.mean, decimals);
-  return Fixed(value.mean, decimals) + " \u00b1 " + Fixed(value.half_width, decimals);
+  if (std::isnan(value.half_width)) return FormatFixed(value.mean, decimals);
+  return FormatFixed(value.mean, decimals) + " \u00b1 " + FormatFixed(value.half_width, decimals);
 }
 
 std::string FormatPValue(double p) {
@@ -47,7 +51,7 @@ std::string FormatPValue(double p) {
 }
 
 std::string FormatInterval(double lo, double hi, int decimals) {
-  return "[" + Fixed(lo, decimals) + ", " + Fixed(hi, decimals) + "]";
+  return "[" + FormatFixed(lo, decimals) + ", " + FormatFixed(hi, decimals) + "]";
 }
 
 std::vector<TableColumn> ThesisResultColumns() { return {{"Total Eval", 1}, {"Fwd Trnsf.", 2}}; }

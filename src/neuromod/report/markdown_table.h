@@ -20,12 +20,20 @@
 
 namespace neuromod::report {
 
+// `value` with `decimals` digits after the point ("%.*f"); a value that rounds to zero prints
+// without a sign ("0.00", never "-0.00").
+std::string FormatFixed(double value, int decimals);
+
 // "717.3 ± 2.9" with `decimals` digits after the point. A NaN half-width (a single sample) prints
 // the mean alone: "717.3".
 std::string FormatMeanInterval(const metrics::MeanInterval& value, int decimals);
 
 // A p-value in scientific notation with 2 decimals, as in the thesis: "5.82e-09", "1.00e+00".
 std::string FormatPValue(double p);
+
+// A results-table cell for a sample that may be empty (a method with no finished run): the mean
+// and 95% t interval, or nullopt, which the table prints as a dash.
+std::optional<metrics::MeanInterval> IntervalCell(std::span<const double> values);
 
 // "[-21.00, -13.67]".
 std::string FormatInterval(double lo, double hi, int decimals);

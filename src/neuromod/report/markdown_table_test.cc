@@ -21,6 +21,22 @@ TEST(MarkdownTableTest, FormatMeanInterval) {
   EXPECT_EQ(FormatMeanInterval({5.0, std::numeric_limits<double>::quiet_NaN()}, 1), "5.0");
 }
 
+TEST(MarkdownTableTest, FormatFixedRoundsAndDropsTheSignOfZero) {
+  EXPECT_EQ(FormatFixed(0.965, 4), "0.9650");
+  EXPECT_EQ(FormatFixed(78.5, 0), "78");  // round-half-even of the binary value, as printf
+  EXPECT_EQ(FormatFixed(-12.345, 1), "-12.3");
+  EXPECT_EQ(FormatFixed(-0.0004, 3), "0.000");
+}
+
+TEST(MarkdownTableTest, IntervalCellIsEmptyForNoSample) {
+  EXPECT_FALSE(IntervalCell(std::vector<double>{}).has_value());
+  const std::vector<double> v = {1.0, 2.0, 3.0};
+  const auto cell = IntervalCell(v);
+  ASSERT_TRUE(cell.has_value());
+  EXPECT_DOUBLE_EQ(cell->mean, 2.0);
+  EXPECT_NEAR(cell->half_width, 4.302653 / std::sqrt(3.0), 1e-6);  // t(0.975, 2) · s / √n, s = 1
+}
+
 TEST(MarkdownTableTest, FormatPValueAndInterval) {
   EXPECT_EQ(FormatPValue(5.82e-9), "5.82e-09");
   EXPECT_EQ(FormatPValue(1.0), "1.00e+00");

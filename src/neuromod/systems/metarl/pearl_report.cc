@@ -97,11 +97,6 @@ void LoadRuns(const std::string& dir, std::map<std::string, PolicyRuns>& runs,
   }
 }
 
-std::optional<metrics::MeanInterval> Interval(const std::vector<double>& v) {
-  if (v.empty()) return std::nullopt;
-  return metrics::MeanCI95(v);
-}
-
 // Pointwise band over curves cut to the shortest one.
 report::Series Band(const std::string& label, std::vector<std::vector<double>> curves,
                     const std::vector<double>& x) {
@@ -180,7 +175,7 @@ experiment::ReportResult ReportPearlExperiment(const std::vector<std::string>& d
     const PolicyRuns& p = runs[name];
     max_seeds = std::max(max_seeds, p.final_return.size());
     rows.push_back({name,
-                    {Interval(p.final_return), Interval(p.last_trajectory)},
+                    {report::IntervalCell(p.final_return), report::IntervalCell(p.last_trajectory)},
                     {std::to_string(p.final_return.size())}});
   }
   std::ostringstream md;

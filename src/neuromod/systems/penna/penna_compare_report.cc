@@ -69,17 +69,6 @@ std::vector<MethodCurves> LoadCurves(const std::string& dir) {
   return out;
 }
 
-std::optional<metrics::MeanInterval> Interval(const std::vector<double>& v) {
-  if (v.empty()) return std::nullopt;
-  return metrics::MeanCI95(v);
-}
-
-std::string Fixed(double v, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << v;
-  return out.str();
-}
-
 }  // namespace
 
 experiment::ReportResult ReportPennaCompare(const std::vector<std::string>& dirs,
@@ -123,8 +112,9 @@ experiment::ReportResult ReportPennaCompare(const std::vector<std::string>& dirs
       }
       report::ResultRow row;
       row.method = Label(m.method);
-      row.cells = {Interval(final_reward), Interval(best_reward), Interval(ratio),
-                   Interval(trained), Interval(wall)};
+      row.cells = {report::IntervalCell(final_reward), report::IntervalCell(best_reward),
+                   report::IntervalCell(ratio), report::IntervalCell(trained),
+                   report::IntervalCell(wall)};
       row.extra = {std::to_string(m.seeds.size())};
       rows.push_back(row);
       // Curves aligned by point index (every seed logs at the same episode counts, up to one
@@ -168,8 +158,9 @@ experiment::ReportResult ReportPennaCompare(const std::vector<std::string>& dirs
                                rows, {"Seeds"});
     md << "\nMean ± 95% t-interval over seeds. Reward per episode = the mean summed reward of a "
           "trial ÷ "
-       << Fixed(episodes_per_trial, 0) << " episodes; the optimum (an agent that searches the "
-       << "goal systematically, then exploits it) is " << Fixed(optimum, 4)
+       << report::FormatFixed(episodes_per_trial, 0)
+       << " episodes; the optimum (an agent that searches the "
+       << "goal systematically, then exploits it) is " << report::FormatFixed(optimum, 4)
        << ". PENN-A: the best individual of each generation; MAML/CAVIA: evaluation trials "
           "with within-trial adaptation; RL²: the training trials (docs/penna.md).\n";
     if (experiment.contains("reference") && experiment["reference"].is_object()) {

@@ -74,17 +74,6 @@ std::vector<MethodRuns> LoadRuns(const std::string& dir, std::vector<std::string
   return methods;
 }
 
-std::optional<metrics::MeanInterval> Interval(const std::vector<double>& v) {
-  if (v.empty()) return std::nullopt;
-  return metrics::MeanCI95(v);
-}
-
-std::string Fixed(double v, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << v;
-  return out.str();
-}
-
 // Curves of one column over seeds, cut to the shortest run.
 std::vector<std::vector<double>> Curves(const MethodRuns& m, double GenerationRow::*column) {
   size_t n = SIZE_MAX;
@@ -196,23 +185,24 @@ PennaReport BuildPennaReport(const std::vector<std::string>& dirs,
       const double n = static_cast<double>(m.seeds.size());
       report::ResultRow row;
       row.method = m.method;
-      row.cells = {Interval(final_best), Interval(last_best), Interval(max_best),
-                   Interval(final_mean), Interval(optimal),   Interval(ratio),
-                   Interval(reached)};
+      row.cells = {report::IntervalCell(final_best), report::IntervalCell(last_best),
+                   report::IntervalCell(max_best),   report::IntervalCell(final_mean),
+                   report::IntervalCell(optimal),    report::IntervalCell(ratio),
+                   report::IntervalCell(reached)};
       row.extra = {std::to_string(reached.size()) + "/" + std::to_string(m.seeds.size()),
-                   std::to_string(m.seeds.size()), Fixed(wall / n, 1),
-                   Fixed(episodes_per_second / n / 1e3, 1)};
+                   std::to_string(m.seeds.size()), report::FormatFixed(wall / n, 1),
+                   report::FormatFixed(episodes_per_second / n / 1e3, 1)};
       rows.push_back(row);
     }
-    md << report::ResultsTable({{"Best fitness (final gen.)", 2},
-                                {"Best, last 10 gens", 2},
-                                {"Max best", 2},
-                                {"Population mean (final)", 2},
-                                {"Optimal", 2},
-                                {"Final best / optimal", 3},
-                                {"First gen. ≥ " + Fixed(fraction, 2) + " × optimal", 1}},
-                               rows,
-                               {"Seeds that reached it", "Seeds", "Wall s (mean)", "k episodes/s"});
+    md << report::ResultsTable(
+        {{"Best fitness (final gen.)", 2},
+         {"Best, last 10 gens", 2},
+         {"Max best", 2},
+         {"Population mean (final)", 2},
+         {"Optimal", 2},
+         {"Final best / optimal", 3},
+         {"First gen. ≥ " + report::FormatFixed(fraction, 2) + " × optimal", 1}},
+        rows, {"Seeds that reached it", "Seeds", "Wall s (mean)", "k episodes/s"});
     md << "\nMean ± 95% t-interval over seeds. Fitness = mean over the trials of the summed "
           "episode rewards; optimal = the expected fitness of an agent that searches the goal "
           "systematically and exploits it (docs/penna.md). The first-generation column averages "
