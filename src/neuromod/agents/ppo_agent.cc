@@ -20,10 +20,11 @@ PpoAgent::PpoAgent(const rl::PpoOptions& options, const lifelong::AgentContext& 
       generator_(at::make_generator<at::CPUGeneratorImpl>(context.seed)),
       seen_(static_cast<size_t>(std::max(context.num_tasks, 1)), 0) {
   NEUROMOD_CHECK(context.num_actions() > 0, "the agent needs a discrete action space");
-  if (context.threads > 0) {
-    torch::set_num_threads(context.threads);
-    nn::SetBlasThreads(context.threads);
-  }
+  // LibTorch and BLAS stay at one thread (their reductions' order would depend on the count);
+  // the run's other threads split the hand-differentiated passes, which gives the same bits.
+  torch::set_num_threads(1);
+  nn::SetBlasThreads(1);
+  if (context.threads > 1) team_ = std::make_unique<SpinTeam>(context.threads);
 }
 
 void PpoAgent::Init(std::shared_ptr<rl::ActorCriticImpl> network) {
@@ -32,6 +33,7 @@ void PpoAgent::Init(std::shared_ptr<rl::ActorCriticImpl> network) {
       options_, network_, network_->TrainableParameters(), generator_,
       rl::ObservationEncoder(context_.observation_space, context_.label_dim,
                              options_.observation_scale));
+  if (team_) ppo_->SetTeam(team_.get());
 }
 
 void PpoAgent::BeginTask(const lifelong::TaskId& task) {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "neuromod/core/spin_team.h"
 #include "neuromod/lifelong/agent.h"
 #include "neuromod/rl/networks.h"
 #include "neuromod/rl/ppo/ppo.h"
@@ -76,6 +77,7 @@ class PpoAgent : public lifelong::Agent {
 
   rl::PpoOptions options_;
   lifelong::AgentContext context_;
+  std::unique_ptr<SpinTeam> team_;  // context.threads > 1: the PPO passes split over it
   at::Generator generator_;
   std::shared_ptr<rl::ActorCriticImpl> network_;
   std::unique_ptr<rl::Ppo> ppo_;

@@ -32,7 +32,7 @@ struct AgentContext {
   int num_tasks = 0;             // tasks in the curriculum (masks/heads to allocate)
   int label_dim = 0;             // one-hot task label size appended to observations (0: none)
   uint64_t seed = 0;
-  int threads = 1;
+  int threads = 1;  // this run's compute threads (its own; runs side by side have one each)
   // Discrete action count (0 for a Box action space).
   int64_t num_actions() const { return action_space.n; }
 };

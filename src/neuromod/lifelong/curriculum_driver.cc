@@ -125,6 +125,10 @@ experiment::RunResults RunCurriculum(const Json& resolved_in,
                    static_cast<int64_t>(tasks.size());
   progress.done = &steps_done;
   progress.quiet = request.quiet || request.eval_only;
+  // Threads beyond one per run go to the runs themselves (e.g. `--threads 2` with one run): their
+  // results do not depend on it (nn/fused_mlp.h), only their speed does.
+  const int run_threads =
+      jobs.empty() ? 1 : std::max<int>(1, request.threads / static_cast<int>(jobs.size()));
   experiment::RunResults results = experiment::RunJobsSideBySide(
       jobs, request.threads, progress, [&](const experiment::RunJob& job) {
         RunSpec spec;
@@ -137,6 +141,7 @@ experiment::RunResults RunCurriculum(const Json& resolved_in,
         spec.resume = request.existing == experiment::ExistingDirectory::kResume;
         spec.eval_only = request.eval_only;
         spec.steps_done = &steps_done;
+        spec.threads = run_threads;
         const RunOutcome outcome = ExecuteRun(spec);
         return experiment::JobResult{outcome.status, outcome.error};
       });

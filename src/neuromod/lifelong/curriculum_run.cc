@@ -52,7 +52,7 @@ class CurriculumRun {
     context_.action_space = probe->action_space();
     context_.num_tasks = static_cast<int>(tasks_.size());
     context_.label_dim = o_.label_dim;
-    context_.threads = 1;
+    context_.threads = std::max(1, spec.threads);
     for (const auto& t : tasks_) {
       auto e = env::MakeEnvironment(t.env, t.env_config);
       if (!(e->observation_space() == context_.observation_space) ||

@@ -30,6 +30,7 @@ struct RunSpec {
   bool resume = false;
   bool eval_only = false;
   std::atomic<int64_t>* steps_done = nullptr;  // progress counter shared by parallel runs
+  int threads = 1;  // compute threads of this run (the agent's, e.g. PPO's minibatch passes)
   // Testing hook: stop (as if killed, without a checkpoint) after this many global iterations;
   // 0 = never.
   int64_t stop_after_iterations = 0;

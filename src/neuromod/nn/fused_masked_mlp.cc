@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/spin_team.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/kernels.h"
 #include "neuromod/nn/masked_layer.h"
@@ -40,9 +41,14 @@ class FusedMaskedMlp::Layer : public FusedLayer {
     scratch_.resize(static_cast<size_t>(out() * in()));
   }
   const float* Weight() override {
-    Refresh();
+    Refresh(nullptr);
     return effective_weight_.data();
   }
+  void PrepareWeight(SpinTeam& team) override { Refresh(&team); }
+  void BeginGradients(int members) override;
+  void AccumulateGradientRows(const float* dy, const float* x, int64_t batch, int64_t o_begin,
+                              int64_t o_end, int member) override;
+  void FinishGradients(SpinTeam& team) override;
   GradientTarget Gradients() override { return {scratch_.data(), /*accumulate=*/false, nullptr}; }
   void GradientsWritten() override { AccumulateParameterGradients(); }
   // Small batches: ∂L/∂W_eff is never stored; one pass forms it, the straight-through score
@@ -50,7 +56,8 @@ class FusedMaskedMlp::Layer : public FusedLayer {
   void AccumulateGradients(const float* dy, const float* x, int64_t batch) override;
 
  private:
-  void Refresh();
+  // Rebuilds effective_weight_ if its key changed, split over `team` when given.
+  void Refresh(SpinTeam* team);
   void AccumulateParameterGradients();
   // ∂L/∂β[t, j] += c_j (g_j − Σ_k c_k g_k) from dots_ = g_0 .. g_t.
   void AccumulateBetaGradient();
@@ -70,6 +77,13 @@ class FusedMaskedMlp::Layer : public FusedLayer {
   const void* beta_data_ = nullptr;
   int64_t beta_version_ = -1;
   const float* previous_ = nullptr;  // the layer's stacked previous scores (combining only)
+  // The team path's gradient: pointers taken by BeginGradients, each row's partial dots, the
+  // rows' in % 8 tails of d, one row of d per member.
+  float* rows_grad_ = nullptr;
+  const float* rows_own_ = nullptr;
+  const float* rows_weight_ = nullptr;
+  std::vector<float> row_sums_, row_tails_;
+  std::vector<std::vector<float>> member_rows_;
 };
 
 FusedMaskedMlp::FusedMaskedMlp(std::vector<MaskedLayer*> trunk, std::vector<MaskedLayer*> heads) {
@@ -96,7 +110,7 @@ void FusedMaskedMlp::Backward(std::span<const float* const> head_output_grads) {
   mlp_->Backward(head_output_grads);
 }
 
-void FusedMaskedMlp::Layer::Refresh() {
+void FusedMaskedMlp::Layer::Refresh(SpinTeam* team) {
   MaskedLayer& layer = *layer_;
   const int t = layer.task();
   const bool combination = layer.UsesCombination();
@@ -126,14 +140,33 @@ void FusedMaskedMlp::Layer::Refresh() {
           static_cast<float>(std::exp(static_cast<double>(beta_row[j]) - top) / sum);
     }
     // S_eff = c_t·S_t + Σ_j c_j P_j (P stacked [t, n]) and W ⊙ g(S_eff) in one pass.
-    small_matmul::CombinedMaskedWeight(coefficients_[static_cast<size_t>(t)], own_p, previous,
-                                       coefficients_.data(), t, layer.weight().data_ptr<float>(), n,
-                                       MaskFunctionOf(layer.options()), effective_weight_.data());
+    const float c_t = coefficients_[static_cast<size_t>(t)];
+    const float* c = coefficients_.data();
+    const float* w = layer.weight().data_ptr<float>();
+    const kernels::MaskFunction f = MaskFunctionOf(layer.options());
+    float* w_eff = effective_weight_.data();
+    if (team == nullptr) {
+      small_matmul::CombinedMaskedWeight(c_t, own_p, previous, c, t, w, n, f, w_eff);
+    } else {
+      team->Run([&](int member, int parts) {
+        const auto [e0, e1] = Partition(n, member, parts, 16);
+        small_matmul::CombinedMaskedWeightPart(c_t, own_p, previous, c, t, w, n, f, w_eff, e0, e1);
+      });
+    }
   } else {
     // A NaN score gives a zero mask entry here (LibTorch's path gives NaN), but a NaN can only
     // come from a non-finite gradient, which PPO's update stops at before it reaches the scores.
-    nn::kernels::MaskedProduct(source, layer.weight().data_ptr<float>(), n,
-                               MaskFunctionOf(layer.options()), effective_weight_.data());
+    const float* w = layer.weight().data_ptr<float>();
+    const kernels::MaskFunction f = MaskFunctionOf(layer.options());
+    float* w_eff = effective_weight_.data();
+    if (team == nullptr) {
+      nn::kernels::MaskedProduct(source, w, n, f, w_eff);
+    } else {
+      team->Run([&](int member, int parts) {
+        const auto [e0, e1] = Partition(n, member, parts, 16);
+        nn::kernels::MaskedProduct(source + e0, w + e0, e1 - e0, f, w_eff + e0);
+      });
+    }
   }
   task_ = t;
   combination_ = combination;
@@ -183,6 +216,60 @@ void FusedMaskedMlp::Layer::AccumulateGradients(const float* dy, const float* x,
   small_matmul::MaskedWeightGradient(
       dy, x, batch, out(), in(), weight, coefficients_[static_cast<size_t>(t)], grad,
       own.data_ptr<float>(), previous_, t, wide_dots_.data(), lanes_.data());
+  dots_.resize(static_cast<size_t>(t) + 1);
+  for (int j = 0; j <= t; ++j) {
+    dots_[static_cast<size_t>(j)] = static_cast<float>(wide_dots_[static_cast<size_t>(j)]);
+  }
+  AccumulateBetaGradient();
+}
+
+void FusedMaskedMlp::Layer::BeginGradients(int members) {
+  MaskedLayer& layer = *layer_;
+  const torch::Tensor& own = layer.scores()[static_cast<size_t>(layer.task())];
+  rows_grad_ = GradPointer(own, "the task's scores");
+  rows_own_ = own.data_ptr<float>();
+  rows_weight_ = layer.weight().data_ptr<float>();
+  if (!combination_) return;
+  if (member_rows_.size() < static_cast<size_t>(members))
+    member_rows_.resize(static_cast<size_t>(members));
+  for (auto& row : member_rows_) {
+    if (row.size() < static_cast<size_t>(in())) row.resize(static_cast<size_t>(in()));
+  }
+  const size_t t = static_cast<size_t>(layer.task());
+  const size_t tail = static_cast<size_t>(in() % 8);
+  if (row_sums_.size() < static_cast<size_t>(out()) * (t + 1) * 8) {
+    row_sums_.resize(static_cast<size_t>(out()) * (t + 1) * 8);
+  }
+  if (row_tails_.size() < static_cast<size_t>(out()) * tail) {
+    row_tails_.resize(static_cast<size_t>(out()) * tail);
+  }
+}
+
+void FusedMaskedMlp::Layer::AccumulateGradientRows(const float* dy, const float* x, int64_t batch,
+                                                   int64_t o_begin, int64_t o_end, int member) {
+  const int t = layer_->task();
+  if (!combination_) {
+    small_matmul::MaskedWeightGradientRows(dy, x, batch, out(), in(), rows_weight_, 1.0f,
+                                           rows_grad_, nullptr, nullptr, 0, o_begin, o_end, nullptr,
+                                           nullptr, nullptr);
+    return;
+  }
+  small_matmul::MaskedWeightGradientRows(
+      dy, x, batch, out(), in(), rows_weight_, coefficients_[static_cast<size_t>(t)], rows_grad_,
+      rows_own_, previous_, t, o_begin, o_end, row_sums_.data(), row_tails_.data(),
+      member_rows_[static_cast<size_t>(member)].data());
+}
+
+void FusedMaskedMlp::Layer::FinishGradients(SpinTeam& team) {
+  if (!combination_) return;
+  const int t = layer_->task();
+  wide_dots_.resize(static_cast<size_t>(t) + 1);
+  team.Run([&](int member, int parts) {
+    const auto [j0, j1] = Partition(t + 1, member, parts);
+    small_matmul::ReduceMaskedDots(row_sums_.data(), row_tails_.data(), rows_own_, previous_, out(),
+                                   in(), t, static_cast<int>(j0), static_cast<int>(j1),
+                                   wide_dots_.data());
+  });
   dots_.resize(static_cast<size_t>(t) + 1);
   for (int j = 0; j <= t; ++j) {
     dots_[static_cast<size_t>(j)] = static_cast<float>(wide_dots_[static_cast<size_t>(j)]);

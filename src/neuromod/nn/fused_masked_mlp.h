@@ -39,6 +39,8 @@ class FusedMaskedMlp {
   // Adds the gradient of the last Forward's loss, given ∂L/∂(head h output) [batch, out_h], to
   // the current task's scores (and β for LC/BLC).
   void Backward(std::span<const float* const> head_output_grads);
+  // Splits the passes over `team` (nn/fused_mlp.h's SetTeam).
+  void SetTeam(SpinTeam* team) { mlp_->SetTeam(team); }
 
  private:
   class Layer;  // a FusedLayer over one MaskedLayer (fused_masked_mlp.cc)

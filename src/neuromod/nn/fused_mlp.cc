@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/spin_team.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/kernels.h"
 #include "neuromod/nn/small_matmul.h"
@@ -93,6 +94,94 @@ void FusedLayer::AccumulateGradients(const float* dy, const float* x, int64_t ba
   GradientsWritten();
 }
 
+void FusedLayer::BeginGradients(int members) {
+  (void)members;
+  rows_target_ = Gradients();
+}
+
+void FusedLayer::AccumulateGradientRows(const float* dy, const float* x, int64_t batch,
+                                        int64_t o_begin, int64_t o_end, int member) {
+  (void)member;
+  const GradientTarget& target = rows_target_;
+  small_matmul::WeightGradientRows(dy, x, batch, out(), in(), target.accumulate, target.weight,
+                                   o_begin, o_end);
+  if (target.bias == nullptr) return;
+  // kernels::AddColumnSums on the columns [o_begin, o_end): rows added in order.
+  for (int64_t r = 0; r < batch; ++r) {
+    const float* row = dy + r * out();
+    for (int64_t c = o_begin; c < o_end; ++c) target.bias[c] += row[c];
+  }
+}
+
+namespace {
+// Part boundaries at multiples of 16 floats (one cache line), so members do not share lines.
+constexpr int64_t kPartAlign = 16;
+}  // namespace
+
+bool FusedMlp::UseTeam(int64_t batch) const {
+  return team_ != nullptr && team_->size() > 1 && batch <= small_matmul::kMaxRows;
+}
+
+void FusedMlp::ForwardTeam(int64_t batch, std::span<float* const> head_outputs) {
+  SpinTeam& team = *team_;
+  const float* h = input_.data();
+  for (size_t i = 0; i < trunk_.size(); ++i) {
+    FusedLayer& l = *trunk_[i];
+    l.PrepareWeight(team);
+    const float* w = l.Weight();
+    const float* b = l.Bias();
+    const int64_t out = l.out(), in = l.in();
+    std::vector<float>& y = activations_[i];
+    Grow(y, batch * out);
+    float* yp = y.data();
+    team.Run([&](int member, int parts) {
+      const auto [o0, o1] = Partition(out, member, parts, kPartAlign);
+      if (o0 == o1) return;
+      small_matmul::ForwardColumns(h, batch, in, w, out, b, yp, o0, o1);
+      for (int64_t r = 0; r < batch; ++r) kernels::ReluInPlace(yp + r * out + o0, o1 - o0);
+    });
+    h = yp;
+  }
+  for (size_t k = 0; k < heads_.size(); ++k) {
+    heads_[k]->PrepareWeight(team);
+    Linear(*heads_[k], h, batch, head_outputs[k]);
+  }
+}
+
+void FusedMlp::BackwardTeam(std::span<const float* const> head_output_grads) {
+  SpinTeam& team = *team_;
+  const int64_t batch = batch_;
+  const float* h_last = activations_.back().data();
+  for (size_t k = 0; k < heads_.size(); ++k) {
+    FusedLayer& l = *heads_[k];
+    l.AccumulateGradients(head_output_grads[k], h_last, batch);
+    InputGradient(l, head_output_grads[k], batch, /*accumulate=*/k > 0, grad_hidden_.data());
+  }
+  for (size_t i = trunk_.size(); i-- > 0;) {
+    FusedLayer& l = *trunk_[i];
+    float* dz = grad_hidden_.data();
+    kernels::ReluBackwardInPlace(activations_[i].data(), dz, batch * l.out());
+    const float* x = i == 0 ? input_.data() : activations_[i - 1].data();
+    const float* w = l.Weight();
+    const int64_t out = l.out(), in = l.in();
+    float* dx = nullptr;
+    if (i > 0) {
+      Grow(grad_hidden_next_, batch * in);
+      dx = grad_hidden_next_.data();
+    }
+    l.BeginGradients(team.size());
+    team.Run([&](int member, int parts) {
+      const auto [o0, o1] = Partition(out, member, parts, kPartAlign);
+      if (o0 < o1) l.AccumulateGradientRows(dz, x, batch, o0, o1, member);
+      if (dx == nullptr) return;
+      const auto [i0, i1] = Partition(in, member, parts, kPartAlign);
+      if (i0 < i1) small_matmul::InputGradientColumns(dz, batch, out, w, in, false, dx, i0, i1);
+    });
+    l.FinishGradients(team);
+    if (i > 0) std::swap(grad_hidden_, grad_hidden_next_);
+  }
+}
+
 void FusedMlp::Linear(FusedLayer& layer, const float* x, int64_t batch, float* y) {
   const float* weight = layer.Weight();
   const float* bias = layer.Bias();
@@ -116,6 +205,10 @@ void FusedMlp::Forward(const float* x, int64_t batch, std::span<float* const> he
   const int64_t in0 = trunk_.front()->in();
   Grow(input_, batch * in0);
   std::copy(x, x + batch * in0, input_.begin());
+  if (UseTeam(batch)) {
+    ForwardTeam(batch, head_outputs);
+    return;
+  }
   const float* h = input_.data();
   for (size_t i = 0; i < trunk_.size(); ++i) {
     std::vector<float>& y = activations_[i];
@@ -145,6 +238,10 @@ void FusedMlp::Backward(std::span<const float* const> head_output_grads) {
   const int64_t batch = batch_;
   const int64_t hidden = trunk_.back()->out();
   Grow(grad_hidden_, batch * hidden);
+  if (UseTeam(batch)) {
+    BackwardTeam(head_output_grads);
+    return;
+  }
   const float* h_last = activations_.back().data();
   // The weights are those of the last Forward (the layers' caches are still valid: nothing has
   // changed the parameters since).

@@ -10,6 +10,12 @@
 // ∂L/∂W = dYᵀ·x, ∂L/∂b = Σ_rows dY, ∂L/∂x = dY·W (GEMMs: nn/small_matmul.h for batches of up to
 // 32 rows, BLAS above). Buffers grow to the largest batch seen and are then reused (no allocation
 // per call after the first).
+//
+// With a team of threads (SetTeam, core/spin_team.h) the small-batch passes are split: each trunk
+// layer's forward by output columns, its weight gradient by output rows and its input gradient by
+// input columns, every member writing a fixed part with the same arithmetic as the one-thread
+// call, so the results are the same bits whatever the team's size. The heads (a few outputs) and
+// the element-wise glue stay on the calling thread.
 #ifndef NEUROMOD_NN_FUSED_MLP_H_
 #define NEUROMOD_NN_FUSED_MLP_H_
 
@@ -18,6 +24,10 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+
+namespace neuromod {
+class SpinTeam;
+}  // namespace neuromod
 
 namespace neuromod::nn {
 
@@ -49,8 +59,23 @@ class FusedLayer {
   // then GradientsWritten(). A layer may fold its own chain rule into this pass instead.
   virtual void AccumulateGradients(const float* dy, const float* x, int64_t batch);
 
+  // The team path (batches of at most small_matmul::kMaxRows rows). PrepareWeight: Weight()'s
+  // cache rebuilt with the team's help (default: nothing to rebuild). BeginGradients (calling
+  // thread), then AccumulateGradientRows on every member for its rows [o_begin, o_end) of the
+  // parameter gradient, then FinishGradients (calling thread, may use the team) — together the
+  // same bits as AccumulateGradients.
+  virtual void PrepareWeight(SpinTeam& team) { (void)team; }
+  virtual void BeginGradients(int members);
+  virtual void AccumulateGradientRows(const float* dy, const float* x, int64_t batch,
+                                      int64_t o_begin, int64_t o_end, int member);
+  virtual void FinishGradients(SpinTeam& team) {
+    (void)team;
+    GradientsWritten();
+  }
+
  private:
   int64_t out_, in_;
+  GradientTarget rows_target_;  // Gradients() as BeginGradients saw it
 };
 
 // A plain linear layer over a weight [out, in] and a bias [out] (float32, contiguous). Gradients
@@ -74,6 +99,9 @@ class FusedMlp {
   FusedMlp(std::vector<FusedLayer*> trunk, std::vector<FusedLayer*> heads);
   // Swaps the heads (multi-head networks select one set per task); same count, input = hidden.
   void SetHeads(std::vector<FusedLayer*> heads);
+  // Splits the small-batch passes over `team` (nullptr or a team of one: the calling thread
+  // alone). The team must outlive its use here.
+  void SetTeam(SpinTeam* team) { team_ = team; }
 
   // x: [batch, in] row-major; head_outputs[h]: [batch, out_h]. Keeps the activations for
   // Backward.
@@ -88,6 +116,9 @@ class FusedMlp {
   void Linear(FusedLayer& layer, const float* x, int64_t batch, float* y);
   // dx = dy·W, or dx += dy·W when `accumulate`.
   void InputGradient(FusedLayer& layer, const float* dy, int64_t batch, bool accumulate, float* dx);
+  bool UseTeam(int64_t batch) const;
+  void ForwardTeam(int64_t batch, std::span<float* const> head_outputs);
+  void BackwardTeam(std::span<const float* const> head_output_grads);
 
   std::vector<FusedLayer*> trunk_;
   std::vector<FusedLayer*> heads_;
@@ -95,6 +126,7 @@ class FusedMlp {
   std::vector<float> input_;                     // x of the last Forward
   std::vector<std::vector<float>> activations_;  // per trunk layer, after ReLU
   std::vector<float> grad_hidden_, grad_hidden_next_;
+  SpinTeam* team_ = nullptr;
 };
 
 }  // namespace neuromod::nn

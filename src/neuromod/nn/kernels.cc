@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-// One AVX2 clone next to the baseline one, dispatched once at load time (glibc ifunc).
+// AVX-512 and AVX2 clones next to the baseline one, dispatched once at load time (glibc ifunc).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define NEUROMOD_CLONES __attribute__((target_clones("avx2", "default")))
+#define NEUROMOD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define NEUROMOD_CLONES
 #endif

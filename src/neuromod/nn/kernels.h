@@ -1,9 +1,9 @@
 // Element-wise loops of the hand-differentiated networks, the flat RMSprop step and the EWC
 // penalty/Fisher (thesis §5.4, §5.5; see nn/fused_mlp.h, rl/flat_rmsprop.h, agents/ewc_agent.h),
-// kept in one place so that each is compiled for AVX2 as well as the x86-64 baseline and picked at
-// run time (GCC target clones). Every variant performs the same IEEE operations per element (no
-// contraction into FMA: the project builds with -ffp-contract=off) and the reductions have a
-// fixed lane structure, so the results do not depend on which variant runs.
+// kept in one place so that each is compiled for AVX-512 and AVX2 as well as the x86-64 baseline
+// and picked at run time (GCC target clones). Every variant performs the same IEEE operations per
+// element (no contraction into FMA: the project builds with -ffp-contract=off) and the reductions
+// have a fixed lane structure, so the results do not depend on which variant runs.
 #ifndef NEUROMOD_NN_KERNELS_H_
 #define NEUROMOD_NN_KERNELS_H_
 

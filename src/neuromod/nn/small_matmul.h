@@ -42,6 +42,34 @@ void MaskedWeightGradient(const float* dy, const float* x, int64_t m, int64_t ou
                           const float* w, float c_t, float* own_grad, const float* own,
                           const float* previous, int t, double* dots, float* lanes);
 
+// Parts of the products above for a team of threads (core/spin_team.h): each gives the same bits
+// as the whole call for the part it writes, so any partition reproduces the whole.
+// Columns [o_begin, o_end) of Forward's y.
+void ForwardColumns(const float* x, int64_t m, int64_t in, const float* w, int64_t out,
+                    const float* bias, float* y, int64_t o_begin, int64_t o_end);
+// Columns [i_begin, i_end) of InputGradient's dx; i_begin a multiple of 8.
+void InputGradientColumns(const float* dy, int64_t m, int64_t out, const float* w, int64_t in,
+                          bool accumulate, float* dx, int64_t i_begin, int64_t i_end);
+// Rows [o_begin, o_end) of WeightGradient's dW.
+void WeightGradientRows(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,
+                        bool accumulate, float* dw, int64_t o_begin, int64_t o_end);
+// Elements [e_begin, e_end) of CombinedMaskedWeight (n is the full size, the stride of previous).
+void CombinedMaskedWeightPart(float c_t, const float* own, const float* previous, const float* c,
+                              int t, const float* w, int64_t n, kernels::MaskFunction f,
+                              float* w_eff, int64_t e_begin, int64_t e_end);
+// Rows [o_begin, o_end) of MaskedWeightGradient: own_grad as there; instead of the dots, each
+// row's eight-lane partial dots go to row_sums[(o·(t + 1) + j)·8, +8) and its in % 8 tail of d to
+// row_tails[o·(in % 8), +in % 8). d_row: scratch of `in` floats per thread. ReduceMaskedDots then
+// writes dots[j] for j in [j_begin, j_end) exactly as MaskedWeightGradient does (rows in order).
+// row_sums == nullptr: own_grad only (MaskedWeightGradient without dots).
+void MaskedWeightGradientRows(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,
+                              const float* w, float c_t, float* own_grad, const float* own,
+                              const float* previous, int t, int64_t o_begin, int64_t o_end,
+                              float* row_sums, float* row_tails, float* d_row);
+void ReduceMaskedDots(const float* row_sums, const float* row_tails, const float* own,
+                      const float* previous, int64_t out, int64_t in, int t, int j_begin, int j_end,
+                      double* dots);
+
 }  // namespace neuromod::nn::small_matmul
 
 #endif  // NEUROMOD_NN_SMALL_MATMUL_H_

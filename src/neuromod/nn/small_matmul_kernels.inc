@@ -42,10 +42,10 @@ NEUROMOD_INLINE void ForwardBlock(const float* x, int64_t in, const float* w, in
 // Up to four rows, two outputs per pass over `in` (six loads per eight multiply-adds).
 template <int R>
 NEUROMOD_INLINE void ForwardRows(const float* x, int64_t in, const float* w, int64_t out,
-                                 const float* bias, float* y) {
-  int64_t o = 0;
-  for (; o + 2 <= out; o += 2) ForwardBlock<R, 2>(x, in, w, o, bias, out, y);
-  for (; o < out; ++o) ForwardBlock<R, 1>(x, in, w, o, bias, out, y);
+                                 const float* bias, float* y, int64_t o_begin, int64_t o_end) {
+  int64_t o = o_begin;
+  for (; o + 2 <= o_end; o += 2) ForwardBlock<R, 2>(x, in, w, o, bias, out, y);
+  for (; o < o_end; ++o) ForwardBlock<R, 1>(x, in, w, o, bias, out, y);
 }
 
 // dx[r, i..i+8·C) over R rows: Σ_o dy[r, o]·W[o, i..) in order of o, C chunks at a time.
@@ -72,16 +72,19 @@ NEUROMOD_INLINE void InputGradientChunks(const float* dy, int64_t out, const flo
   }
 }
 
+// Columns [i_begin, i_end) of dx; i_begin is a multiple of 8 (or ≥ the last multiple of 8).
 template <int R>
 NEUROMOD_INLINE void InputGradientRows(const float* dy, int64_t out, const float* w, int64_t in,
-                                       bool accumulate, float* dx) {
-  const int64_t main = in / kLanes * kLanes;
-  int64_t i = 0;
+                                       bool accumulate, float* dx, int64_t i_begin, int64_t i_end) {
+  const int64_t whole = in / kLanes * kLanes;
+  const int64_t main = whole < i_end ? whole : i_end;
+  int64_t i = i_begin;
   for (; i + 2 * kLanes <= main; i += 2 * kLanes) {
     InputGradientChunks<R, 2>(dy, out, w, in, i, accumulate, dx);
   }
-  if (i < main) InputGradientChunks<R, 1>(dy, out, w, in, i, accumulate, dx);
-  for (i = main; i < in; ++i) {
+  for (; i + kLanes <= main; i += kLanes)
+    InputGradientChunks<R, 1>(dy, out, w, in, i, accumulate, dx);
+  for (i = whole > i_begin ? whole : i_begin; i < i_end; ++i) {
     for (int r = 0; r < R; ++r) {
       float s = 0.0f;
       for (int64_t o = 0; o < out; ++o) s = std::fma(dy[r * out + o], w[o * in + i], s);
@@ -93,16 +96,16 @@ NEUROMOD_INLINE void InputGradientRows(const float* dy, int64_t out, const float
 template <int R>
 struct ForwardKernel {
   NEUROMOD_INLINE static void Run(const float* x, float* y, int64_t in, const float* w, int64_t out,
-                                  const float* bias) {
-    ForwardRows<R>(x, in, w, out, bias, y);
+                                  const float* bias, int64_t o_begin, int64_t o_end) {
+    ForwardRows<R>(x, in, w, out, bias, y, o_begin, o_end);
   }
 };
 
 template <int R>
 struct InputGradientKernel {
   NEUROMOD_INLINE static void Run(const float* dy, float* dx, int64_t out, const float* w,
-                                  int64_t in, bool accumulate) {
-    InputGradientRows<R>(dy, out, w, in, accumulate, dx);
+                                  int64_t in, bool accumulate, int64_t i_begin, int64_t i_end) {
+    InputGradientRows<R>(dy, out, w, in, accumulate, dx, i_begin, i_end);
   }
 };
 
@@ -146,7 +149,8 @@ NEUROMOD_INLINE V8f GradientLanes(const float* dy, const float* x, int64_t m, in
     for (int p = 0; p < (R + 1) / 2; ++p) {
       const int r = 2 * p;
       pair[p] = Splat(dy[r * out + o]) * Load(x + r * in + i);
-      if (r + 1 < R) pair[p] = Fma(Splat(dy[(r + 1) * out + o]), Load(x + (r + 1) * in + i), pair[p]);
+      if (r + 1 < R)
+        pair[p] = Fma(Splat(dy[(r + 1) * out + o]), Load(x + (r + 1) * in + i), pair[p]);
     }
     if constexpr (R <= 2) {
       return pair[0];
@@ -168,9 +172,10 @@ NEUROMOD_INLINE float GradientScalar(const float* dy, const float* x, int64_t m,
 
 template <int R>
 NEUROMOD_INLINE void WeightGradientImpl(const float* dy, const float* x, int64_t m, int64_t out,
-                                        int64_t in, bool accumulate, float* dw) {
+                                        int64_t in, bool accumulate, float* dw, int64_t o_begin,
+                                        int64_t o_end) {
   const int64_t main = in / kLanes * kLanes;
-  for (int64_t o = 0; o < out; ++o) {
+  for (int64_t o = o_begin; o < o_end; ++o) {
     float* row = dw + o * in;
     for (int64_t i = 0; i < main; i += kLanes) {
       const V8f g = GradientLanes<R>(dy, x, m, out, in, o, i);
@@ -254,6 +259,68 @@ NEUROMOD_INLINE void MaskedWeightGradientImpl(const float* dy, const float* x, i
   }
 }
 
+// The row dot of AddRowDot before it is added to the running lanes: (a0 + a1), stored at `out`.
+NEUROMOD_INLINE void RowDot(const float* d_row, const float* src, int64_t in, float* out) {
+  const int64_t main = in / kLanes * kLanes;
+  V8f a0{}, a1{};
+  int64_t i = 0;
+  for (; i + 2 * kLanes <= main; i += 2 * kLanes) {
+    a0 = Fma(Load(d_row + i), Load(src + i), a0);
+    a1 = Fma(Load(d_row + i + kLanes), Load(src + i + kLanes), a1);
+  }
+  if (i < main) a0 = Fma(Load(d_row + i), Load(src + i), a0);
+  Store(out, a0 + a1);
+}
+
+// Rows [o_begin, o_end) of MaskedWeightGradientImpl, with each row's dots stored instead of added
+// to running lanes: row_sums[(o·(t + 1) + j)·8 ..] and the row's in % 8 tail of d at
+// row_tails[o·(in % 8) ..], for ReduceMaskedDots to add in order of o.
+template <int R>
+NEUROMOD_INLINE void MaskedWeightGradientRowsImpl(const float* dy, const float* x, int64_t m,
+                                                  int64_t out, int64_t in, const float* w,
+                                                  float c_t, float* own_grad, const float* own,
+                                                  const float* previous, int t, int64_t o_begin,
+                                                  int64_t o_end, float* row_sums, float* row_tails,
+                                                  float* d_row) {
+  const int64_t n = out * in;
+  const int64_t main = in / kLanes * kLanes;
+  const int64_t tail = in - main;
+  const V8f cv = Splat(c_t);
+  const bool scaled = c_t != 1.0f;
+  for (int64_t o = o_begin; o < o_end; ++o) {
+    const int64_t base = o * in;
+    for (int64_t i = 0; i < main; i += kLanes) {
+      const int64_t e = base + i;
+      const V8f d = GradientLanes<R>(dy, x, m, out, in, o, i) * Load(w + e);
+      Store(own_grad + e, scaled ? Fma(cv, d, Load(own_grad + e)) : Load(own_grad + e) + d);
+      if (row_sums != nullptr) Store(d_row + i, d);
+    }
+    for (int64_t i = main; i < in; ++i) {
+      const int64_t e = base + i;
+      const float d = GradientScalar(dy, x, m, out, in, o, i) * w[e];
+      own_grad[e] = scaled ? std::fma(c_t, d, own_grad[e]) : own_grad[e] + d;
+      if (row_sums == nullptr) continue;
+      d_row[i] = d;
+      row_tails[o * tail + (i - main)] = d;
+    }
+    if (row_sums == nullptr) continue;
+    float* sums = row_sums + o * (t + 1) * kLanes;
+    for (int j = 0; j < t; ++j) RowDot(d_row, previous + j * n + base, in, sums + j * kLanes);
+    RowDot(d_row, own + base, in, sums + t * kLanes);
+  }
+}
+
+template <int R>
+struct MaskedWeightGradientRowsKernel {
+  NEUROMOD_INLINE static void Run(const float* dy, const float* x, int64_t m, int64_t out,
+                                  int64_t in, const float* w, float c_t, float* own_grad,
+                                  const float* own, const float* previous, int t, int64_t o_begin,
+                                  int64_t o_end, float* row_sums, float* row_tails, float* d_row) {
+    MaskedWeightGradientRowsImpl<R>(dy, x, m, out, in, w, c_t, own_grad, own, previous, t, o_begin,
+                                    o_end, row_sums, row_tails, d_row);
+  }
+};
+
 // Calls F<R>::Run(args...) with R = m for 1 <= m <= 8, R = 0 (run-time row count) otherwise.
 template <template <int> class F, class... Args>
 NEUROMOD_INLINE void ByRows(int64_t m, Args... args) {
@@ -291,8 +358,9 @@ NEUROMOD_INLINE void ByRows(int64_t m, Args... args) {
 template <int R>
 struct WeightGradientKernel {
   NEUROMOD_INLINE static void Run(const float* dy, const float* x, int64_t m, int64_t out,
-                                  int64_t in, bool accumulate, float* dw) {
-    WeightGradientImpl<R>(dy, x, m, out, in, accumulate, dw);
+                                  int64_t in, bool accumulate, float* dw, int64_t o_begin,
+                                  int64_t o_end) {
+    WeightGradientImpl<R>(dy, x, m, out, in, accumulate, dw, o_begin, o_end);
   }
 };
 
@@ -309,25 +377,42 @@ struct MaskedWeightGradientKernel {
 
 void Forward(const float* x, int64_t m, int64_t in, const float* w, int64_t out, const float* bias,
              float* y) {
-  ForRowBlocks<ForwardKernel>(m, in, out, x, y, in, w, out, bias);
+  ForRowBlocks<ForwardKernel>(m, in, out, x, y, in, w, out, bias, int64_t{0}, out);
+}
+void ForwardColumns(const float* x, int64_t m, int64_t in, const float* w, int64_t out,
+                    const float* bias, float* y, int64_t o_begin, int64_t o_end) {
+  ForRowBlocks<ForwardKernel>(m, in, out, x, y, in, w, out, bias, o_begin, o_end);
 }
 
 void InputGradient(const float* dy, int64_t m, int64_t out, const float* w, int64_t in,
                    bool accumulate, float* dx) {
-  ForRowBlocks<InputGradientKernel>(m, out, in, dy, dx, out, w, in, accumulate);
+  ForRowBlocks<InputGradientKernel>(m, out, in, dy, dx, out, w, in, accumulate, int64_t{0}, in);
+}
+void InputGradientColumns(const float* dy, int64_t m, int64_t out, const float* w, int64_t in,
+                          bool accumulate, float* dx, int64_t i_begin, int64_t i_end) {
+  ForRowBlocks<InputGradientKernel>(m, out, in, dy, dx, out, w, in, accumulate, i_begin, i_end);
 }
 
 void WeightGradient(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,
                     bool accumulate, float* dw) {
-  ByRows<WeightGradientKernel>(m, dy, x, m, out, in, accumulate, dw);
+  ByRows<WeightGradientKernel>(m, dy, x, m, out, in, accumulate, dw, int64_t{0}, out);
+}
+void WeightGradientRows(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,
+                        bool accumulate, float* dw, int64_t o_begin, int64_t o_end) {
+  ByRows<WeightGradientKernel>(m, dy, x, m, out, in, accumulate, dw, o_begin, o_end);
 }
 
-void CombinedMaskedWeight(float c_t, const float* own, const float* previous, const float* c,
-                          int t, const float* w, int64_t n, kernels::MaskFunction f,
-                          float* w_eff) {
+void CombinedMaskedWeight(float c_t, const float* own, const float* previous, const float* c, int t,
+                          const float* w, int64_t n, kernels::MaskFunction f, float* w_eff) {
+  CombinedMaskedWeightPart(c_t, own, previous, c, t, w, n, f, w_eff, 0, n);
+}
+
+void CombinedMaskedWeightPart(float c_t, const float* own, const float* previous, const float* c,
+                              int t, const float* w, int64_t n, kernels::MaskFunction f,
+                              float* w_eff, int64_t e_begin, int64_t e_end) {
   constexpr int64_t kChunks = 4;  // independent sums in flight per pass over the t tensors
-  int64_t e = 0;
-  for (; e + kChunks * kLanes <= n; e += kChunks * kLanes) {
+  int64_t e = e_begin;
+  for (; e + kChunks * kLanes <= e_end; e += kChunks * kLanes) {
     V8f s[kChunks];
     for (int64_t k = 0; k < kChunks; ++k) s[k] = Splat(c_t) * Load(own + e + k * kLanes);
     for (int j = 0; j < t; ++j) {
@@ -339,12 +424,12 @@ void CombinedMaskedWeight(float c_t, const float* own, const float* previous, co
       Store(w_eff + e + k * kLanes, Load(w + e + k * kLanes) * Gate(s[k], f));
     }
   }
-  for (; e + kLanes <= n; e += kLanes) {
+  for (; e + kLanes <= e_end; e += kLanes) {
     V8f s = Splat(c_t) * Load(own + e);
     for (int j = 0; j < t; ++j) s = Fma(Splat(c[j]), Load(previous + j * n + e), s);
     Store(w_eff + e, Load(w + e) * Gate(s, f));
   }
-  for (; e < n; ++e) {
+  for (; e < e_end; ++e) {
     float s = c_t * own[e];
     for (int j = 0; j < t; ++j) s = std::fma(c[j], previous[j * n + e], s);
     w_eff[e] = w[e] * GateScalar(s, f);
@@ -364,6 +449,36 @@ void MaskedWeightGradient(const float* dy, const float* x, int64_t m, int64_t ou
   for (int j = 0; j <= t; ++j) {
     double s = 0.0;
     for (int64_t k = 0; k < kLanes; ++k) s += lanes[j * kLanes + k];
+    dots[j] = s;
+  }
+}
+
+void MaskedWeightGradientRows(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,
+                              const float* w, float c_t, float* own_grad, const float* own,
+                              const float* previous, int t, int64_t o_begin, int64_t o_end,
+                              float* row_sums, float* row_tails, float* d_row) {
+  ByRows<MaskedWeightGradientRowsKernel>(m, dy, x, m, out, in, w, c_t, own_grad, own, previous, t,
+                                         o_begin, o_end, row_sums, row_tails, d_row);
+}
+
+void ReduceMaskedDots(const float* row_sums, const float* row_tails, const float* own,
+                      const float* previous, int64_t out, int64_t in, int t, int j_begin, int j_end,
+                      double* dots) {
+  const int64_t n = out * in;
+  const int64_t main = in / kLanes * kLanes;
+  const int64_t tail = in - main;
+  for (int j = j_begin; j < j_end; ++j) {
+    const float* src = j < t ? previous + j * n : own;
+    V8f acc{};
+    for (int64_t o = 0; o < out; ++o) {
+      V8f sum = acc + Load(row_sums + (o * (t + 1) + j) * kLanes);
+      for (int64_t i = main; i < in; ++i) {
+        sum[0] = std::fma(row_tails[o * tail + (i - main)], src[o * in + i], sum[0]);
+      }
+      acc = sum;
+    }
+    double s = 0.0;
+    for (int64_t k = 0; k < kLanes; ++k) s += acc[k];
     dots[j] = s;
   }
 }

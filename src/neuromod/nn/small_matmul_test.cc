@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "neuromod/core/rng.h"
@@ -206,6 +207,97 @@ TEST(SmallMatmul, VariantsAgreeBitForBit) {
     for (size_t k = 0; k < fast.size(); ++k) {
       ASSERT_EQ(std::bit_cast<uint32_t>(fast[k]), std::bit_cast<uint32_t>(base[k]))
           << m << " " << in << " " << out << " at " << k;
+    }
+  }
+}
+
+// The parts a team of threads computes (ForwardColumns, ..., ReduceMaskedDots) put together give
+// the same bits as the whole calls, for uneven cuts and shapes with an in % 8 tail.
+TEST(SmallMatmul, PartsReproduceTheWholeBitForBit) {
+  {
+    // The hand example of MaskedWeightGradient, in two calls of one row each (out = 2: the second
+    // row repeats the first with W negated): d = [1, −6] and [−1, 6]; dots over both rows:
+    // <d, P0> = −4 + (−1·2 + 6·1) = 0 and <d, own> = 10 + (−1·4 + 6·(−1)) = 0.
+    const std::vector<float> dy{2, 2}, x{1, 3}, w{0.5f, -1, -0.5f, 1}, own{4, -1, 4, -1},
+        prev{2, 1, 2, 1};
+    std::vector<float> grad{1, 1, 1, 1}, sums(2 * 2 * 8), tails(1), d_row(2);
+    std::vector<double> dots(2);
+    for (int64_t o = 0; o < 2; ++o) {
+      MaskedWeightGradientRows(dy.data(), x.data(), 1, 2, 2, w.data(), 0.5f, grad.data(),
+                               own.data(), prev.data(), 1, o, o + 1, sums.data(), tails.data(),
+                               d_row.data());
+    }
+    ReduceMaskedDots(sums.data(), tails.data(), own.data(), prev.data(), 2, 2, 1, 0, 2,
+                     dots.data());
+    EXPECT_EQ(grad, (std::vector<float>{1.5f, -2.0f, 0.5f, 4.0f}));
+    EXPECT_EQ(dots, (std::vector<double>{0.0, 0.0}));
+  }
+  auto same = [](const std::vector<float>& a, const std::vector<float>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t k = 0; k < a.size(); ++k) {
+      if (std::bit_cast<uint32_t>(a[k]) != std::bit_cast<uint32_t>(b[k])) return false;
+    }
+    return true;
+  };
+  for (auto [m, in, out] : {std::tuple<int64_t, int64_t, int64_t>{8, 152, 200},
+                            {4, 200, 200},
+                            {11, 37, 13},
+                            {1, 9, 3}}) {
+    const int t = 3;
+    const int64_t n = out * in;
+    const auto x = RandomVector(m * in, 31), w = RandomVector(n, 32), b = RandomVector(out, 33),
+               dy = RandomVector(m * out, 34), own = RandomVector(n, 35),
+               prev = RandomVector(t * n, 36);
+    const std::vector<float> c{0.3f, 0.2f, 0.1f};
+    std::vector<float> y(static_cast<size_t>(m * out)), dx(static_cast<size_t>(m * in), 1.0f),
+        dw(static_cast<size_t>(n), 0.5f), w_eff(static_cast<size_t>(n)),
+        grad(static_cast<size_t>(n), 0.5f), lanes(8 * (t + 1) + in);
+    std::vector<double> dots(t + 1);
+    Forward(x.data(), m, in, w.data(), out, b.data(), y.data());
+    InputGradient(dy.data(), m, out, w.data(), in, true, dx.data());
+    WeightGradient(dy.data(), x.data(), m, out, in, true, dw.data());
+    CombinedMaskedWeight(0.4f, own.data(), prev.data(), c.data(), t, w.data(), n,
+                         kernels::MaskFunction::kBinary, w_eff.data());
+    MaskedWeightGradient(dy.data(), x.data(), m, out, in, w.data(), 0.4f, grad.data(), own.data(),
+                         prev.data(), t, dots.data(), lanes.data());
+    std::vector<float> grad_plain(static_cast<size_t>(n), 0.5f);
+    MaskedWeightGradient(dy.data(), x.data(), m, out, in, w.data(), 1.0f, grad_plain.data(),
+                         nullptr, nullptr, 0, nullptr, nullptr);
+    // Cuts at 0, a multiple of 8 (the input-gradient columns need one) and the end.
+    const int64_t o_cut = out / 3, i_cut = in / 2 / 8 * 8, e_cut = n / 3 / 8 * 8 + 8;
+    std::vector<float> y2(y.size()), dx2(dx.size(), 1.0f), dw2(dw.size(), 0.5f),
+        w_eff2(w_eff.size()), grad2(grad.size(), 0.5f), grad_plain2(grad.size(), 0.5f);
+    std::vector<float> row_sums(static_cast<size_t>(out * (t + 1) * 8)),
+        row_tails(static_cast<size_t>(out * (in % 8)) + 1), d_row(static_cast<size_t>(in));
+    std::vector<double> dots2(t + 1);
+    for (auto [o0, o1] : {std::pair<int64_t, int64_t>{0, o_cut}, {o_cut, out}}) {
+      ForwardColumns(x.data(), m, in, w.data(), out, b.data(), y2.data(), o0, o1);
+      WeightGradientRows(dy.data(), x.data(), m, out, in, true, dw2.data(), o0, o1);
+      MaskedWeightGradientRows(dy.data(), x.data(), m, out, in, w.data(), 0.4f, grad2.data(),
+                               own.data(), prev.data(), t, o0, o1, row_sums.data(),
+                               row_tails.data(), d_row.data());
+      MaskedWeightGradientRows(dy.data(), x.data(), m, out, in, w.data(), 1.0f, grad_plain2.data(),
+                               nullptr, nullptr, 0, o0, o1, nullptr, nullptr, nullptr);
+    }
+    for (auto [i0, i1] : {std::pair<int64_t, int64_t>{0, i_cut}, {i_cut, in}}) {
+      InputGradientColumns(dy.data(), m, out, w.data(), in, true, dx2.data(), i0, i1);
+    }
+    for (auto [e0, e1] : {std::pair<int64_t, int64_t>{0, e_cut}, {e_cut, n}}) {
+      CombinedMaskedWeightPart(0.4f, own.data(), prev.data(), c.data(), t, w.data(), n,
+                               kernels::MaskFunction::kBinary, w_eff2.data(), e0, e1);
+    }
+    ReduceMaskedDots(row_sums.data(), row_tails.data(), own.data(), prev.data(), out, in, t, 0, 2,
+                     dots2.data());
+    ReduceMaskedDots(row_sums.data(), row_tails.data(), own.data(), prev.data(), out, in, t, 2,
+                     t + 1, dots2.data());
+    EXPECT_TRUE(same(y, y2)) << m << " " << in << " " << out;
+    EXPECT_TRUE(same(dx, dx2)) << m << " " << in << " " << out;
+    EXPECT_TRUE(same(dw, dw2)) << m << " " << in << " " << out;
+    EXPECT_TRUE(same(w_eff, w_eff2)) << m << " " << in << " " << out;
+    EXPECT_TRUE(same(grad, grad2)) << m << " " << in << " " << out;
+    EXPECT_TRUE(same(grad_plain, grad_plain2)) << m << " " << in << " " << out;
+    for (int j = 0; j <= t; ++j) {
+      EXPECT_EQ(std::bit_cast<uint64_t>(dots[j]), std::bit_cast<uint64_t>(dots2[j])) << j;
     }
   }
 }

@@ -21,6 +21,23 @@
   void MaskedWeightGradient(const float* dy, const float* x, int64_t m, int64_t out, int64_t in, \
                             const float* w, float c_t, float* own_grad, const float* own,        \
                             const float* previous, int t, double* dots, float* lanes);           \
+  void ForwardColumns(const float* x, int64_t m, int64_t in, const float* w, int64_t out,        \
+                      const float* bias, float* y, int64_t o_begin, int64_t o_end);              \
+  void InputGradientColumns(const float* dy, int64_t m, int64_t out, const float* w, int64_t in, \
+                            bool accumulate, float* dx, int64_t i_begin, int64_t i_end);         \
+  void WeightGradientRows(const float* dy, const float* x, int64_t m, int64_t out, int64_t in,   \
+                          bool accumulate, float* dw, int64_t o_begin, int64_t o_end);           \
+  void CombinedMaskedWeightPart(float c_t, const float* own, const float* previous,              \
+                                const float* c, int t, const float* w, int64_t n,                \
+                                kernels::MaskFunction f, float* w_eff, int64_t e_begin,          \
+                                int64_t e_end);                                                  \
+  void MaskedWeightGradientRows(const float* dy, const float* x, int64_t m, int64_t out,         \
+                                int64_t in, const float* w, float c_t, float* own_grad,          \
+                                const float* own, const float* previous, int t, int64_t o_begin, \
+                                int64_t o_end, float* row_sums, float* row_tails, float* d_row); \
+  void ReduceMaskedDots(const float* row_sums, const float* row_tails, const float* own,         \
+                        const float* previous, int64_t out, int64_t in, int t, int j_begin,      \
+                        int j_end, double* dots);                                                \
   }
 
 namespace neuromod::nn::small_matmul {

@@ -15,6 +15,10 @@
 #include <string>
 #include <vector>
 
+namespace neuromod {
+class SpinTeam;
+}  // namespace neuromod
+
 namespace neuromod::rl {
 
 struct ActorCriticOutput {
@@ -50,6 +54,8 @@ class ActorCriticImpl : public torch::nn::Module {
     (void)grad_logits, (void)grad_value;
     throw std::logic_error("this network has no manual backward");
   }
+  // Splits the manual path's passes over `team` (nn/fused_mlp.h; same bits whatever its size).
+  virtual void SetTeam(SpinTeam* team) { (void)team; }
   // Parameters the optimiser updates (frozen backbones excluded). Default: all that require grad.
   virtual std::vector<torch::Tensor> TrainableParameters() {
     std::vector<torch::Tensor> out;

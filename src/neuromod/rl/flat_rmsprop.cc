@@ -2,9 +2,11 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/spin_team.h"
 #include "neuromod/nn/kernels.h"
 
 namespace neuromod::rl {
@@ -31,7 +33,18 @@ FlatRmsprop::FlatRmsprop(std::vector<torch::Tensor> params, RmspropOptions optio
   }
 }
 
-void FlatRmsprop::ZeroGrad() { flat_grad_.zero_(); }
+void FlatRmsprop::ZeroGrad() {
+  if (team_ == nullptr || team_->size() == 1) {
+    flat_grad_.zero_();
+    return;
+  }
+  float* g = flat_grad_.data_ptr<float>();
+  const int64_t n = flat_grad_.numel();
+  team_->Run([&](int member, int parts) {
+    const auto [e0, e1] = Partition(n, member, parts, 16);
+    std::fill(g + e0, g + e1, 0.0f);
+  });
+}
 
 bool FlatRmsprop::GradientsBound() const {
   for (size_t i = 0; i < params_.size(); ++i) {
@@ -58,13 +71,32 @@ void FlatRmsprop::ClipGradNorm(double max_norm, double norm) {
   const float c = static_cast<float>(coef);
   float* g = flat_grad_.data_ptr<float>();
   const int64_t n = flat_grad_.numel();
-  for (int64_t e = 0; e < n; ++e) g[e] *= c;
+  if (team_ == nullptr) {
+    for (int64_t e = 0; e < n; ++e) g[e] *= c;
+    return;
+  }
+  team_->Run([&](int member, int parts) {
+    const auto [e0, e1] = Partition(n, member, parts, 16);
+    for (int64_t e = e0; e < e1; ++e) g[e] *= c;
+  });
 }
 
 void FlatRmsprop::Step() {
-  nn::kernels::RmspropStep(flat_grad_.data_ptr<float>(), static_cast<float>(options_.alpha()),
-                           static_cast<float>(options_.eps()), static_cast<float>(options_.lr()),
-                           square_avg_.data_ptr<float>(), flat_.data_ptr<float>(), flat_.numel());
+  const float* g = flat_grad_.data_ptr<float>();
+  const float alpha = static_cast<float>(options_.alpha());
+  const float eps = static_cast<float>(options_.eps());
+  const float lr = static_cast<float>(options_.lr());
+  float* v = square_avg_.data_ptr<float>();
+  float* theta = flat_.data_ptr<float>();
+  const int64_t n = flat_.numel();
+  if (team_ == nullptr) {
+    nn::kernels::RmspropStep(g, alpha, eps, lr, v, theta, n);
+  } else {
+    team_->Run([&](int member, int parts) {
+      const auto [e0, e1] = Partition(n, member, parts, 16);
+      nn::kernels::RmspropStep(g + e0, alpha, eps, lr, v + e0, theta + e0, e1 - e0);
+    });
+  }
   MarkParamsModified();
 }
 

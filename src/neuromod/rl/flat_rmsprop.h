@@ -15,6 +15,10 @@
 
 #include <vector>
 
+namespace neuromod {
+class SpinTeam;
+}  // namespace neuromod
+
 namespace torch::serialize {
 class OutputArchive;
 class InputArchive;
@@ -31,6 +35,11 @@ struct RmspropOptions {
 class FlatRmsprop {
  public:
   FlatRmsprop(std::vector<torch::Tensor> params, RmspropOptions options);
+
+  // Splits zeroing, clipping and the step over `team` (element ranges; the same bits as one
+  // thread). The gradient norm stays on the calling thread: its eight partial sums run over the
+  // whole buffer in order. nullptr: the calling thread alone.
+  void SetTeam(SpinTeam* team) { team_ = team; }
 
   // Sets every gradient to zero (the buffers stay bound for in-place accumulation).
   void ZeroGrad();
@@ -68,6 +77,7 @@ class FlatRmsprop {
   torch::Tensor flat_;
   torch::Tensor flat_grad_;
   torch::Tensor square_avg_;
+  SpinTeam* team_ = nullptr;
 };
 
 }  // namespace neuromod::rl

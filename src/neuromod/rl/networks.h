@@ -53,6 +53,7 @@ class CategoricalActorCriticNetImpl : public ActorCriticImpl {
   int64_t manual_num_actions() const override { return options_.num_actions(); }
   void ManualForward(const float* encoded, int64_t batch, float* logits, float* value) override;
   void ManualBackward(const float* grad_logits, const float* grad_value) override;
+  void SetTeam(SpinTeam* team) override { fused_->SetTeam(team); }
 
  private:
   ActorCriticNetOptions options_;

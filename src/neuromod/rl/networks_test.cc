@@ -15,6 +15,7 @@
 #include "neuromod/rl/flat_rmsprop.h"
 #include "neuromod/rl/ppo/ppo.h"
 #include "testing/network_fixtures.h"
+#include "testing/team_fixtures.h"
 
 namespace neuromod::rl {
 namespace {
@@ -84,6 +85,21 @@ TEST_P(PlainManualGradients, MatchAutograd) {
     } else {
       EXPECT_GT(g, 0.0) << name;
     }
+  }
+}
+
+// Teams of 2 and 3 threads give the same outputs, gradients and parameters as the calling thread
+// alone (uneven parts: widths 40 and 37, 21 inputs).
+TEST_P(PlainManualGradients, TeamGivesTheSameBits) {
+  auto make = [&] {
+    auto gen = at::make_generator<at::CPUGeneratorImpl>(11);
+    return std::make_shared<CategoricalActorCriticNetImpl>(
+        ActorCriticNetOptions(21, 3).hidden_sizes({40, 37}).num_heads(GetParam()), gen);
+  };
+  const auto expected = testing::TeamStepBits(*make(), 21, nullptr);
+  for (int size : {2, 3}) {
+    SpinTeam team(size);
+    EXPECT_EQ(testing::TeamStepBits(*make(), 21, &team), expected) << size << " threads";
   }
 }
 

@@ -350,7 +350,14 @@ void Ppo::SetTrainable(std::vector<torch::Tensor> trainable) {
                                                                       .alpha(options_.rmsprop_alpha)
                                                                       .eps(options_.rmsprop_eps));
   if (optimizer_) next->InheritState(*optimizer_);
+  next->SetTeam(team_);
   optimizer_ = std::move(next);
+}
+
+void Ppo::SetTeam(SpinTeam* team) {
+  team_ = team;
+  network_->SetTeam(team);
+  optimizer_->SetTeam(team);
 }
 
 void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& stats) {

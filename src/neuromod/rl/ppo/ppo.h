@@ -205,6 +205,9 @@ class Ppo {
   void Update(const PpoSamples& samples, const Penalty& penalty, PpoIterationStats& stats);
   // Rebinds the optimiser to another parameter set, keeping the running averages of shared ones.
   void SetTrainable(std::vector<torch::Tensor> trainable);
+  // Splits the network's manual passes and the optimiser's element-wise steps over `team`
+  // (results unchanged, bit for bit, whatever its size); nullptr: the calling thread alone.
+  void SetTeam(SpinTeam* team);
 
   // Greedy actions (argmax of logits) for raw observations.
   void ActGreedy(std::span<const std::byte> observations, int batch, int label,
@@ -230,6 +233,7 @@ class Ppo {
   ObservationEncoder encoder_;
   std::unique_ptr<RolloutStorage> storage_;
   PpoMinibatchGradient minibatch_gradient_;
+  SpinTeam* team_ = nullptr;
   // logits_ / values_ of `batch` encoded rows; returns the number of actions.
   int64_t InferenceForward(const float* encoded, int64_t batch);
   // Puts the parameters and RMSprop state back and throws RuntimeFailure(what).

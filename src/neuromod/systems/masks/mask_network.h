@@ -41,6 +41,7 @@ class MaskActorCriticNetImpl : public rl::ActorCriticImpl {
   int64_t manual_num_actions() const override { return options_.num_actions(); }
   void ManualForward(const float* encoded, int64_t batch, float* logits, float* value) override;
   void ManualBackward(const float* grad_logits, const float* grad_value) override;
+  void SetTeam(SpinTeam* team) override { fused_->SetTeam(team); }
 
   // Every masked layer with its name (trunk_0.., actor, value).
   const std::vector<std::pair<std::string, nn::MaskedLinear>>& layers() const { return layers_; }

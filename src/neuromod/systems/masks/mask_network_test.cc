@@ -8,6 +8,7 @@
 
 #include "neuromod/rl/flat_rmsprop.h"
 #include "neuromod/rl/ppo/ppo.h"
+#include "testing/team_fixtures.h"
 
 namespace neuromod::systems::masks {
 namespace {
@@ -23,10 +24,11 @@ struct Case {
 
 // A network that has learned tasks 0 .. task−1 (with scores and β moved away from their
 // initial values, so that every coefficient and mask differs) and starts `task`.
-MaskActorCriticNet Prepared(const Case& c) {
+MaskActorCriticNet Prepared(const Case& c, int64_t input = kInput,
+                            std::vector<int64_t> hidden = {5, 4}) {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(11);
-  MaskActorCriticNet net(MaskNetOptions(kInput, kActions)
-                             .hidden_sizes({5, 4})
+  MaskActorCriticNet net(MaskNetOptions(input, kActions)
+                             .hidden_sizes(hidden)
                              .mask(nn::MaskedLayerOptions()
                                        .num_tasks(3)
                                        .combination(c.combination)
@@ -131,6 +133,19 @@ TEST_P(ManualGradients, MatchAutograd) {
   EXPECT_FALSE(torch::equal(after, reference_logits));
   for (int64_t i = 0; i < kBatch * kActions; ++i) {
     EXPECT_NEAR(logits[static_cast<size_t>(i)], after.data_ptr<float>()[i], 1e-5);
+  }
+}
+
+// Teams of 2 and 3 threads give the same outputs, gradients (scores and β) and parameters as the
+// calling thread alone. Widths 37 and 40 with 21 inputs: uneven parts and in % 8 tails.
+TEST_P(ManualGradients, TeamGivesTheSameBits) {
+  const std::vector<int64_t> hidden{40, 37};
+  auto alone = Prepared(GetParam(), 21, hidden);
+  const auto expected = testing::TeamStepBits(*alone, 21, nullptr);
+  for (int size : {2, 3}) {
+    SpinTeam team(size);
+    auto net = Prepared(GetParam(), 21, hidden);
+    EXPECT_EQ(testing::TeamStepBits(*net, 21, &team), expected) << size << " threads";
   }
 }
 
