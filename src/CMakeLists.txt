@@ -64,6 +64,10 @@ neuromod_target_options(neuromod)
 # nn/small_matmul's AVX2 + FMA kernels (dispatched at run time; torch-free, so no PCH).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/small_matmul_avx2.cc
                             PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma" SKIP_PRECOMPILE_HEADERS ON)
+# ... and its AVX-512 forward.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/small_matmul_avx512.cc
+                            PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mfma"
+                                       SKIP_PRECOMPILE_HEADERS ON)
 
 file(GLOB_RECURSE _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/*.cc)
 list(FILTER _cli_sources EXCLUDE REGEX "_(test|benchmark)\\.cc$")

@@ -17,10 +17,23 @@ bool Avx2Fma() {
   return false;
 #endif
 }
+// The AVX-512 forward where the CPU has AVX-512 F + DQ (and the FMA the other kernels need).
+bool Avx512() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  static const bool supported = [] {
+    __builtin_cpu_init();
+    return Avx2Fma() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  }();
+  return supported;
+#else
+  return false;
+#endif
+}
 }  // namespace
 
 void Forward(const float* x, int64_t m, int64_t in, const float* w, int64_t out, const float* bias,
              float* y) {
+  if (Avx512()) return avx512::Forward(x, m, in, w, out, bias, y);
   Avx2Fma() ? avx2::Forward(x, m, in, w, out, bias, y)
             : baseline::Forward(x, m, in, w, out, bias, y);
 }
@@ -54,6 +67,7 @@ void MaskedWeightGradient(const float* dy, const float* x, int64_t m, int64_t ou
 
 void ForwardColumns(const float* x, int64_t m, int64_t in, const float* w, int64_t out,
                     const float* bias, float* y, int64_t o_begin, int64_t o_end) {
+  if (Avx512()) return avx512::ForwardColumns(x, m, in, w, out, bias, y, o_begin, o_end);
   Avx2Fma() ? avx2::ForwardColumns(x, m, in, w, out, bias, y, o_begin, o_end)
             : baseline::ForwardColumns(x, m, in, w, out, bias, y, o_begin, o_end);
 }

@@ -4,7 +4,7 @@
 //
 // Every row of the result is computed on its own (eight-lane partial sums along the contraction,
 // combined in a fixed order), so a row's value does not depend on how many rows the batch has,
-// and the AVX2 and baseline builds (GCC target clones) give the same bits. The masked-layer
+// and the AVX2, baseline and AVX-512 (forward only) builds give the same bits. The masked-layer
 // passes fold the LC/BLC score combination (S_eff = c_t·S_t + Σ_{j<t} c_j·P_j) and the
 // straight-through gradient (∂L/∂S_t += c_t·(∂L/∂W_eff ⊙ W), g_j = <∂L/∂W_eff ⊙ W, P_j>) into
 // one pass over the layer's elements each (see nn/fused_masked_mlp.h for the maths).

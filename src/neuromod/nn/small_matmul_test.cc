@@ -174,6 +174,7 @@ TEST(SmallMatmul, VariantsAgreeBitForBit) {
   for (auto [m, in, out] : {std::tuple<int64_t, int64_t, int64_t>{8, 152, 200},
                             {4, 200, 3},
                             {11, 13, 6},
+                            {17, 37, 5},
                             {1, 200, 1}}) {
     const int t = 2;
     const int64_t n = out * in;
@@ -204,6 +205,21 @@ TEST(SmallMatmul, VariantsAgreeBitForBit) {
     const auto base = run(baseline::Forward, baseline::InputGradient, baseline::WeightGradient,
                           baseline::CombinedMaskedWeight, baseline::MaskedWeightGradient);
     ASSERT_EQ(fast.size(), base.size());
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) {
+      // The AVX-512 forward against the baseline one, whole and in two column parts.
+      std::vector<float> y512(static_cast<size_t>(m * out)), y512_parts(y512.size()),
+          y_base(y512.size());
+      avx512::Forward(x.data(), m, in, w.data(), out, b.data(), y512.data());
+      avx512::ForwardColumns(x.data(), m, in, w.data(), out, b.data(), y512_parts.data(), 0,
+                             out / 2);
+      avx512::ForwardColumns(x.data(), m, in, w.data(), out, b.data(), y512_parts.data(), out / 2,
+                             out);
+      baseline::Forward(x.data(), m, in, w.data(), out, b.data(), y_base.data());
+      for (size_t k = 0; k < y_base.size(); ++k) {
+        ASSERT_EQ(std::bit_cast<uint32_t>(y512[k]), std::bit_cast<uint32_t>(y_base[k])) << k;
+        ASSERT_EQ(std::bit_cast<uint32_t>(y512_parts[k]), std::bit_cast<uint32_t>(y_base[k])) << k;
+      }
+    }
     for (size_t k = 0; k < fast.size(); ++k) {
       ASSERT_EQ(std::bit_cast<uint32_t>(fast[k]), std::bit_cast<uint32_t>(base[k]))
           << m << " " << in << " " << out << " at " << k;

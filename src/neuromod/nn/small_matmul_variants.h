@@ -1,5 +1,6 @@
-// The two builds of nn/small_matmul.h's kernels (AVX2 + FMA, x86-64 baseline) that
-// small_matmul.cc picks from at run time; the same signatures as the public functions there.
+// The builds of nn/small_matmul.h's kernels (AVX2 + FMA, x86-64 baseline, and AVX-512 for the
+// forward) that small_matmul.cc picks from at run time; the same signatures as the public
+// functions there.
 #ifndef NEUROMOD_NN_SMALL_MATMUL_VARIANTS_H_
 #define NEUROMOD_NN_SMALL_MATMUL_VARIANTS_H_
 
@@ -41,6 +42,13 @@
   }
 
 namespace neuromod::nn::small_matmul {
+// AVX-512 (F + DQ + FMA): Forward only, the product that accumulates in registers.
+namespace avx512 {
+void Forward(const float* x, int64_t m, int64_t in, const float* w, int64_t out, const float* bias,
+             float* y);
+void ForwardColumns(const float* x, int64_t m, int64_t in, const float* w, int64_t out,
+                    const float* bias, float* y, int64_t o_begin, int64_t o_end);
+}  // namespace avx512
 NEUROMOD_SMALL_MATMUL_DECLARE(avx2)
 NEUROMOD_SMALL_MATMUL_DECLARE(baseline)
 }  // namespace neuromod::nn::small_matmul
