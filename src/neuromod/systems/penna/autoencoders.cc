@@ -4,6 +4,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -74,6 +75,13 @@ Autoencoder::Autoencoder(const AutoencoderOptions& options, uint64_t seed) : opt
     std::vector<torch::Tensor> params = parameters();
     optimizer_ = std::make_unique<torch::optim::RMSprop>(
         params, torch::optim::RMSpropOptions(options.learning_rate));
+    for (const auto& p : params) momentum_.push_back(torch::zeros_like(p));
+    CacheParameters();
+    conv_step_ = std::make_unique<ConvAutoencoderStep>();
+    for (int i = 0; i < ConvAutoencoderStep::kParameters; ++i) {
+      NEUROMOD_CHECK(param_numel_[static_cast<size_t>(i)] == ConvAutoencoderStep::ParameterSize(i),
+                     "conv parameter ", i);
+    }
   } else {
     throw UsageError(Concat("autoencoder: kind '", options.kind, "' (allowed: fc, conv)"));
   }
@@ -216,6 +224,30 @@ double Autoencoder::FusedStep(const float* x, const float* row_weights, int rows
   return loss;
 }
 
+double Autoencoder::FusedConvStep(const float* x, const float* row_weights, int rows) {
+  NEUROMOD_CHECK(options_.kind == "conv", "the fused conv step is the conv autoencoder's");
+  constexpr int kParameters = ConvAutoencoderStep::kParameters;
+  size_t grads = 0;
+  for (int64_t n : param_numel_) grads += static_cast<size_t>(n);
+  if (scratch_.size() < grads) scratch_.resize(grads);
+  std::array<const float*, kParameters> params{};
+  std::array<float*, kParameters> gradients{};
+  float* cursor = scratch_.data();
+  for (size_t i = 0; i < kParameters; ++i) {
+    params[i] = param_data_[i];
+    gradients[i] = cursor;
+    cursor += param_numel_[i];
+  }
+  const double loss = conv_step_->Gradient(params, x, row_weights, rows, gradients);
+  // torch::optim::RMSprop's defaults besides the learning rate: α 0.99, ε 1e-8.
+  static const torch::optim::RMSpropOptions defaults;
+  for (size_t i = 0; i < kParameters; ++i) {
+    RmspropUpdate(param_data_[i], momentum_data_[i], gradients[i], param_numel_[i],
+                  options_.learning_rate, defaults.alpha(), defaults.eps());
+  }
+  return loss;
+}
+
 void Autoencoder::Encode(std::span<const uint8_t> observations, int n, std::span<float> latents) {
   NEUROMOD_CHECK(latents.size() == static_cast<size_t>(n * latent_size_), "latent buffer");
   torch::NoGradGuard no_grad;
@@ -272,6 +304,27 @@ double Autoencoder::Train(const evolution::ObservationBuffer& buffer, const Pixe
       }
       // Mean over the batch's elements: weight count / (batch × pixels) per row.
       const double scale = 1.0 / (static_cast<double>(ids.size()) * static_cast<double>(pixels_));
+      if (options_.kind == "conv" && options_.fused) {
+        // HWC bytes → image-major CHW floats, as ToInput.
+        const auto n = static_cast<int>(rows.size());
+        inputs.resize(bytes.size());
+        for (int r = 0; r < n; ++r) {
+          const uint8_t* in = bytes.data() + static_cast<ptrdiff_t>(r) * 3072;
+          float* out = inputs.data() + static_cast<ptrdiff_t>(r) * 3072;
+          for (int pixel = 0; pixel < 1024; ++pixel) {
+            for (int c = 0; c < 3; ++c) {
+              out[c * 1024 + pixel] = static_cast<float>(in[pixel * 3 + c]) / 255.0f;
+            }
+          }
+        }
+        row_weights.resize(counts.size());
+        for (size_t r = 0; r < counts.size(); ++r) {
+          row_weights[r] = static_cast<float>(counts[r] * scale);
+        }
+        loss_sum += FusedConvStep(inputs.data(), row_weights.data(), n);
+        ++steps;
+        continue;
+      }
       if (options_.kind == "fc" && options_.fused) {
         inputs.resize(bytes.size());
         for (size_t e = 0; e < bytes.size(); ++e) inputs[e] = static_cast<float>(bytes[e]) / 255.0f;

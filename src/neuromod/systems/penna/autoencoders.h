@@ -17,9 +17,10 @@
 // steps per generation. Observations are deterministic and few, so a batch holds few distinct
 // observations: with `deduplicate_batches` (default) the forward/backward pass runs once per
 // distinct observation with the loss weighted by its count — the same loss and gradient as the
-// reference's full batch, up to float summation order. The fc training step is hand-differentiated
-// by default (`fused`; equal to the autograd step to float rounding, tested): LibTorch's per-op
-// overhead, not arithmetic, dominated its 2,560 steps per generation.
+// reference's full batch, up to float summation order. Both training steps are hand-differentiated
+// by default (`fused`; equal to the autograd step to float rounding, tested): the fc one with BLAS
+// GEMMs, the conv one in conv_autoencoder_step.h. LibTorch's per-op overhead, not arithmetic,
+// dominated their 2,560 steps per generation.
 #ifndef NEUROMOD_SYSTEMS_PENNA_AUTOENCODERS_H_
 #define NEUROMOD_SYSTEMS_PENNA_AUTOENCODERS_H_
 
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "neuromod/evolution/features.h"
+#include "neuromod/systems/penna/conv_autoencoder_step.h"
 
 namespace neuromod::systems::penna {
 
@@ -45,9 +47,9 @@ struct AutoencoderOptions {
   int batches_per_epoch = 128;
   int batch_size = 32;
   bool deduplicate_batches = true;
-  // fc only: a hand-differentiated forward/backward and SGD step over the same parameters
-  // (BLAS GEMMs, no autograd graph); false runs LibTorch's autograd and optim::SGD, the
-  // reference the fused path is tested against.
+  // A hand-differentiated forward/backward and SGD (fc) / RMSprop (conv) step over the same
+  // parameters (GEMMs, no autograd graph); false runs LibTorch's autograd and optim::SGD /
+  // optim::RMSprop, the reference the fused paths are tested against.
   bool fused = true;
 };
 
@@ -73,6 +75,10 @@ class Autoencoder : public evolution::FeatureExtractor {
   // The fused fc step on `rows` observations as floats in [0, 1] (row-major, pixels each) with
   // loss weights per row; returns the loss. Used by Train when options().fused.
   double FusedStep(const float* inputs, const float* row_weights, int rows);
+  // The fused conv step on `rows` observations as floats in [0, 1] in model layout (image-major
+  // [row][3][32][32]) with loss weights per row; returns the loss. Used by Train when
+  // options().fused.
+  double FusedConvStep(const float* inputs, const float* row_weights, int rows);
   // The reconstruction loss the reference minimises, mean over the batch.
   torch::Tensor Loss(const torch::Tensor& reconstruction, const torch::Tensor& target) const;
   const AutoencoderOptions& options() const { return options_; }
@@ -85,9 +91,11 @@ class Autoencoder : public evolution::FeatureExtractor {
   torch::nn::Sequential encoder_{nullptr};
   torch::nn::Sequential decoder_{nullptr};
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
-  // Fused fc path: momentum buffers (one per parameter) and activation scratch.
+  // Fused paths' optimiser state, one buffer per parameter: fc SGD momentum, conv RMSprop square
+  // averages; and scratch (fc activations; conv parameter gradients).
   std::vector<torch::Tensor> momentum_;
   std::vector<float> scratch_;
+  std::unique_ptr<ConvAutoencoderStep> conv_step_;
   // Raw parameter and momentum pointers with their sizes (Module::parameters() walks the module
   // tree and builds a dictionary; far too slow per step). Refreshed after Load.
   void CacheParameters();

@@ -2,11 +2,13 @@
 // reference's 24-neuron network, with and without plasticity), one individual's fitness
 // evaluation (4 trials × 100 episodes on the penna CT-graph d2), encoding the distinct
 // observations, one generation's autoencoder training (2,560 SGD steps; deduplicated and full
-// batches), reproduction of 600 individuals, and whole generations of the real system.
-// Run: neuromod_benchmarks --benchmark_filter=Penna
+// batches; and the T-maze's conv autoencoder, 2,560 RMSprop steps), reproduction of 600
+// individuals, and whole generations of the real system. Run: neuromod_benchmarks
+// --benchmark_filter=Penna
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "neuromod/evolution/evaluate.h"
@@ -106,6 +108,54 @@ void BM_PennaAutoencoderGeneration(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 20 * 128);  // SGD steps
 }
 BENCHMARK(BM_PennaAutoencoderGeneration)
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->ArgNames({"dedup", "fused"})
+    ->Unit(benchmark::kMillisecond);
+
+// One generation's conv AE training (Table 3.2, 2,560 RMSprop steps of 32 slots) on the buffer
+// the penna-tmaze population (800 × 50 episodes, seed 1805) fills in generation 0.
+const evolution::ObservationBuffer& TMazeGenerationZeroBuffer() {
+  static const auto* buffer = [] {
+    PennaOptions o = TMazePreset(TMazeEnvConfig());
+    o.threads = ThreadPool::HardwareThreads();
+    o.evolution.train_extractor = false;
+    evolution::Communicator single;
+    PennaRun run(o, single);
+    run.RunGeneration();
+    return new evolution::ObservationBuffer(run.evolution().buffer());
+  }();
+  return *buffer;
+}
+
+void BM_PennaConvAutoencoderGeneration(benchmark::State& state) {
+  torch::set_num_threads(1);
+  nn::SetBlasThreads(1);
+  const auto& buffer = TMazeGenerationZeroBuffer();
+  auto env = evolution::MakeTaskEnvironment("tmaze", TMazeEnvConfig());
+  AutoencoderOptions o = TMazePreset(TMazeEnvConfig()).autoencoder;
+  o.deduplicate_batches = state.range(0) != 0;
+  o.fused = state.range(1) != 0;
+  Autoencoder ae(o, 1);
+  Rng rng(3);
+  for (auto _ : state)
+    ae.Train(
+        buffer, [&](int id) { return env->observation(id); }, rng);
+  state.SetItemsProcessed(state.iterations() * o.epochs * o.batches_per_epoch);  // steps
+  // Distinct observations per 32-slot batch (the deduplicated step's rows), over 2,560 batches.
+  Rng sample(4);
+  std::vector<uint16_t> ids;
+  double distinct = 0;
+  for (int b = 0; b < 2560; ++b) {
+    buffer.SampleIds(o.batch_size, sample, ids);
+    std::sort(ids.begin(), ids.end());
+    distinct += static_cast<double>(std::unique(ids.begin(), ids.end()) - ids.begin());
+  }
+  state.counters["rows/batch"] = o.deduplicate_batches ? distinct / 2560.0 : o.batch_size;
+}
+BENCHMARK(BM_PennaConvAutoencoderGeneration)
     ->Args({1, 1})
     ->Args({0, 1})
     ->Args({1, 0})
