@@ -163,13 +163,17 @@ double ConvAutoencoderStep::Gradient(const std::array<const float*, kParameters>
     for (int image = 0; image < n; ++image) {
       const int64_t base = (int64_t{c} * n + image) * 1024;
       const float w = weights[image];
+      // Two loops so the gradient's vectorises (the log calls keep the loss's scalar).
+      for (int e = 0; e < 1024; ++e) {
+        const float yv = y[base + e], t = target[base + e];
+        const float s = (1.0f - yv) * yv;
+        g[base + e] = w * (yv - t) / std::max(s, 1e-12f) * s;
+      }
       double sum = 0.0;
       for (int e = 0; e < 1024; ++e) {
         const float yv = y[base + e], t = target[base + e];
         sum +=
             (t - 1.0f) * std::max(std::log1p(-yv), -100.0f) - t * std::max(std::log(yv), -100.0f);
-        const float s = (1.0f - yv) * yv;
-        g[base + e] = w * (yv - t) / std::max(s, 1e-12f) * s;
       }
       loss += static_cast<double>(w) * sum;
     }
@@ -207,9 +211,7 @@ double ConvAutoencoderStep::Gradient(const std::array<const float*, kParameters>
     }
     // Through the ReLU that produced this layer's input: gradient only where it was positive.
     const int64_t in_total = l.in_size() * n;
-    for (int64_t e = 0; e < in_total; ++e) {
-      if (!(in[e] > 0.0f)) next[e] = 0.0f;
-    }
+    for (int64_t e = 0; e < in_total; ++e) next[e] = in[e] > 0.0f ? next[e] : 0.0f;
     std::swap(g, next);
   }
   return loss;
