@@ -75,7 +75,8 @@ void ExpectClose(const std::vector<float>& fast, const torch::Tensor& reference,
   const float* r = reference.contiguous().data_ptr<float>();
   const double scale = reference.abs().max().item<double>();
   double worst = 0.0;
-  for (size_t e = 0; e < fast.size(); ++e) worst = std::max(worst, std::abs(static_cast<double>(fast[e]) - r[e]));
+  for (size_t e = 0; e < fast.size(); ++e)
+    worst = std::max(worst, std::abs(static_cast<double>(fast[e]) - r[e]));
   EXPECT_LE(worst, tolerance * std::max(scale, 1e-6)) << what << " (max |g| " << scale << ")";
 }
 

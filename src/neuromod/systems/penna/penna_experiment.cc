@@ -61,7 +61,8 @@ const Schema<AutoencoderOptions>& AutoencoderSchema() {
            .Add("batch_size", &A::batch_size, "distinct buffer slots per batch", AtLeast(1))
            .Add("deduplicate_batches", &A::deduplicate_batches,
                 "one forward/backward per distinct observation, loss weighted by its count")
-           .Add("fused", &A::fused, "hand-differentiated fc step (false: LibTorch autograd)");
+           .Add("fused", &A::fused,
+                "hand-differentiated fc and conv steps (false: LibTorch autograd)");
   return *s;
 }
 
