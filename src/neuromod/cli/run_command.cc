@@ -147,8 +147,7 @@ int RunCommand(const Args& args) {
   app.add_option("--out", out_dir, "run directory (default runs/<experiment>)");
   app.add_option("--set", sets, "override a config key: key.path=value (repeatable)");
   app.add_option("--threads", threads_text,
-                 "runs executed side by side; threads beyond one per run split its PPO passes "
-                 "(default: cores)");
+                 "runs executed side by side, one compute thread each (default: cores)");
   app.add_flag("--quiet", quiet, "no progress output");
   app.add_flag("--resume", resume, "continue an existing run directory from its checkpoints");
   app.add_flag("--allow-config-change", allow_change,

@@ -125,10 +125,11 @@ experiment::RunResults RunCurriculum(const Json& resolved_in,
                    static_cast<int64_t>(tasks.size());
   progress.done = &steps_done;
   progress.quiet = request.quiet || request.eval_only;
-  // Threads beyond one per run go to the runs themselves (e.g. `--threads 2` with one run): their
-  // results do not depend on it (nn/fused_mlp.h), only their speed does.
-  const int run_threads =
-      jobs.empty() ? 1 : std::max<int>(1, request.threads / static_cast<int>(jobs.size()));
+  // One compute thread per run. A run can split its PPO passes over a team (nn/fused_mlp.h, same
+  // bits for any team size), but on CT8 a team of 2 measured 33.2 s wall against 32.8 s for one
+  // thread (quiet 2-core machine, BENCHMARKS.md): a minibatch pass is too short to share, and the
+  // spinning helper doubled the CPU used. So spare `--threads` are not given to the runs.
+  const int run_threads = 1;
   experiment::RunResults results = experiment::RunJobsSideBySide(
       jobs, request.threads, progress, [&](const experiment::RunJob& job) {
         RunSpec spec;
