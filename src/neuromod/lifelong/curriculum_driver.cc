@@ -125,11 +125,6 @@ experiment::RunResults RunCurriculum(const Json& resolved_in,
                    static_cast<int64_t>(tasks.size());
   progress.done = &steps_done;
   progress.quiet = request.quiet || request.eval_only;
-  // One compute thread per run. A run can split its PPO passes over a team (nn/fused_mlp.h, same
-  // bits for any team size), but on CT8 a team of 2 measured 33.2 s wall against 32.8 s for one
-  // thread (quiet 2-core machine, BENCHMARKS.md): a minibatch pass is too short to share, and the
-  // spinning helper doubled the CPU used. So spare `--threads` are not given to the runs.
-  const int run_threads = 1;
   experiment::RunResults results = experiment::RunJobsSideBySide(
       jobs, request.threads, progress, [&](const experiment::RunJob& job) {
         RunSpec spec;
@@ -142,7 +137,10 @@ experiment::RunResults RunCurriculum(const Json& resolved_in,
         spec.resume = request.existing == experiment::ExistingDirectory::kResume;
         spec.eval_only = request.eval_only;
         spec.steps_done = &steps_done;
-        spec.threads = run_threads;
+        // spec.threads stays 1: a run can split its PPO passes over a team (nn/fused_mlp.h, same
+        // bits for any team size), but on CT8 a team of 2 measured 33.2 s wall against 32.8 s
+        // for one thread (quiet 2-core machine, BENCHMARKS.md) and doubled the CPU used, so
+        // spare `--threads` are not given to the runs.
         const RunOutcome outcome = ExecuteRun(spec);
         return experiment::JobResult{outcome.status, outcome.error};
       });

@@ -148,15 +148,9 @@ void FusedMlp::ForwardTeam(int64_t batch, std::span<float* const> head_outputs) 
   }
 }
 
-void FusedMlp::BackwardTeam(std::span<const float* const> head_output_grads) {
+void FusedMlp::BackwardTrunkTeam() {
   SpinTeam& team = *team_;
   const int64_t batch = batch_;
-  const float* h_last = activations_.back().data();
-  for (size_t k = 0; k < heads_.size(); ++k) {
-    FusedLayer& l = *heads_[k];
-    l.AccumulateGradients(head_output_grads[k], h_last, batch);
-    InputGradient(l, head_output_grads[k], batch, /*accumulate=*/k > 0, grad_hidden_.data());
-  }
   for (size_t i = trunk_.size(); i-- > 0;) {
     FusedLayer& l = *trunk_[i];
     float* dz = grad_hidden_.data();
@@ -238,17 +232,17 @@ void FusedMlp::Backward(std::span<const float* const> head_output_grads) {
   const int64_t batch = batch_;
   const int64_t hidden = trunk_.back()->out();
   Grow(grad_hidden_, batch * hidden);
-  if (UseTeam(batch)) {
-    BackwardTeam(head_output_grads);
-    return;
-  }
   const float* h_last = activations_.back().data();
   // The weights are those of the last Forward (the layers' caches are still valid: nothing has
-  // changed the parameters since).
+  // changed the parameters since). The heads are small and stay on the calling thread.
   for (size_t k = 0; k < heads_.size(); ++k) {
     FusedLayer& l = *heads_[k];
     l.AccumulateGradients(head_output_grads[k], h_last, batch);
     InputGradient(l, head_output_grads[k], batch, /*accumulate=*/k > 0, grad_hidden_.data());
+  }
+  if (UseTeam(batch)) {
+    BackwardTrunkTeam();
+    return;
   }
   for (size_t i = trunk_.size(); i-- > 0;) {
     FusedLayer& l = *trunk_[i];

@@ -118,7 +118,7 @@ class FusedMlp {
   void InputGradient(FusedLayer& layer, const float* dy, int64_t batch, bool accumulate, float* dx);
   bool UseTeam(int64_t batch) const;
   void ForwardTeam(int64_t batch, std::span<float* const> head_outputs);
-  void BackwardTeam(std::span<const float* const> head_output_grads);
+  void BackwardTrunkTeam();  // the trunk's backward over the team (heads already done)
 
   std::vector<FusedLayer*> trunk_;
   std::vector<FusedLayer*> heads_;

@@ -86,6 +86,12 @@ void BM_PennaEncodeDistinctObservations(benchmark::State& state) {
 }
 BENCHMARK(BM_PennaEncodeDistinctObservations)->Unit(benchmark::kMicrosecond);
 
+// The four autoencoder-step variants: deduplicated or full batches × hand-written or LibTorch.
+void DedupAndFusedVariants(benchmark::internal::Benchmark* b) {
+  b->Args({1, 1})->Args({0, 1})->Args({1, 0})->Args({0, 0})->ArgNames({"dedup", "fused"});
+  b->Unit(benchmark::kMillisecond);
+}
+
 void BM_PennaAutoencoderGeneration(benchmark::State& state) {
   torch::set_num_threads(1);
   nn::SetBlasThreads(1);  // as PennaRun: OpenBLAS's idle pool spins between tiny GEMMs
@@ -107,13 +113,7 @@ void BM_PennaAutoencoderGeneration(benchmark::State& state) {
         buffer, [&](int id) { return env->observation(id); }, rng);
   state.SetItemsProcessed(state.iterations() * 20 * 128);  // SGD steps
 }
-BENCHMARK(BM_PennaAutoencoderGeneration)
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->ArgNames({"dedup", "fused"})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PennaAutoencoderGeneration)->Apply(DedupAndFusedVariants);
 
 // One generation's conv AE training (Table 3.2, 2,560 RMSprop steps of 32 slots) on the buffer
 // the penna-tmaze population (800 × 50 episodes, seed 1805) fills in generation 0.
@@ -155,13 +155,7 @@ void BM_PennaConvAutoencoderGeneration(benchmark::State& state) {
   }
   state.counters["rows/batch"] = o.deduplicate_batches ? distinct / 2560.0 : o.batch_size;
 }
-BENCHMARK(BM_PennaConvAutoencoderGeneration)
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->ArgNames({"dedup", "fused"})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PennaConvAutoencoderGeneration)->Apply(DedupAndFusedVariants);
 
 void BM_PennaReproduce(benchmark::State& state) {
   evolution::GaOptions o;
