@@ -39,6 +39,100 @@ void EnginePolicy::SetRowTasks(std::span<const int32_t> row_task) {
   row_task_.assign(row_task.begin(), row_task.end());
 }
 
+namespace {
+
+uint64_t Fnv1a(uint64_t h, const float* p, int64_t n) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(p);
+  for (size_t i = 0; i < static_cast<size_t>(n) * sizeof(float); ++i) {
+    h = (h ^ bytes[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+bool EnginePolicy::ForwardDistinct(int64_t rows) {
+  const int64_t od = encoder_.obs_dim(), ctx = layout_.spec().context_dim,
+                out_dim = layout_.out_dim();
+  const auto groups = group_end_.size();
+  // Groups with byte-equal contexts form one class (before adaptation every task's context is 0).
+  class_of_group_.assign(groups, 0);
+  class_group_.clear();
+  for (size_t g = 0; g < groups; ++g) {
+    int32_t c = -1;
+    for (size_t k = 0; k < class_group_.size() && ctx > 0; ++k) {
+      if (std::memcmp(group_contexts_.data() + class_group_[k] * ctx,
+                      group_contexts_.data() + g * ctx, sizeof(float) * ctx) == 0) {
+        c = static_cast<int32_t>(k);
+        break;
+      }
+    }
+    if (c < 0 && (ctx > 0 || class_group_.empty())) {
+      c = static_cast<int32_t>(class_group_.size());
+      class_group_.push_back(g);
+    }
+    class_of_group_[g] = c < 0 ? 0 : c;
+  }
+  const size_t classes = class_group_.size();
+  class_rows_.resize(classes);
+  for (auto& v : class_rows_) v.clear();
+  row_class_.resize(static_cast<size_t>(rows));
+  row_slot_.resize(static_cast<size_t>(rows));
+  seen_.clear();
+  int64_t distinct = 0;
+  size_t g = 0;
+  for (int64_t r = 0; r < rows; ++r) {
+    while (r >= group_end_[g]) ++g;
+    const int32_t c = class_of_group_[g];
+    const float* o = obs_.data() + r * od;
+    const uint64_t h = Fnv1a(1469598103934665603ull ^ static_cast<uint64_t>(c), o, od);
+    int64_t slot = -1;
+    for (auto [it, last] = seen_.equal_range(h); it != last; ++it) {
+      const int64_t rep = it->second;
+      if (row_class_[static_cast<size_t>(rep)] == c &&
+          std::memcmp(obs_.data() + rep * od, o, sizeof(float) * od) == 0) {
+        slot = row_slot_[static_cast<size_t>(rep)];
+        break;
+      }
+    }
+    if (slot < 0) {
+      slot = static_cast<int64_t>(class_rows_[static_cast<size_t>(c)].size());
+      class_rows_[static_cast<size_t>(c)].push_back(r);
+      seen_.emplace(h, r);
+      ++distinct;
+    }
+    row_class_[static_cast<size_t>(r)] = c;
+    row_slot_[static_cast<size_t>(r)] = slot;
+  }
+  if (10 * distinct > 9 * rows) return false;  // too few repeats to pay for the gather
+  // The distinct rows, class after class, each class with its context.
+  unique_obs_.resize(static_cast<size_t>(distinct * od));
+  unique_contexts_.resize(classes * static_cast<size_t>(ctx));
+  unique_end_.clear();
+  class_offset_.resize(classes);
+  int64_t k = 0;
+  for (size_t c = 0; c < classes; ++c) {
+    class_offset_[c] = k;
+    for (int64_t r : class_rows_[c]) {
+      std::memcpy(unique_obs_.data() + k * od, obs_.data() + r * od, sizeof(float) * od);
+      ++k;
+    }
+    unique_end_.push_back(k);
+    if (ctx > 0) {
+      std::memcpy(unique_contexts_.data() + c * ctx, group_contexts_.data() + class_group_[c] * ctx,
+                  sizeof(float) * ctx);
+    }
+  }
+  engine_.ForwardGroups(shared_, ctx > 0 ? unique_contexts_.data() : nullptr, unique_end_,
+                        unique_obs_.data(), distinct, act_);
+  for (int64_t r = 0; r < rows; ++r) {
+    const int64_t u = class_offset_[static_cast<size_t>(row_class_[static_cast<size_t>(r)])] +
+                      row_slot_[static_cast<size_t>(r)];
+    std::memcpy(out_.data() + r * out_dim, act_.out.data() + u * out_dim, sizeof(float) * out_dim);
+  }
+  return true;
+}
+
 void EnginePolicy::Act(std::span<const std::byte> observations, int batch, env::ActMode mode,
                        env::ActionBatch actions) {
   const int64_t rows = batch, out_dim = layout_.out_dim(), ctx = layout_.spec().context_dim;
@@ -64,9 +158,11 @@ void EnginePolicy::Act(std::span<const std::byte> observations, int batch, env::
   out_.resize(static_cast<size_t>(rows * out_dim));
   const float* theta_for_sampling = shared_;
   if (shared_ != nullptr) {
-    engine_.ForwardGroups(shared_, ctx > 0 ? group_contexts_.data() : nullptr, group_end_,
-                          obs_.data(), rows, act_);
-    std::memcpy(out_.data(), act_.out.data(), sizeof(float) * out_.size());
+    if (!ForwardDistinct(rows)) {
+      engine_.ForwardGroups(shared_, ctx > 0 ? group_contexts_.data() : nullptr, group_end_,
+                            obs_.data(), rows, act_);
+      std::memcpy(out_.data(), act_.out.data(), sizeof(float) * out_.size());
+    }
   } else {
     int64_t begin = 0;
     for (size_t g = 0; g < group_end_.size(); ++g) {

@@ -94,7 +94,7 @@ MetaTestResult MetaTester::Run(std::span<const float> theta, const std::vector<M
       rl::LinearFeatureBaseline baseline(r.obs_dim, options_.baseline);
       FitBaseline(r, options_.gamma, baseline);
       Advantages(r, baseline, options_.gamma, options_.tau, advantages);
-      PackRows(r, advantages, -1.0 / b, 0.0, rows);
+      PackRows(r, advantages, -1.0 / b, 0.0, rows, options_.dedup);
       float* context = cavia ? contexts.data() + i * ctx : nullptr;
       const float* point = cavia ? theta.data() : params[static_cast<size_t>(i)].data();
       InnerStep(engine_, head_, point, context, rows, options_.algorithm, lr, act, adapted, inner_,

@@ -30,6 +30,7 @@ struct MetaTestOptions {
   double gamma = 0.95;
   double tau = 1.0;
   rl::LinearFeatureBaselineOptions baseline;
+  RowDedup dedup = RowDedup::kAuto;  // aggregation of the inner steps' rows (task_pass.h)
   bool keep_rollouts = false;  // keep every batch and the contexts/parameters (analysis)
 };
 

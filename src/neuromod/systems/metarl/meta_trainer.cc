@@ -77,7 +77,9 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
     t.baseline.emplace(t.pre.obs_dim, options_.baseline);
     FitBaseline(t.pre, options_.gamma, *t.baseline);
     Advantages(t.pre, *t.baseline, options_.gamma, options_.tau, t.pre_advantages);
-    PackRows(t.pre, t.pre_advantages, -1.0 / b, 0.0, t.pre_rows);
+    PackRows(t.pre, t.pre_advantages, -1.0 / b, 0.0, t.pre_rows, options_.dedup);
+    stats.pre_rows += t.pre_rows.rows;
+    stats.pre_steps += t.pre_rows.steps;
     stats.baseline_seconds += Since(start);
     start = std::chrono::steady_clock::now();
     t.context.assign(static_cast<size_t>(ctx), 0.0f);
@@ -109,7 +111,9 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
     TaskPass& t = tasks_[i];
     Advantages(t.post, *t.baseline, options_.gamma, options_.tau, t.post_advantages);
     PackRows(t.post, t.post_advantages, -1.0 / (b * static_cast<double>(n)),
-             1.0 / (b * static_cast<double>(n) * a), t.post_rows);
+             1.0 / (b * static_cast<double>(n) * a), t.post_rows, options_.dedup);
+    stats.post_rows += t.post_rows.rows;
+    stats.post_steps += t.post_rows.steps;
   }
   stats.baseline_seconds += Since(start);
   double pre = 0.0, post = 0.0;

@@ -36,6 +36,8 @@ struct MetaTrainerOptions {
   int64_t meta_batch = 20;  // tasks per iteration
   int64_t batch = 20;       // trajectories per task (fast_batch_size)
   rl::LinearFeatureBaselineOptions baseline;
+  // Aggregation of byte-equal (observation, action) rows (task_pass.h); same mathematics.
+  RowDedup dedup = RowDedup::kAuto;
 };
 
 struct IterationStats {
@@ -44,6 +46,8 @@ struct IterationStats {
   double post_return = 0.0;  // after it
   double inner_loss = 0.0;   // mean over tasks
   int64_t env_steps = 0;
+  // Engine rows after aggregation vs the valid steps they stand for, summed over tasks.
+  int64_t pre_rows = 0, pre_steps = 0, post_rows = 0, post_steps = 0;
   rl::TrpoStepResult trpo;
   double sampling_seconds = 0.0;
   double baseline_seconds = 0.0;

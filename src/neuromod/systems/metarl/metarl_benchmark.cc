@@ -107,8 +107,10 @@ std::vector<float> InitialTheta(const Setting& s) {
   return theta;
 }
 
-std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup) {
+std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup,
+                                         RowDedup dedup = RowDedup::kAuto) {
   MetaTrainerOptions options;  // TRPO defaults
+  options.dedup = dedup;
   options.objective.fast_lr = s.fast_lr;
   options.meta_batch = s.meta_batch;
   options.batch = s.batch;
@@ -118,17 +120,18 @@ std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup) {
   return trainer;
 }
 
-// state.range(0): 0 navigation, 1–3 CT-graph depth 2–4; range(1): 1 NPN, 0 SPN.
+// state.range(0): 0 navigation, 1–3 CT-graph depth 2–4; range(1): 1 NPN, 0 SPN; range(2): 1 the
+// default row aggregation (auto), 0 dense rows (`dedup: off`, the engine before aggregation).
 void BM_CaviaIteration(benchmark::State& state) {
   (void)kSingleThread;
   if (state.range(0) == kCheetah && !CheetahBuilt()) return state.SkipWithError("no MuJoCo");
   const Setting s = MakeSetting(static_cast<int>(state.range(0)), state.range(1) == 1);
   // A cheetah iteration takes a minute: measured from the initial policy.
   const int warmup = state.range(0) == kCheetah ? 0 : 5;
-  auto trainer = MakeTrainer(s, warmup);
+  auto trainer = MakeTrainer(s, warmup, state.range(2) == 1 ? RowDedup::kAuto : RowDedup::kOff);
   int64_t it = warmup;
   double sampling = 0, baseline = 0, inner = 0, gradient = 0, cg = 0, line = 0, steps = 0,
-         tries = 0;
+         tries = 0, rows = 0, valid = 0;
   for (auto _ : state) {
     const IterationStats st = trainer->Iterate(it++);
     sampling += st.sampling_seconds;
@@ -139,8 +142,11 @@ void BM_CaviaIteration(benchmark::State& state) {
     line += st.trpo.line_search_seconds;
     steps += static_cast<double>(st.env_steps);
     tries += st.trpo.line_search_tries;
+    rows += static_cast<double>(st.pre_rows + st.post_rows);
+    valid += static_cast<double>(st.pre_steps + st.post_steps);
   }
   const auto n = static_cast<double>(state.iterations());
+  state.counters["rows_per_step"] = valid > 0 ? rows / valid : 0.0;
   state.counters["sampling_s"] = sampling / n;
   state.counters["baseline_s"] = baseline / n;
   state.counters["inner_s"] = inner / n;
@@ -151,14 +157,14 @@ void BM_CaviaIteration(benchmark::State& state) {
   state.counters["env_steps"] = steps / n;
 }
 BENCHMARK(BM_CaviaIteration)
-    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}})
-    ->ArgNames({"setting", "npn"})
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}, {1, 0}})
+    ->ArgNames({"setting", "npn", "dedup"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_CaviaIteration)
-    ->ArgsProduct({{kCheetah}, {1, 0}})
-    ->ArgNames({"setting", "npn"})
+    ->ArgsProduct({{kCheetah}, {1, 0}, {1}})
+    ->ArgNames({"setting", "npn", "dedup"})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()

@@ -90,6 +90,10 @@ const Schema<MetaRlConfig>& MetaRlSchema() {
            .Add("mixed_term", &MetaRlConfig::mixed_term,
                 "CAVIA's inner-step Jacobians: auto, explicit or operator (same results)",
                 OneOf({"auto", "explicit", "operator"}))
+           .Add("dedup", &MetaRlConfig::dedup,
+                "aggregate steps with equal (observation, action) into one engine row: auto (when "
+                "it removes >= 10% of the rows), on, off (same results up to summation order)",
+                OneOf({"auto", "on", "off"}))
            .Add("finite_difference_eps", &MetaRlConfig::finite_difference_eps,
                 "base ε of finite-difference products (scaled by 1/‖θ‖)", InRange(1e-12, 1.0))
            .AddSection("policy", &MetaRlConfig::policy, PolicySchema(), "policy network")
@@ -133,6 +137,7 @@ MetaTrainerOptions TrainerOptions(const MetaRlConfig& c) {
   o.objective.fast_lr = c.fast_lr;
   o.objective.hvp = ParseHvpMode(c.hvp);
   o.objective.mixed_term = ParseMixedTerm(c.mixed_term);
+  o.dedup = ParseRowDedup(c.dedup);
   o.objective.finite_difference_eps = c.finite_difference_eps;
   o.objective.cg_iterations = static_cast<int>(c.trpo.cg_iterations);
   o.trpo.max_kl = c.trpo.max_kl;
@@ -157,6 +162,7 @@ MetaTestOptions TestOptions(const MetaRlConfig& c, bool keep_rollouts) {
   o.updates = static_cast<int>(c.test_updates);
   o.gamma = c.gamma;
   o.tau = c.tau;
+  o.dedup = ParseRowDedup(c.dedup);
   o.keep_rollouts = keep_rollouts;
   return o;
 }

@@ -54,6 +54,7 @@ struct MetaRlConfig {
   bool halve_test_lr = false;
   std::string hvp = "exact";
   std::string mixed_term = "auto";
+  std::string dedup = "auto";
   double finite_difference_eps = 1e-5;
   PolicyConfig policy;
   TrpoConfig trpo;

@@ -46,8 +46,8 @@ std::vector<float> BytesToFloats(const std::string& bytes, int64_t expected,
 
 std::string TrainCsvHeader() {
   return "iteration,pre_return,post_return,inner_loss,surrogate_before,surrogate_after,kl,"
-         "step_size,line_search_tries,accepted,env_steps,sampling_s,baseline_s,inner_s,"
-         "gradient_s,hvp_cg_s,line_search_s,iteration_s\n";
+         "step_size,line_search_tries,accepted,env_steps,pre_rows,pre_steps,post_rows,post_steps,"
+         "sampling_s,baseline_s,inner_s,gradient_s,hvp_cg_s,line_search_s,iteration_s\n";
 }
 
 std::string TrainCsvRow(const IterationStats& s, double seconds) {
@@ -56,6 +56,7 @@ std::string TrainCsvRow(const IterationStats& s, double seconds) {
       << Number(s.inner_loss) << ',' << Number(s.trpo.old_loss) << ',' << Number(s.trpo.new_loss)
       << ',' << Number(s.trpo.kl) << ',' << Number(s.trpo.step_size) << ','
       << s.trpo.line_search_tries << ',' << (s.trpo.accepted ? 1 : 0) << ',' << s.env_steps << ','
+      << s.pre_rows << ',' << s.pre_steps << ',' << s.post_rows << ',' << s.post_steps << ','
       << Number(s.sampling_seconds) << ',' << Number(s.baseline_seconds) << ','
       << Number(s.inner_seconds) << ',' << Number(s.trpo.gradient_seconds) << ','
       << Number(s.trpo.cg_seconds) << ',' << Number(s.trpo.line_search_seconds) << ','

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "neuromod/rl/linear_feature_baseline.h"
@@ -28,9 +29,14 @@
 
 namespace neuromod::metarl {
 
-// A task's valid steps as engine rows.
+// A task's valid steps as engine rows. With aggregation (RowDedup) a row stands for every step
+// with the same observation and action (byte-equal): its coefficients are the sums of theirs, so
+// every quantity of the inner and outer loops — Σ c·log π, Σ c·exp(log π − log π_old), Σ κ·KL
+// and all their derivatives, each linear in the rows' coefficients — is unchanged up to the
+// order of summation, while the network sees each distinct (input, action) once.
 struct PackedRows {
   int64_t rows = 0;
+  int64_t steps = 0;           // valid steps the rows stand for (== rows unless aggregated)
   std::vector<float> obs;      // [rows, obs_dim]
   std::vector<float> actions;  // [rows, action_values]
   std::vector<float> coef;     // loss coefficients
@@ -44,9 +50,18 @@ void Advantages(const TaskRollouts& rollouts, const rl::LinearFeatureBaseline& b
                 double gamma, double tau, std::vector<float>& advantages);
 // Fits `baseline` to the discounted returns of `rollouts`.
 void FitBaseline(const TaskRollouts& rollouts, double gamma, rl::LinearFeatureBaseline& baseline);
-// Packs the valid steps with c = coef_scale·Â/len_b and κ = kappa_scale/len_b.
+// Whether PackRows aggregates steps with byte-equal (observation, action): `kAuto` does when
+// that removes at least a tenth of the rows (CT-graph's finite observation set: yes; continuous
+// observations or actions: no duplicates, the dense rows), `kOn` whenever any row repeats, `kOff`
+// never (the per-step rows in time-major order).
+enum class RowDedup { kAuto, kOn, kOff };
+RowDedup ParseRowDedup(const std::string& name);  // "auto" | "on" | "off"
+std::string RowDedupName(RowDedup mode);
+
+// Packs the valid steps with c = coef_scale·Â/len_b and κ = kappa_scale/len_b; aggregated rows
+// (first-occurrence order) carry the double-precision sums of their steps' c and κ.
 void PackRows(const TaskRollouts& rollouts, const std::vector<float>& advantages, double coef_scale,
-              double kappa_scale, PackedRows& out);
+              double kappa_scale, PackedRows& out, RowDedup dedup = RowDedup::kOff);
 
 struct TaskPass {
   TaskRollouts pre, post;
