@@ -85,6 +85,8 @@ MetaObjective::MetaObjective(MlpEngine& engine, const PolicyHead& head,
       tasks_(tasks),
       options_(options),
       context_dim_(engine.layout().spec().context_dim) {
+  NEUROMOD_CHECK(options.threads >= 1, "meta-objective: threads must be >= 1");
+  if (options.threads > 1) pool_ = std::make_unique<ThreadPool>(options.threads);
   Reset(theta);
 }
 
@@ -107,6 +109,41 @@ void MetaObjective::Reset(std::span<const float> theta) {
                 (options.mixed_term == MixedTerm::kExplicit ||
                  (options.mixed_term == MixedTerm::kAuto && cheaper && bytes <= 256e6));
   }
+  const size_t lanes = std::min<size_t>(kTaskLanes, std::max<size_t>(tasks.size(), 1));
+  while (lanes_.size() < lanes) lanes_.emplace_back(engine_.layout());
+  while (lanes_.size() > lanes) lanes_.pop_back();
+}
+
+template <typename Fn>
+std::pair<double, double> MetaObjective::ForEachTask(float* out, Fn&& fn) {
+  const size_t n = tasks_.size(), lanes = lanes_.size(), p = theta_.size();
+  auto run_lane = [&](size_t l) {
+    Lane& lane = lanes_[l];
+    lane.loss = 0.0;
+    lane.kl = 0.0;
+    float* acc = out;
+    if (out != nullptr && l > 0) {
+      lane.acc.assign(p, 0.0f);
+      acc = lane.acc.data();
+    }
+    for (size_t i = l * n / lanes; i < (l + 1) * n / lanes; ++i) fn(lane, i, acc);
+  };
+  if (pool_ != nullptr && lanes > 1) {
+    pool_->ParallelFor(static_cast<int64_t>(lanes),
+                       [&](int64_t l, int) { run_lane(static_cast<size_t>(l)); });
+  } else {
+    for (size_t l = 0; l < lanes; ++l) run_lane(l);
+  }
+  std::pair<double, double> sums{0.0, 0.0};
+  for (size_t l = 0; l < lanes; ++l) {
+    sums.first += lanes_[l].loss;
+    sums.second += lanes_[l].kl;
+    if (out != nullptr && l > 0) {
+      const float* acc = lanes_[l].acc.data();
+      for (size_t k = 0; k < p; ++k) out[k] += acc[k];
+    }
+  }
+  return sums;
 }
 
 void MetaObjective::BuildJacobians() {
@@ -115,25 +152,26 @@ void MetaObjective::BuildJacobians() {
   const auto alpha = static_cast<float>(options_.fast_lr);
   const size_t p = theta_.size();
   jacobians_.resize(tasks_.size());
-  std::vector<float> direction(static_cast<size_t>(context_dim_));
-  for (size_t i = 0; i < tasks_.size(); ++i) {
+  ForEachTask(nullptr, [&](Lane& lane, size_t i, float*) {
     const TaskPass& t = tasks_[i];
     std::vector<float>& jac = jacobians_[i];
     jac.assign(static_cast<size_t>(context_dim_) * p, 0.0f);
-    dd_out_.resize(static_cast<size_t>(t.pre_rows.rows * engine_.layout().out_dim()));
+    lane.dd_out.resize(static_cast<size_t>(t.pre_rows.rows * engine_.layout().out_dim()));
+    lane.direction.resize(static_cast<size_t>(context_dim_));
     for (int64_t k = 0; k < context_dim_; ++k) {
       // Row k: ∂φ'_k/∂θ = −α ∂²L_in/∂θ∂φ_k = −α D_{e_k} ∇_θ L_in.
-      std::fill(direction.begin(), direction.end(), 0.0f);
-      direction[static_cast<size_t>(k)] = -alpha;
+      std::fill(lane.direction.begin(), lane.direction.end(), 0.0f);
+      lane.direction[static_cast<size_t>(k)] = -alpha;
       float* row = jac.data() + static_cast<size_t>(k) * p;
-      engine_.TangentForward(theta_.data(), t.pre_act, nullptr, direction.data(), tan_);
-      head_.LogProbGradientTangent(t.pre_act.out.data(), tan_.out.data(), t.pre_rows.actions.data(),
-                                   t.pre_rows.coef.data(), t.pre_rows.rows, theta_.data(), nullptr,
-                                   dd_out_.data(), row);
-      engine_.TangentBackward(theta_.data(), t.pre_act, tan_, dd_out_.data(), nullptr,
-                              direction.data(), row, nullptr);
+      lane.engine.TangentForward(theta_.data(), t.pre_act, nullptr, lane.direction.data(),
+                                 lane.tan);
+      head_.LogProbGradientTangent(
+          t.pre_act.out.data(), lane.tan.out.data(), t.pre_rows.actions.data(),
+          t.pre_rows.coef.data(), t.pre_rows.rows, theta_.data(), nullptr, lane.dd_out.data(), row);
+      lane.engine.TangentBackward(theta_.data(), t.pre_act, lane.tan, lane.dd_out.data(), nullptr,
+                                  lane.direction.data(), row, nullptr);
     }
-  }
+  });
 }
 
 const float* MetaObjective::PostTheta(size_t i) const {
@@ -144,7 +182,7 @@ const float* MetaObjective::PostContext(size_t i) const {
   return cavia() ? tasks_[i].adapted.data() : nullptr;
 }
 
-void MetaObjective::AddInnerTranspose(const float* jacobian, const float* theta,
+void MetaObjective::AddInnerTranspose(Lane& lane, const float* jacobian, const float* theta,
                                       const MlpActivations& act, const PackedRows& rows,
                                       const float* w, float* out) {
   const auto alpha = static_cast<float>(options_.fast_lr);
@@ -158,23 +196,26 @@ void MetaObjective::AddInnerTranspose(const float* jacobian, const float* theta,
     }
     return;
   }
-  dd_out_.resize(static_cast<size_t>(rows.rows * engine_.layout().out_dim()));
+  lane.dd_out.resize(static_cast<size_t>(rows.rows * engine_.layout().out_dim()));
   if (cavia()) {
-    dphi_.resize(static_cast<size_t>(context_dim_));
-    for (int64_t k = 0; k < context_dim_; ++k) dphi_[static_cast<size_t>(k)] = -alpha * w[k];
-    engine_.TangentForward(theta, act, nullptr, dphi_.data(), tan_);
-    head_.LogProbGradientTangent(act.out.data(), tan_.out.data(), rows.actions.data(),
-                                 rows.coef.data(), rows.rows, theta, nullptr, dd_out_.data(), out);
-    engine_.TangentBackward(theta, act, tan_, dd_out_.data(), nullptr, dphi_.data(), out, nullptr);
+    lane.dphi.resize(static_cast<size_t>(context_dim_));
+    for (int64_t k = 0; k < context_dim_; ++k) lane.dphi[static_cast<size_t>(k)] = -alpha * w[k];
+    lane.engine.TangentForward(theta, act, nullptr, lane.dphi.data(), lane.tan);
+    head_.LogProbGradientTangent(act.out.data(), lane.tan.out.data(), rows.actions.data(),
+                                 rows.coef.data(), rows.rows, theta, nullptr, lane.dd_out.data(),
+                                 out);
+    lane.engine.TangentBackward(theta, act, lane.tan, lane.dd_out.data(), nullptr, lane.dphi.data(),
+                                out, nullptr);
     return;
   }
-  pvec2_.resize(theta_.size());
-  for (size_t k = 0; k < theta_.size(); ++k) pvec2_[k] = -alpha * w[k];
-  engine_.TangentForward(theta, act, pvec2_.data(), nullptr, tan_);
-  head_.LogProbGradientTangent(act.out.data(), tan_.out.data(), rows.actions.data(),
-                               rows.coef.data(), rows.rows, theta, pvec2_.data(), dd_out_.data(),
-                               out);
-  engine_.TangentBackward(theta, act, tan_, dd_out_.data(), pvec2_.data(), nullptr, out, nullptr);
+  lane.pvec2.resize(theta_.size());
+  for (size_t k = 0; k < theta_.size(); ++k) lane.pvec2[k] = -alpha * w[k];
+  lane.engine.TangentForward(theta, act, lane.pvec2.data(), nullptr, lane.tan);
+  head_.LogProbGradientTangent(act.out.data(), lane.tan.out.data(), rows.actions.data(),
+                               rows.coef.data(), rows.rows, theta, lane.pvec2.data(),
+                               lane.dd_out.data(), out);
+  lane.engine.TangentBackward(theta, act, lane.tan, lane.dd_out.data(), lane.pvec2.data(), nullptr,
+                              out, nullptr);
 }
 
 const float* MetaObjective::Jacobian(size_t task) const {
@@ -185,115 +226,129 @@ double MetaObjective::LossAndGradient(std::span<float> gradient) {
   if (explicit_) BuildJacobians();
   std::fill(gradient.begin(), gradient.end(), 0.0f);
   const float* theta = theta_.data();
-  double loss = 0.0;
-  for (size_t i = 0; i < tasks_.size(); ++i) {
-    TaskPass& t = tasks_[i];
-    PackedRows& rows = t.post_rows;
-    engine_.Forward(PostTheta(i), PostContext(i), rows.obs.data(), rows.rows, t.post_act);
-    head_.LogProb(t.post_act.out.data(), rows.actions.data(), rows.rows, PostTheta(i),
-                  rows.old_log_prob.data());
-    for (int64_t r = 0; r < rows.rows; ++r) loss += rows.coef[static_cast<size_t>(r)];  // ratio 1
-    d_out_.resize(static_cast<size_t>(rows.rows * engine_.layout().out_dim()));
-    if (cavia()) {
-      u_.assign(static_cast<size_t>(context_dim_), 0.0f);
-      head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(), rows.rows,
-                            theta, d_out_.data(), gradient.data());
-      engine_.Backward(theta, t.post_act, d_out_.data(), gradient.data(), u_.data(), false);
-      AddInnerTranspose(Jacobian(i), theta, t.pre_act, t.pre_rows, u_.data(), gradient.data());
-    } else {
-      pvec_.assign(theta_.size(), 0.0f);
-      head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(), rows.rows,
-                            PostTheta(i), d_out_.data(), pvec_.data());
-      engine_.Backward(PostTheta(i), t.post_act, d_out_.data(), pvec_.data(), nullptr, false);
-      for (size_t k = 0; k < theta_.size(); ++k) gradient[k] += pvec_[k];
-      AddInnerTranspose(nullptr, theta, t.pre_act, t.pre_rows, pvec_.data(), gradient.data());
-    }
-  }
-  return loss;
+  const size_t p = theta_.size();
+  return ForEachTask(
+             gradient.data(),
+             [&](Lane& lane, size_t i, float* acc) {
+               TaskPass& t = tasks_[i];
+               PackedRows& rows = t.post_rows;
+               lane.engine.Forward(PostTheta(i), PostContext(i), rows.obs.data(), rows.rows,
+                                   t.post_act);
+               head_.LogProb(t.post_act.out.data(), rows.actions.data(), rows.rows, PostTheta(i),
+                             rows.old_log_prob.data());
+               for (int64_t r = 0; r < rows.rows; ++r) {
+                 lane.loss += rows.coef[static_cast<size_t>(r)];  // ratio 1
+               }
+               lane.d_out.resize(static_cast<size_t>(rows.rows * engine_.layout().out_dim()));
+               if (cavia()) {
+                 lane.u.assign(static_cast<size_t>(context_dim_), 0.0f);
+                 head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(),
+                                       rows.rows, theta, lane.d_out.data(), acc);
+                 lane.engine.Backward(theta, t.post_act, lane.d_out.data(), acc, lane.u.data(),
+                                      false);
+                 AddInnerTranspose(lane, Jacobian(i), theta, t.pre_act, t.pre_rows, lane.u.data(),
+                                   acc);
+               } else {
+                 lane.pvec.assign(p, 0.0f);
+                 head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(),
+                                       rows.rows, PostTheta(i), lane.d_out.data(),
+                                       lane.pvec.data());
+                 lane.engine.Backward(PostTheta(i), t.post_act, lane.d_out.data(), lane.pvec.data(),
+                                      nullptr, false);
+                 for (size_t k = 0; k < p; ++k) acc[k] += lane.pvec[k];
+                 AddInnerTranspose(lane, nullptr, theta, t.pre_act, t.pre_rows, lane.pvec.data(),
+                                   acc);
+               }
+             })
+      .first;
 }
 
 void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out) {
   const float* theta = theta_.data();
   const auto alpha = static_cast<float>(options_.fast_lr);
   const int64_t out_dim = engine_.layout().out_dim();
-  for (size_t i = 0; i < tasks_.size(); ++i) {
+  const size_t p = theta_.size();
+  ForEachTask(out.data(), [&](Lane& lane, size_t i, float* acc) {
     TaskPass& t = tasks_[i];
     const PackedRows& pre = t.pre_rows;
     const PackedRows& post = t.post_rows;
-    dd_out_.resize(static_cast<size_t>(pre.rows * out_dim));
-    d_out_.resize(static_cast<size_t>(post.rows * out_dim));
+    lane.dd_out.resize(static_cast<size_t>(pre.rows * out_dim));
+    lane.d_out.resize(static_cast<size_t>(post.rows * out_dim));
     // The adapted point's tangent: dφ' = −α D_v ∇_φ L_in (CAVIA), dθ' = v − α D_v ∇_θ L_in (MAML).
     if (cavia()) {
-      dphi_.resize(static_cast<size_t>(context_dim_));
+      lane.dphi.resize(static_cast<size_t>(context_dim_));
       if (explicit_) {
         const float* jac = Jacobian(i);
         for (int64_t k = 0; k < context_dim_; ++k) {
-          dphi_[static_cast<size_t>(k)] =
+          lane.dphi[static_cast<size_t>(k)] =
               static_cast<float>(rl::Dot({jac + static_cast<size_t>(k) * v.size(), v.size()}, v));
         }
       } else {
-        engine_.TangentForward(theta, t.pre_act, v.data(), nullptr, tan_);
-        head_.LogProbGradientTangent(t.pre_act.out.data(), tan_.out.data(), pre.actions.data(),
-                                     pre.coef.data(), pre.rows, theta, v.data(), dd_out_.data(),
+        lane.engine.TangentForward(theta, t.pre_act, v.data(), nullptr, lane.tan);
+        head_.LogProbGradientTangent(t.pre_act.out.data(), lane.tan.out.data(), pre.actions.data(),
+                                     pre.coef.data(), pre.rows, theta, v.data(), lane.dd_out.data(),
                                      nullptr);
-        engine_.TangentBackward(theta, t.pre_act, tan_, dd_out_.data(), v.data(), nullptr, nullptr,
-                                dphi_.data());
-        for (float& d : dphi_) d *= -alpha;
+        lane.engine.TangentBackward(theta, t.pre_act, lane.tan, lane.dd_out.data(), v.data(),
+                                    nullptr, nullptr, lane.dphi.data());
+        for (float& d : lane.dphi) d *= -alpha;
       }
-      engine_.TangentForward(theta, t.post_act, v.data(), dphi_.data(), tan_);
-      head_.KlFisherProduct(t.post_act.out.data(), tan_.out.data(), post.kappa.data(), post.rows,
-                            theta, v.data(), d_out_.data(), out.data());
-      u_.assign(static_cast<size_t>(context_dim_), 0.0f);
-      engine_.Backward(theta, t.post_act, d_out_.data(), out.data(), u_.data(), false);
-      AddInnerTranspose(Jacobian(i), theta, t.pre_act, pre, u_.data(), out.data());
-      continue;
+      lane.engine.TangentForward(theta, t.post_act, v.data(), lane.dphi.data(), lane.tan);
+      head_.KlFisherProduct(t.post_act.out.data(), lane.tan.out.data(), post.kappa.data(),
+                            post.rows, theta, v.data(), lane.d_out.data(), acc);
+      lane.u.assign(static_cast<size_t>(context_dim_), 0.0f);
+      lane.engine.Backward(theta, t.post_act, lane.d_out.data(), acc, lane.u.data(), false);
+      AddInnerTranspose(lane, Jacobian(i), theta, t.pre_act, pre, lane.u.data(), acc);
+      return;
     }
-    engine_.TangentForward(theta, t.pre_act, v.data(), nullptr, tan_);
-    pvec_.assign(theta_.size(), 0.0f);
-    head_.LogProbGradientTangent(t.pre_act.out.data(), tan_.out.data(), pre.actions.data(),
-                                 pre.coef.data(), pre.rows, theta, v.data(), dd_out_.data(),
-                                 pvec_.data());
-    engine_.TangentBackward(theta, t.pre_act, tan_, dd_out_.data(), v.data(), nullptr, pvec_.data(),
-                            nullptr);
-    for (size_t k = 0; k < theta_.size(); ++k) pvec_[k] = v[k] - alpha * pvec_[k];
+    lane.engine.TangentForward(theta, t.pre_act, v.data(), nullptr, lane.tan);
+    lane.pvec.assign(p, 0.0f);
+    head_.LogProbGradientTangent(t.pre_act.out.data(), lane.tan.out.data(), pre.actions.data(),
+                                 pre.coef.data(), pre.rows, theta, v.data(), lane.dd_out.data(),
+                                 lane.pvec.data());
+    lane.engine.TangentBackward(theta, t.pre_act, lane.tan, lane.dd_out.data(), v.data(), nullptr,
+                                lane.pvec.data(), nullptr);
+    for (size_t k = 0; k < p; ++k) lane.pvec[k] = v[k] - alpha * lane.pvec[k];
     const float* adapted = PostTheta(i);
-    engine_.TangentForward(adapted, t.post_act, pvec_.data(), nullptr, tan_);
-    adapted_scratch_.assign(theta_.size(), 0.0f);
-    head_.KlFisherProduct(t.post_act.out.data(), tan_.out.data(), post.kappa.data(), post.rows,
-                          adapted, pvec_.data(), d_out_.data(), adapted_scratch_.data());
-    engine_.Backward(adapted, t.post_act, d_out_.data(), adapted_scratch_.data(), nullptr, false);
-    for (size_t k = 0; k < theta_.size(); ++k) out[k] += adapted_scratch_[k];
-    AddInnerTranspose(nullptr, theta, t.pre_act, pre, adapted_scratch_.data(), out.data());
-  }
+    lane.engine.TangentForward(adapted, t.post_act, lane.pvec.data(), nullptr, lane.tan);
+    lane.adapted.assign(p, 0.0f);
+    head_.KlFisherProduct(t.post_act.out.data(), lane.tan.out.data(), post.kappa.data(), post.rows,
+                          adapted, lane.pvec.data(), lane.d_out.data(), lane.adapted.data());
+    lane.engine.Backward(adapted, t.post_act, lane.d_out.data(), lane.adapted.data(), nullptr,
+                         false);
+    for (size_t k = 0; k < p; ++k) acc[k] += lane.adapted[k];
+    AddInnerTranspose(lane, nullptr, theta, t.pre_act, pre, lane.adapted.data(), acc);
+  });
 }
 
 void MetaObjective::KlGradient(const float* theta, float* out) {
   std::fill(out, out + theta_.size(), 0.0f);
-  std::vector<float>& adapted = fd_adapted_;
-  for (size_t i = 0; i < tasks_.size(); ++i) {
+  const size_t p = theta_.size();
+  ForEachTask(out, [&](Lane& lane, size_t i, float* acc) {
     TaskPass& t = tasks_[i];
     const PackedRows& post = t.post_rows;
-    InnerStep(engine_, head_, theta, cavia() ? t.context.data() : nullptr, t.pre_rows,
-              options_.algorithm, options_.fast_lr, pre_scratch_, adapted, inner_);
+    std::vector<float>& adapted = lane.fd_adapted;
+    InnerStep(lane.engine, head_, theta, cavia() ? t.context.data() : nullptr, t.pre_rows,
+              options_.algorithm, options_.fast_lr, lane.pre_scratch, adapted, lane.inner);
     const float* post_theta = cavia() ? theta : adapted.data();
-    engine_.Forward(post_theta, cavia() ? adapted.data() : nullptr, post.obs.data(), post.rows,
-                    post_scratch_);
-    d_out_.resize(static_cast<size_t>(post.rows * engine_.layout().out_dim()));
+    lane.engine.Forward(post_theta, cavia() ? adapted.data() : nullptr, post.obs.data(), post.rows,
+                        lane.post_scratch);
+    lane.d_out.resize(static_cast<size_t>(post.rows * engine_.layout().out_dim()));
     if (cavia()) {
-      head_.KlGradient(post_scratch_.out.data(), t.post_act.out.data(), post.kappa.data(),
-                       post.rows, theta, theta_.data(), d_out_.data(), out);
-      u_.assign(static_cast<size_t>(context_dim_), 0.0f);
-      engine_.Backward(theta, post_scratch_, d_out_.data(), out, u_.data(), false);
-      AddInnerTranspose(nullptr, theta, pre_scratch_, t.pre_rows, u_.data(), out);
+      head_.KlGradient(lane.post_scratch.out.data(), t.post_act.out.data(), post.kappa.data(),
+                       post.rows, theta, theta_.data(), lane.d_out.data(), acc);
+      lane.u.assign(static_cast<size_t>(context_dim_), 0.0f);
+      lane.engine.Backward(theta, lane.post_scratch, lane.d_out.data(), acc, lane.u.data(), false);
+      AddInnerTranspose(lane, nullptr, theta, lane.pre_scratch, t.pre_rows, lane.u.data(), acc);
     } else {
-      pvec_.assign(theta_.size(), 0.0f);
-      head_.KlGradient(post_scratch_.out.data(), t.post_act.out.data(), post.kappa.data(),
-                       post.rows, post_theta, PostTheta(i), d_out_.data(), pvec_.data());
-      engine_.Backward(post_theta, post_scratch_, d_out_.data(), pvec_.data(), nullptr, false);
-      for (size_t k = 0; k < theta_.size(); ++k) out[k] += pvec_[k];
-      AddInnerTranspose(nullptr, theta, pre_scratch_, t.pre_rows, pvec_.data(), out);
+      lane.pvec.assign(p, 0.0f);
+      head_.KlGradient(lane.post_scratch.out.data(), t.post_act.out.data(), post.kappa.data(),
+                       post.rows, post_theta, PostTheta(i), lane.d_out.data(), lane.pvec.data());
+      lane.engine.Backward(post_theta, lane.post_scratch, lane.d_out.data(), lane.pvec.data(),
+                           nullptr, false);
+      for (size_t k = 0; k < p; ++k) acc[k] += lane.pvec[k];
+      AddInnerTranspose(lane, nullptr, theta, lane.pre_scratch, t.pre_rows, lane.pvec.data(), acc);
     }
-  }
+  });
 }
 
 void MetaObjective::KlHessianVectorProduct(std::span<const float> v, std::span<float> out) {
@@ -320,26 +375,28 @@ void MetaObjective::KlHessianVectorProduct(std::span<const float> v, std::span<f
 }
 
 rl::TrpoEvaluation MetaObjective::Evaluate(std::span<const float> theta) {
-  rl::TrpoEvaluation e;
-  for (size_t i = 0; i < tasks_.size(); ++i) {
+  const auto sums = ForEachTask(nullptr, [&](Lane& lane, size_t i, float*) {
     TaskPass& t = tasks_[i];
     const PackedRows& post = t.post_rows;
-    InnerStep(engine_, head_, theta.data(), cavia() ? t.context.data() : nullptr, t.pre_rows,
-              options_.algorithm, options_.fast_lr, pre_scratch_, adapted_scratch_, inner_,
+    InnerStep(lane.engine, head_, theta.data(), cavia() ? t.context.data() : nullptr, t.pre_rows,
+              options_.algorithm, options_.fast_lr, lane.pre_scratch, lane.adapted, lane.inner,
               /*keep_deltas=*/false);
-    const float* post_theta = cavia() ? theta.data() : adapted_scratch_.data();
-    engine_.Forward(post_theta, cavia() ? adapted_scratch_.data() : nullptr, post.obs.data(),
-                    post.rows, post_scratch_);
-    log_prob_.resize(static_cast<size_t>(post.rows));
-    head_.LogProb(post_scratch_.out.data(), post.actions.data(), post.rows, post_theta,
-                  log_prob_.data());
+    const float* post_theta = cavia() ? theta.data() : lane.adapted.data();
+    lane.engine.Forward(post_theta, cavia() ? lane.adapted.data() : nullptr, post.obs.data(),
+                        post.rows, lane.post_scratch);
+    lane.log_prob.resize(static_cast<size_t>(post.rows));
+    head_.LogProb(lane.post_scratch.out.data(), post.actions.data(), post.rows, post_theta,
+                  lane.log_prob.data());
     for (int64_t r = 0; r < post.rows; ++r) {
       const auto k = static_cast<size_t>(r);
-      e.loss += post.coef[k] * std::exp(log_prob_[k] - post.old_log_prob[k]);
+      lane.loss += post.coef[k] * std::exp(lane.log_prob[k] - post.old_log_prob[k]);
     }
-    e.kl += head_.Kl(post_scratch_.out.data(), t.post_act.out.data(), post.kappa.data(), post.rows,
-                     post_theta, PostTheta(i));
-  }
+    lane.kl += head_.Kl(lane.post_scratch.out.data(), t.post_act.out.data(), post.kappa.data(),
+                        post.rows, post_theta, PostTheta(i));
+  });
+  rl::TrpoEvaluation e;
+  e.loss = sums.first;
+  e.kl = sums.second;
   return e;
 }
 

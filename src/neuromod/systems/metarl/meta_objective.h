@@ -14,13 +14,20 @@
 // whole inner adaptation; `HvpMode::kFiniteDifference` is the thesis text's variant (§4.5.1):
 // (∇KL(θ + εv) − ∇KL(θ − εv)) / 2ε with ε = 1e-5 / (‖θ‖ + 1e-8) (rllab's FiniteDifferenceHvp).
 // Activations at θ_old are computed once per step and reused by every product.
+//
+// Threads: the meta-batch's tasks are split into a fixed number of lanes (kTaskLanes contiguous
+// blocks, whatever the thread count); each lane accumulates its tasks in order into its own
+// buffer and the lanes are summed in lane order, so `threads` 1, 2, ... give the same bits.
 #ifndef NEUROMOD_SYSTEMS_METARL_META_OBJECTIVE_H_
 #define NEUROMOD_SYSTEMS_METARL_META_OBJECTIVE_H_
 
+#include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "neuromod/core/parallel.h"
 #include "neuromod/rl/trpo.h"
 #include "neuromod/systems/metarl/mlp_engine.h"
 #include "neuromod/systems/metarl/policy_head.h"
@@ -51,7 +58,11 @@ struct MetaObjectiveOptions {
   double finite_difference_eps = 1e-5;
   MixedTerm mixed_term = MixedTerm::kAuto;
   int cg_iterations = 10;  // for kAuto's cost comparison
+  int threads = 1;         // compute threads over the task lanes (results do not depend on it)
 };
+
+// Contiguous blocks of the meta-batch's tasks, each accumulated on its own (see above).
+inline constexpr int kTaskLanes = 4;
 
 // Scratch of InnerStep (reused across calls).
 struct InnerWorkspace {
@@ -86,14 +97,33 @@ class MetaObjective : public rl::TrpoObjective {
   bool explicit_jacobians() const { return explicit_; }
 
  private:
+  // Scratch and accumulator of one lane of tasks.
+  struct Lane {
+    explicit Lane(const MlpLayout& layout) : engine(layout) {}
+    MlpEngine engine;
+    MlpTangents tan;
+    MlpActivations pre_scratch, post_scratch;
+    InnerWorkspace inner;
+    std::vector<float> acc, d_out, dd_out, u, dphi, pvec, pvec2, adapted, fd_adapted, direction;
+    std::vector<double> log_prob;
+    double loss = 0.0, kl = 0.0;
+  };
+
   bool cavia() const { return options_.algorithm == MetaAlgorithm::kCavia; }
   // The adapted point of task i at θ_old.
   const float* PostTheta(size_t i) const;
   const float* PostContext(size_t i) const;
+  // Runs fn(lane, task, acc) for every task, lanes side by side, tasks of a lane in order; acc is
+  // `out` for lane 0 and the lane's zeroed buffer for the others. Afterwards out += the other
+  // lanes' buffers, in lane order (skipped when out is null), and the lanes' loss/kl are summed
+  // in lane order into the returned pair.
+  template <typename Fn>
+  std::pair<double, double> ForEachTask(float* out, Fn&& fn);
   // out += (∂(adapted)/∂θ)ᵀ w given the adapted-space gradient w: CAVIA w = u (context),
   // MAML w [P]. Uses the task's Jacobian when given, else the pre-update activations `act`.
-  void AddInnerTranspose(const float* jacobian, const float* theta, const MlpActivations& act,
-                         const PackedRows& rows, const float* w, float* out);
+  void AddInnerTranspose(Lane& lane, const float* jacobian, const float* theta,
+                         const MlpActivations& act, const PackedRows& rows, const float* w,
+                         float* out);
   const float* Jacobian(size_t task) const;  // null unless explicit
   // ∇_θ KL(θ ‖ θ_old) through the inner step (finite-difference products).
   void KlGradient(const float* theta, float* out);
@@ -111,12 +141,8 @@ class MetaObjective : public rl::TrpoObjective {
   bool explicit_ = false;
   std::vector<std::vector<float>> jacobians_;  // storage reused across steps
   bool jacobians_ready_ = false;
-  // Scratch.
-  MlpTangents tan_;
-  MlpActivations pre_scratch_, post_scratch_;
-  InnerWorkspace inner_;
-  std::vector<float> d_out_, dd_out_, u_, dphi_, pvec_, pvec2_, adapted_scratch_, fd_adapted_;
-  std::vector<double> log_prob_;
+  std::vector<Lane> lanes_;
+  std::unique_ptr<ThreadPool> pool_;  // when options.threads > 1
   std::vector<float> fd_plus_, fd_minus_, fd_theta_;
 };
 

@@ -4,6 +4,7 @@
 // pool, each on one compute thread, so a run's numbers do not depend on the thread count),
 // prints each policy's parameter count, and reports through metarl_report.h. Also registers the
 // built-in experiments (configs/experiments/metarl-*.yaml).
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <iostream>
@@ -160,6 +161,9 @@ experiment::RunResults RunMetaRl(const Json& resolved_in, const experiment::RunR
         spec.dir = job.dir;
         spec.resume = request.existing == experiment::ExistingDirectory::kResume;
         spec.eval_only = request.eval_only;
+        // A run alone (or with spare threads) splits its meta-batch's tasks over them.
+        spec.threads =
+            std::max(1, request.threads / std::max<int>(1, static_cast<int>(jobs.size())));
         spec.iterations_done = &iterations_done;
         const MetaRlJobOutcome outcome = RunMetaRlJob(spec);
         return experiment::JobResult{outcome.status, outcome.message};

@@ -31,7 +31,7 @@ class MetaRlJob {
   explicit MetaRlJob(const MetaRlJobSpec& spec)
       : spec_(spec),
         config_(*spec.config),
-        run_(config_, spec.policy, spec.seed),
+        run_(config_, spec.policy, spec.seed, spec.threads),
         checkpoint_(spec.dir),
         policy_name_(PolicyKindName(spec.policy)) {}
 

@@ -29,6 +29,7 @@ struct MetaRlJobSpec {
   uint64_t seed = 0;
   std::string dir;  // DIR/<policy>/seed<k>
   bool resume = false;
+  int threads = 1;         // compute threads of the meta-update (results do not depend on it)
   bool eval_only = false;  // re-run the final meta-test of the checkpoint into eval_only.json
   std::atomic<int64_t>* iterations_done = nullptr;  // progress counter shared by parallel runs
   // Testing hook: stop as if killed (no checkpoint) after this many iterations; 0 = never.

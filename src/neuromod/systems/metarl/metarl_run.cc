@@ -30,7 +30,7 @@ EnvironmentFactory MakeEnvironmentFactory(const MetaRlConfig& config) {
   return [name, env_config] { return env::MakeEnvironment(name, env_config); };
 }
 
-MetaRlRun::MetaRlRun(const MetaRlConfig& config, PolicyKind kind, uint64_t seed)
+MetaRlRun::MetaRlRun(const MetaRlConfig& config, PolicyKind kind, uint64_t seed, int threads)
     : config_(config),
       kind_(kind),
       seed_(seed),
@@ -40,8 +40,9 @@ MetaRlRun::MetaRlRun(const MetaRlConfig& config, PolicyKind kind, uint64_t seed)
                     at::make_generator<at::CPUGeneratorImpl>(DeriveSeed(seed, kInitStream)));
   state_.theta.resize(static_cast<size_t>(layout_.size()));
   policy->CopyParametersTo(state_.theta.data());
-  trainer_ =
-      std::make_unique<MetaTrainer>(layout_, state_.theta, make_env_, TrainerOptions(config), seed);
+  MetaTrainerOptions options = TrainerOptions(config);
+  options.objective.threads = threads;
+  trainer_ = std::make_unique<MetaTrainer>(layout_, state_.theta, make_env_, options, seed);
   tester_ = std::make_unique<MetaTester>(layout_, make_env_, TestOptions(config, false));
 }
 

@@ -42,7 +42,8 @@ enum : uint64_t { kInitStream = 11, kFinalTestStream = 12, kAnalysisStream = 13 
 
 class MetaRlRun {
  public:
-  MetaRlRun(const MetaRlConfig& config, PolicyKind kind, uint64_t seed);
+  // `threads`: compute threads of the meta-update (results do not depend on it).
+  MetaRlRun(const MetaRlConfig& config, PolicyKind kind, uint64_t seed, int threads = 1);
 
   const MlpSpec& spec() const { return layout_.spec(); }
   const MlpLayout& layout() const { return layout_; }
