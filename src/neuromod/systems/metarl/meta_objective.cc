@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "neuromod/core/error.h"
 #include "neuromod/rl/conjugate_gradient.h"
@@ -33,7 +34,9 @@ MixedTerm ParseMixedTerm(const std::string& name) {
   if (name == "auto") return MixedTerm::kAuto;
   if (name == "explicit") return MixedTerm::kExplicit;
   if (name == "operator") return MixedTerm::kOperator;
-  throw UsageError("unknown mixed-term mode '" + name + "'; allowed: auto, explicit, operator");
+  if (name == "shared") return MixedTerm::kShared;
+  throw UsageError("unknown mixed-term mode '" + name +
+                   "'; allowed: auto, explicit, operator, shared");
 }
 
 std::string MixedTermName(MixedTerm mode) {
@@ -44,6 +47,8 @@ std::string MixedTermName(MixedTerm mode) {
       return "explicit";
     case MixedTerm::kOperator:
       return "operator";
+    case MixedTerm::kShared:
+      return "shared";
   }
   return "?";
 }
@@ -99,7 +104,17 @@ void MetaObjective::Reset(std::span<const float> theta) {
   const auto& tasks = tasks_;
   const auto& options = options_;
   explicit_ = false;
-  if (cavia()) {
+  shared_ = false;
+  shared_ready_ = false;
+  union_rows_ = 0;
+  if (cavia() && options.hvp == HvpMode::kExact &&
+      (options.mixed_term == MixedTerm::kShared || options.mixed_term == MixedTerm::kAuto) &&
+      MergePreRows()) {
+    int64_t own = 0;
+    for (const TaskPass& t : tasks) own += t.pre_rows.rows;
+    shared_ = options.mixed_term == MixedTerm::kShared || 2 * union_rows_ <= own;
+  }
+  if (cavia() && !shared_) {
     // Forming the Jacobians costs ~context_dim forward-over-reverse passes; applying the operator
     // costs two per product (cg_iterations + 1 products) and one for the gradient.
     const double bytes = 4.0 * static_cast<double>(tasks.size()) *
@@ -112,6 +127,110 @@ void MetaObjective::Reset(std::span<const float> theta) {
   const size_t lanes = std::min<size_t>(kTaskLanes, std::max<size_t>(tasks.size(), 1));
   while (lanes_.size() < lanes) lanes_.emplace_back(engine_.layout());
   while (lanes_.size() > lanes) lanes_.pop_back();
+}
+
+bool MetaObjective::MergePreRows() {
+  const size_t n = tasks_.size();
+  if (n == 0) return false;
+  const std::vector<float>& c0 = tasks_[0].context;
+  for (const TaskPass& t : tasks_) {
+    if (t.context.size() != c0.size() ||
+        !std::equal(t.context.begin(), t.context.end(), c0.begin())) {
+      return false;
+    }
+  }
+  const int64_t od = engine_.layout().spec().obs_dim;
+  const int64_t av =
+      tasks_[0].pre_rows.rows > 0
+          ? static_cast<int64_t>(tasks_[0].pre_rows.actions.size()) / tasks_[0].pre_rows.rows
+          : 1;
+  union_.obs.clear();
+  union_.actions.clear();
+  std::unordered_multimap<uint64_t, int64_t> seen;
+  std::vector<std::vector<std::pair<int64_t, float>>> entries(n);  // (union row, coefficient)
+  auto hash = [](const float* p, size_t count) {
+    uint64_t h = 1469598103934665603ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < count * sizeof(float); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+    return h;
+  };
+  int64_t u = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const PackedRows& rows = tasks_[i].pre_rows;
+    for (int64_t r = 0; r < rows.rows; ++r) {
+      const float* o = rows.obs.data() + r * od;
+      const float* a = rows.actions.data() + r * av;
+      const uint64_t h = hash(o, static_cast<size_t>(od)) ^ (hash(a, static_cast<size_t>(av)) * 31);
+      int64_t found = -1;
+      for (auto [it, last] = seen.equal_range(h); it != last; ++it) {
+        const int64_t q = it->second;
+        if (std::equal(o, o + od, union_.obs.begin() + q * od) &&
+            std::equal(a, a + av, union_.actions.begin() + q * av)) {
+          found = q;
+          break;
+        }
+      }
+      if (found < 0) {
+        found = u++;
+        union_.obs.insert(union_.obs.end(), o, o + od);
+        union_.actions.insert(union_.actions.end(), a, a + av);
+        seen.emplace(h, found);
+      }
+      entries[i].emplace_back(found, rows.coef[static_cast<size_t>(r)]);
+    }
+  }
+  union_rows_ = u;
+  union_.rows = u;
+  union_.steps = u;
+  union_.coef.assign(static_cast<size_t>(u), 1.0f);
+  task_coef_.assign(n * static_cast<size_t>(u), 0.0f);
+  for (size_t i = 0; i < n; ++i) {
+    for (const auto& [q, c] : entries[i]) task_coef_[i * static_cast<size_t>(u) + q] += c;
+  }
+  return true;
+}
+
+void MetaObjective::PrepareShared() {
+  if (shared_ready_) return;
+  shared_ready_ = true;
+  MlpEngine& engine = lanes_[0].engine;
+  const int64_t out_dim = engine_.layout().out_dim();
+  engine.Forward(theta_.data(), tasks_[0].context.data(), union_.obs.data(), union_rows_,
+                 union_act_);
+  union_d_out_.resize(static_cast<size_t>(union_rows_ * out_dim));
+  head_.LogProbGradient(union_act_.out.data(), union_.actions.data(), union_.coef.data(),
+                        union_rows_, theta_.data(), union_d_out_.data(), nullptr);
+  engine.Backward(theta_.data(), union_act_, union_d_out_.data(), nullptr, nullptr, true);
+  task_u_.assign(tasks_.size() * static_cast<size_t>(context_dim_), 0.0f);
+  task_dphi_.assign(tasks_.size() * static_cast<size_t>(context_dim_), 0.0f);
+}
+
+void MetaObjective::AddSharedInnerTranspose(float* out) {
+  // Σ_i (∂φ'_i/∂θ)ᵀ u_i = −α Σ_r D_{w_r} ∇_θ log π(a_r | o_r) with w_r = Σ_i c_i[r] u_i: one
+  // forward-over-reverse pass over the merged rows, each with its own context direction.
+  const auto alpha = static_cast<float>(options_.fast_lr);
+  const size_t n = tasks_.size(), u = static_cast<size_t>(union_rows_);
+  const auto ctx = static_cast<size_t>(context_dim_);
+  union_rows_ctx_.assign(u * ctx, 0.0f);
+  for (size_t i = 0; i < n; ++i) {
+    const float* c = task_coef_.data() + i * u;
+    const float* ui = task_u_.data() + i * ctx;
+    for (size_t r = 0; r < u; ++r) {
+      if (c[r] == 0.0f) continue;
+      float* w = union_rows_ctx_.data() + r * ctx;
+      for (size_t k = 0; k < ctx; ++k) w[k] += c[r] * ui[k];
+    }
+  }
+  for (float& w : union_rows_ctx_) w *= -alpha;
+  MlpEngine& engine = lanes_[0].engine;
+  MlpTangents& tan = union_tan_;
+  engine.TangentForward(theta_.data(), union_act_, nullptr, nullptr, tan, union_rows_ctx_.data());
+  union_dd_out_.resize(static_cast<size_t>(union_rows_ * engine_.layout().out_dim()));
+  head_.LogProbGradientTangent(union_act_.out.data(), tan.out.data(), union_.actions.data(),
+                               union_.coef.data(), union_rows_, theta_.data(), nullptr,
+                               union_dd_out_.data(), out);
+  engine.TangentBackward(theta_.data(), union_act_, tan, union_dd_out_.data(), nullptr, nullptr,
+                         out, nullptr, union_rows_ctx_.data(), nullptr);
 }
 
 template <typename Fn>
@@ -224,43 +343,42 @@ const float* MetaObjective::Jacobian(size_t task) const {
 
 double MetaObjective::LossAndGradient(std::span<float> gradient) {
   if (explicit_) BuildJacobians();
+  if (shared_) PrepareShared();
   std::fill(gradient.begin(), gradient.end(), 0.0f);
   const float* theta = theta_.data();
   const size_t p = theta_.size();
-  return ForEachTask(
-             gradient.data(),
-             [&](Lane& lane, size_t i, float* acc) {
-               TaskPass& t = tasks_[i];
-               PackedRows& rows = t.post_rows;
-               lane.engine.Forward(PostTheta(i), PostContext(i), rows.obs.data(), rows.rows,
-                                   t.post_act);
-               head_.LogProb(t.post_act.out.data(), rows.actions.data(), rows.rows, PostTheta(i),
-                             rows.old_log_prob.data());
-               for (int64_t r = 0; r < rows.rows; ++r) {
-                 lane.loss += rows.coef[static_cast<size_t>(r)];  // ratio 1
-               }
-               lane.d_out.resize(static_cast<size_t>(rows.rows * engine_.layout().out_dim()));
-               if (cavia()) {
-                 lane.u.assign(static_cast<size_t>(context_dim_), 0.0f);
-                 head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(),
-                                       rows.rows, theta, lane.d_out.data(), acc);
-                 lane.engine.Backward(theta, t.post_act, lane.d_out.data(), acc, lane.u.data(),
-                                      false);
-                 AddInnerTranspose(lane, Jacobian(i), theta, t.pre_act, t.pre_rows, lane.u.data(),
-                                   acc);
-               } else {
-                 lane.pvec.assign(p, 0.0f);
-                 head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(),
-                                       rows.rows, PostTheta(i), lane.d_out.data(),
-                                       lane.pvec.data());
-                 lane.engine.Backward(PostTheta(i), t.post_act, lane.d_out.data(), lane.pvec.data(),
-                                      nullptr, false);
-                 for (size_t k = 0; k < p; ++k) acc[k] += lane.pvec[k];
-                 AddInnerTranspose(lane, nullptr, theta, t.pre_act, t.pre_rows, lane.pvec.data(),
-                                   acc);
-               }
-             })
-      .first;
+  auto task_gradient = [&](Lane& lane, size_t i, float* acc) {
+    TaskPass& t = tasks_[i];
+    PackedRows& rows = t.post_rows;
+    lane.engine.Forward(PostTheta(i), PostContext(i), rows.obs.data(), rows.rows, t.post_act);
+    head_.LogProb(t.post_act.out.data(), rows.actions.data(), rows.rows, PostTheta(i),
+                  rows.old_log_prob.data());
+    for (int64_t r = 0; r < rows.rows; ++r) lane.loss += rows.coef[static_cast<size_t>(r)];
+    lane.d_out.resize(static_cast<size_t>(rows.rows * engine_.layout().out_dim()));
+    if (cavia()) {
+      lane.u.assign(static_cast<size_t>(context_dim_), 0.0f);
+      head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(), rows.rows,
+                            theta, lane.d_out.data(), acc);
+      lane.engine.Backward(theta, t.post_act, lane.d_out.data(), acc, lane.u.data(), false);
+      if (shared_) {
+        std::copy(lane.u.begin(), lane.u.end(),
+                  task_u_.begin() + static_cast<int64_t>(i) * context_dim_);
+      } else {
+        AddInnerTranspose(lane, Jacobian(i), theta, t.pre_act, t.pre_rows, lane.u.data(), acc);
+      }
+      return;
+    }
+    lane.pvec.assign(p, 0.0f);
+    head_.LogProbGradient(t.post_act.out.data(), rows.actions.data(), rows.coef.data(), rows.rows,
+                          PostTheta(i), lane.d_out.data(), lane.pvec.data());
+    lane.engine.Backward(PostTheta(i), t.post_act, lane.d_out.data(), lane.pvec.data(), nullptr,
+                         false);
+    for (size_t k = 0; k < p; ++k) acc[k] += lane.pvec[k];
+    AddInnerTranspose(lane, nullptr, theta, t.pre_act, t.pre_rows, lane.pvec.data(), acc);
+  };
+  const double loss = ForEachTask(gradient.data(), task_gradient).first;
+  if (shared_) AddSharedInnerTranspose(gradient.data());
+  return loss;
 }
 
 void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out) {
@@ -268,6 +386,31 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
   const auto alpha = static_cast<float>(options_.fast_lr);
   const int64_t out_dim = engine_.layout().out_dim();
   const size_t p = theta_.size();
+  if (shared_) {
+    // Every task's dφ'_i = −α Σ_r c_i[r] D_v ∇_φ log π_r from one pass over the merged rows.
+    PrepareShared();
+    MlpEngine& engine = lanes_[0].engine;
+    const size_t u = static_cast<size_t>(union_rows_), ctx = static_cast<size_t>(context_dim_);
+    engine.TangentForward(theta, union_act_, v.data(), nullptr, union_tan_);
+    union_dd_out_.resize(u * static_cast<size_t>(out_dim));
+    head_.LogProbGradientTangent(union_act_.out.data(), union_tan_.out.data(),
+                                 union_.actions.data(), union_.coef.data(), union_rows_, theta,
+                                 v.data(), union_dd_out_.data(), nullptr);
+    union_rows_ctx_.assign(u * ctx, 0.0f);
+    engine.TangentBackward(theta, union_act_, union_tan_, union_dd_out_.data(), v.data(), nullptr,
+                           nullptr, nullptr, nullptr, union_rows_ctx_.data());
+    for (size_t i = 0; i < tasks_.size(); ++i) {
+      const float* c = task_coef_.data() + i * u;
+      float* d = task_dphi_.data() + i * ctx;
+      std::fill(d, d + ctx, 0.0f);
+      for (size_t r = 0; r < u; ++r) {
+        if (c[r] == 0.0f) continue;
+        const float* g = union_rows_ctx_.data() + r * ctx;
+        for (size_t k = 0; k < ctx; ++k) d[k] += c[r] * g[k];
+      }
+      for (size_t k = 0; k < ctx; ++k) d[k] *= -alpha;
+    }
+  }
   ForEachTask(out.data(), [&](Lane& lane, size_t i, float* acc) {
     TaskPass& t = tasks_[i];
     const PackedRows& pre = t.pre_rows;
@@ -277,7 +420,10 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
     // The adapted point's tangent: dφ' = −α D_v ∇_φ L_in (CAVIA), dθ' = v − α D_v ∇_θ L_in (MAML).
     if (cavia()) {
       lane.dphi.resize(static_cast<size_t>(context_dim_));
-      if (explicit_) {
+      if (shared_) {
+        std::copy_n(task_dphi_.begin() + static_cast<int64_t>(i) * context_dim_, context_dim_,
+                    lane.dphi.begin());
+      } else if (explicit_) {
         const float* jac = Jacobian(i);
         for (int64_t k = 0; k < context_dim_; ++k) {
           lane.dphi[static_cast<size_t>(k)] =
@@ -297,7 +443,12 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
                             post.rows, theta, v.data(), lane.d_out.data(), acc);
       lane.u.assign(static_cast<size_t>(context_dim_), 0.0f);
       lane.engine.Backward(theta, t.post_act, lane.d_out.data(), acc, lane.u.data(), false);
-      AddInnerTranspose(lane, Jacobian(i), theta, t.pre_act, pre, lane.u.data(), acc);
+      if (shared_) {
+        std::copy(lane.u.begin(), lane.u.end(),
+                  task_u_.begin() + static_cast<int64_t>(i) * context_dim_);
+      } else {
+        AddInnerTranspose(lane, Jacobian(i), theta, t.pre_act, pre, lane.u.data(), acc);
+      }
       return;
     }
     lane.engine.TangentForward(theta, t.pre_act, v.data(), nullptr, lane.tan);
@@ -318,6 +469,7 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
     for (size_t k = 0; k < p; ++k) acc[k] += lane.adapted[k];
     AddInnerTranspose(lane, nullptr, theta, t.pre_act, pre, lane.adapted.data(), acc);
   });
+  if (shared_) AddSharedInnerTranspose(out.data());
 }
 
 void MetaObjective::KlGradient(const float* theta, float* out) {

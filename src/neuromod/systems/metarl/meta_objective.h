@@ -45,8 +45,13 @@ enum class HvpMode { kExact, kFiniteDifference };
 // so that each product needs only matrix–vector products with it; `kOperator` applies it with two
 // forward-over-reverse passes per product; `kAuto` picks the cheaper of the two within a memory
 // budget (the Jacobians of all tasks ≤ 256 MB). The results are the same up to rounding.
-enum class MixedTerm { kAuto, kExplicit, kOperator };
-MixedTerm ParseMixedTerm(const std::string& name);  // "auto" | "explicit" | "operator"
+// `kShared` (CAVIA, when every task's pre-update context is the same — zero in meta-training):
+// the pre-update rows of all tasks differ only in their coefficients, so the rows are merged into
+// one set of distinct (observation, action) rows at θ_old and every product applies the mixed
+// term for all tasks in two passes over that set (per-row context tangents, mlp_engine.h);
+// `kAuto` picks it when the merged set has at most half the rows of the tasks' own.
+enum class MixedTerm { kAuto, kExplicit, kOperator, kShared };
+MixedTerm ParseMixedTerm(const std::string& name);  // "auto" | "explicit" | "operator" | "shared"
 std::string MixedTermName(MixedTerm mode);
 HvpMode ParseHvpMode(const std::string& name);  // "exact" | "finite-difference"
 std::string HvpModeName(HvpMode mode);
@@ -95,6 +100,8 @@ class MetaObjective : public rl::TrpoObjective {
 
   int hessian_products() const { return hessian_products_; }
   bool explicit_jacobians() const { return explicit_; }
+  bool shared_pre_rows() const { return shared_; }
+  int64_t shared_rows() const { return union_rows_; }
 
  private:
   // Scratch and accumulator of one lane of tasks.
@@ -130,6 +137,12 @@ class MetaObjective : public rl::TrpoObjective {
   void ExactProduct(std::span<const float> v, std::span<float> out);
   // CAVIA, kExplicit: ∂φ'_i/∂θ of every task, [context_dim × P] each.
   void BuildJacobians();
+  // kShared: merges the tasks' pre-update rows (false if their contexts differ) and, once per
+  // step, the merged rows' activations at θ_old with unit coefficients.
+  bool MergePreRows();
+  void PrepareShared();
+  // kShared: out += Σ_i (∂φ'_i/∂θ)ᵀ u_i for the tasks' u_i in task_u_.
+  void AddSharedInnerTranspose(float* out);
 
   MlpEngine& engine_;
   const PolicyHead& head_;
@@ -141,6 +154,13 @@ class MetaObjective : public rl::TrpoObjective {
   bool explicit_ = false;
   std::vector<std::vector<float>> jacobians_;  // storage reused across steps
   bool jacobians_ready_ = false;
+  // kShared: the merged rows, each task's coefficients on them [tasks × rows], scratch.
+  bool shared_ = false, shared_ready_ = false;
+  int64_t union_rows_ = 0;
+  PackedRows union_;
+  std::vector<float> task_coef_, task_u_, task_dphi_, union_d_out_, union_dd_out_, union_rows_ctx_;
+  MlpActivations union_act_;
+  MlpTangents union_tan_;
   std::vector<Lane> lanes_;
   std::unique_ptr<ThreadPool> pool_;  // when options.threads > 1
   std::vector<float> fd_plus_, fd_minus_, fd_theta_;

@@ -96,13 +96,15 @@ TEST(MetaObjective, EngineMatchesTheReferenceAutogradComputation) {
     Prepared run(s);
     auto& trainer = *run.trainer;
     const std::vector<float> theta(trainer.theta().begin(), trainer.theta().end());
-    for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator}) {
+    for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator, MixedTerm::kShared}) {
       SCOPED_TRACE(MixedTermName(mixed));
       MetaObjectiveOptions options = run.options.objective;
       options.mixed_term = mixed;
       MetaObjective engine(trainer.engine(), trainer.head(), theta, trainer.tasks(), options);
       EXPECT_EQ(engine.explicit_jacobians(),
                 s.algorithm == MetaAlgorithm::kCavia && mixed == MixedTerm::kExplicit);
+      EXPECT_EQ(engine.shared_pre_rows(),
+                s.algorithm == MetaAlgorithm::kCavia && mixed == MixedTerm::kShared);
       AutogradMetaObjective reference(run.policy, theta, trainer.tasks(), run.options.objective,
                                       torch::kFloat64);
       // The inner losses agree with the reference's inner_loss.

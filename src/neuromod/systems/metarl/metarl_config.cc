@@ -88,8 +88,8 @@ const Schema<MetaRlConfig>& MetaRlSchema() {
                 "Hessian-vector products: exact (the code's) or finite-difference (the text's)",
                 OneOf({"exact", "finite-difference"}))
            .Add("mixed_term", &MetaRlConfig::mixed_term,
-                "CAVIA's inner-step Jacobians: auto, explicit or operator (same results)",
-                OneOf({"auto", "explicit", "operator"}))
+                "CAVIA's inner-step Jacobians: auto, explicit, operator or shared (same results)",
+                OneOf({"auto", "explicit", "operator", "shared"}))
            .Add("dedup", &MetaRlConfig::dedup,
                 "aggregate steps with equal (observation, action) into one engine row: auto (when "
                 "it removes >= 10% of the rows), on, off (same results up to summation order)",

@@ -84,14 +84,21 @@ class MlpEngine {
   void Backward(const float* theta, MlpActivations& act, const float* d_out, float* grad_theta,
                 float* grad_context, bool keep_deltas = true);
   // ∂o along (d_theta, d_context), either null for zero. Keeps the layer tangents in `tan`.
+  // `d_context_rows` [rows, context_dim] (null: none) adds a per-row context direction on top of
+  // d_context (the rows of several tasks that share one context, each with its own direction).
   void TangentForward(const float* theta, const MlpActivations& act, const float* d_theta,
-                      const float* d_context, MlpTangents& tan);
+                      const float* d_context, MlpTangents& tan,
+                      const float* d_context_rows = nullptr);
   // The tangent of Backward along the direction of the last TangentForward, given dd_out (the
   // tangent of the d_out Backward was given): adds ∂(∂L/∂θ) into dgrad_theta (when not null) and
   // writes ∂(∂L/∂c) into dgrad_context (when not null). Requires Backward on `act` first.
+  // `d_context_rows` must be the per-row direction the TangentForward had; `dgrad_context_rows`
+  // [rows, context_dim] (when not null) receives every row's own ∂(∂L/∂c) (they sum to
+  // dgrad_context).
   void TangentBackward(const float* theta, const MlpActivations& act, const MlpTangents& tan,
                        const float* dd_out, const float* d_theta, const float* d_context,
-                       float* dgrad_theta, float* dgrad_context);
+                       float* dgrad_theta, float* dgrad_context,
+                       const float* d_context_rows = nullptr, float* dgrad_context_rows = nullptr);
 
   // Matrix multiplies of one Forward over `rows` rows (for the benchmark's floor).
   int64_t ForwardMultiplyAdds(int64_t rows) const;

@@ -21,7 +21,8 @@ namespace {
 //   dx W_xᵀ + x dW_xᵀ + [db + dW_c c + W_c dc].
 void LinearTangent(int64_t rows, int64_t units, int64_t in, int64_t xw, int64_t ctx, const float* x,
                    const float* dx, const float* w, const float* dw, const float* db,
-                   const float* c, const float* dc, std::vector<float>& bias, float* out) {
+                   const float* c, const float* dc, std::vector<float>& bias, float* out,
+                   const float* dc_rows = nullptr) {
   // The bias part first; the GEMMs accumulate onto it.
   float* b = Grow(bias, units);
   const bool any_bias = dw != nullptr || dc != nullptr;
@@ -46,12 +47,17 @@ void LinearTangent(int64_t rows, int64_t units, int64_t in, int64_t xw, int64_t 
     beta = 1.0f;
   }
   if (dw != nullptr) Mm(false, true, rows, units, xw, x, xw, dw, in, beta, out, units);
+  // Per-row context directions: out += dC W_cᵀ (out is initialised above in every case).
+  if (dc_rows != nullptr && ctx > 0) {
+    Mm(false, true, rows, units, ctx, dc_rows, ctx, w + xw, in, 1.0f, out, units);
+  }
 }
 
 }  // namespace
 
 void MlpEngine::TangentForward(const float* theta, const MlpActivations& act, const float* d_theta,
-                               const float* d_context, MlpTangents& tan) {
+                               const float* d_context, MlpTangents& tan,
+                               const float* d_context_rows) {
   const MlpSpec& s = layout_.spec();
   const bool soft = s.gate == nn::NMGate::kSoft;
   EnsureLayers(tan);
@@ -66,10 +72,11 @@ void MlpEngine::TangentForward(const float* theta, const MlpActivations& act, co
     const int64_t xw = InputWidth(l), n = rows * h.out;
     const int64_t ctx = l == 0 ? s.context_dim : 0;
     const float* dc = l == 0 ? d_context : nullptr;
+    const float* dcr = l == 0 ? d_context_rows : nullptr;
     float* dy = Grow(T.dy, n);
     if (!s.neuromodulated()) {
       LinearTangent(rows, h.out, h.in, xw, ctx, x, dx, theta + h.std_weight, param(h.std_weight),
-                    param(h.std_bias), act.context, dc, bias_, dy);
+                    param(h.std_bias), act.context, dc, bias_, dy, dcr);
       MaskPositive(dy, L.y.data(), n);
       dx = dy;
       continue;
@@ -78,18 +85,18 @@ void MlpEngine::TangentForward(const float* theta, const MlpActivations& act, co
     if (!differentiable_gate_) {
       // ∂y = 1[y > 0] ⊙ ∂a ⊙ g (∂a is not needed afterwards).
       LinearTangent(rows, h.out, h.in, xw, ctx, x, dx, theta + h.std_weight, param(h.std_weight),
-                    param(h.std_bias), act.context, dc, bias_, dy);
+                    param(h.std_bias), act.context, dc, bias_, dy, dcr);
       kernels::MaskMultiply(dy, L.y.data(), gate, n, dy);
       dx = dy;
       continue;
     }
     float* da = Grow(T.da, n);
     LinearTangent(rows, h.out, h.in, xw, ctx, x, dx, theta + h.std_weight, param(h.std_weight),
-                  param(h.std_bias), act.context, dc, bias_, da);
+                  param(h.std_bias), act.context, dc, bias_, da, dcr);
     {
       float* dh = Grow(T.dh, rows * h.nm);
       LinearTangent(rows, h.nm, h.in, xw, ctx, x, dx, theta + h.in_nm_weight, param(h.in_nm_weight),
-                    param(h.in_nm_bias), act.context, dc, bias_, dh);
+                    param(h.in_nm_bias), act.context, dc, bias_, dh, dcr);
       MaskPositive(dh, L.h.data(), rows * h.nm);
       float* ds = Grow(T.ds, n);
       LinearTangent(rows, h.out, h.nm, h.nm, 0, L.h.data(), dh, theta + h.out_nm_weight,
@@ -109,7 +116,8 @@ void MlpEngine::TangentForward(const float* theta, const MlpActivations& act, co
 
 void MlpEngine::TangentBackward(const float* theta, const MlpActivations& act,
                                 const MlpTangents& tan, const float* dd_out, const float* d_theta,
-                                const float* d_context, float* dgrad_theta, float* dgrad_context) {
+                                const float* d_context, float* dgrad_theta, float* dgrad_context,
+                                const float* d_context_rows, float* dgrad_context_rows) {
   NEUROMOD_CHECK(act.has_deltas, "engine: TangentBackward needs Backward on the chunk first");
   const MlpSpec& s = layout_.spec();
   const bool soft = s.gate == nn::NMGate::kSoft;
@@ -200,7 +208,8 @@ void MlpEngine::TangentBackward(const float* theta, const MlpActivations& act,
       if (dx != nullptr) Mm(true, false, h.out, xw, rows, da, h.out, dx, xw, 1.0f, gw, h.in);
       ColumnSums(tda, rows, h.out, dgrad_theta + h.std_bias, true);
     }
-    if (ctx > 0 && (dgrad_theta != nullptr || dgrad_context != nullptr)) {
+    if (ctx > 0 &&
+        (dgrad_theta != nullptr || dgrad_context != nullptr || dgrad_context_rows != nullptr)) {
       const float* c = act.context;
       const int64_t units = h.out + (q != nullptr ? h.nm : 0);
       float* sums = Grow(column_sums_, 2 * units);  // Σδ, then Σ∂δ
@@ -232,8 +241,31 @@ void MlpEngine::TangentBackward(const float* theta, const MlpActivations& act,
       };
       context_part(h.std_weight, 0, h.out);
       if (q != nullptr) context_part(h.in_nm_weight, h.out, h.nm);
+      // Per-row context directions and per-row context-gradient tangents.
+      auto rows_part = [&](int64_t w_offset, int64_t units_here, const float* delta,
+                           const float* tdelta, bool first) {
+        const float* w = theta + w_offset + xw;
+        const float* dw = d_theta != nullptr ? d_theta + w_offset + xw : nullptr;
+        if (dgrad_theta != nullptr && d_context_rows != nullptr) {
+          Mm(true, false, units_here, ctx, rows, delta, units_here, d_context_rows, ctx, 1.0f,
+             dgrad_theta + w_offset + xw, h.in);
+        }
+        if (dgrad_context_rows != nullptr) {
+          Mm(false, false, rows, ctx, units_here, tdelta, units_here, w, h.in, first ? 0.0f : 1.0f,
+             dgrad_context_rows, ctx);
+          if (dw != nullptr) {
+            Mm(false, false, rows, ctx, units_here, delta, units_here, dw, h.in, 1.0f,
+               dgrad_context_rows, ctx);
+          }
+        }
+      };
+      rows_part(h.std_weight, h.out, da, tda, true);
+      if (q != nullptr) rows_part(h.in_nm_weight, h.nm, q, tq, false);
     } else if (l == 0 && dgrad_context != nullptr) {
       for (int64_t k = 0; k < ctx; ++k) dgrad_context[k] = 0.0f;
+    }
+    if (l == 0 && ctx == 0 && dgrad_context_rows != nullptr) {
+      NEUROMOD_CHECK(false, "engine: per-row context gradients without a context");
     }
     if (l > 0) {
       // ∂δx = ∂δa W_s + δa ∂W_s (+ ∂δq W_g + δq ∂W_g).

@@ -1,8 +1,9 @@
 // Aggregating byte-equal (observation, action) rows (task_pass.h, RowDedup) leaves the meta-RL
 // mathematics unchanged: on one recorded CT-graph batch (depth 2 and depth 4; SPN, NPN with hard
 // and soft gates; CAVIA and MAML), the aggregated rows give the dense rows' inner losses and
-// adapted points, surrogate loss and meta-gradient, KL Hessian-vector products (explicit and
-// operator mixed terms), line-search evaluations and the accepted TRPO step, to 1e-5 relative.
+// adapted points, surrogate loss and meta-gradient, KL Hessian-vector products (explicit,
+// operator and shared mixed terms), line-search evaluations and the accepted TRPO step, to 1e-5
+// relative.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -122,7 +123,7 @@ TEST_P(RowDedupTest, AggregatedRowsGiveTheDenseQuantities) {
   // CT-graph batches repeat (observation, action) pairs a lot.
   EXPECT_LT(2 * merged_rows, dense_rows) << merged_rows << " of " << dense_rows;
 
-  for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator}) {
+  for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator, MixedTerm::kShared}) {
     SCOPED_TRACE(MixedTermName(mixed));
     MetaObjectiveOptions o = options.objective;
     o.mixed_term = mixed;
