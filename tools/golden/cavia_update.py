@@ -26,7 +26,9 @@ context of every task (`MetaLearner.adapt`), the surrogate loss and its gradient
 (`hessian_vector_product(damping=cg_damping)`) for a fixed vector, the conjugate-gradient
 direction, ½sᵀHs and the Lagrange multiplier, and the outcome of `MetaLearner.step` (accepted step
 size, improvement, KL; the parameters after the step are checked here to equal
-θ_old − α·s/λ, so the test rebuilds them from the recorded s, λ and α).
+θ_old − α·s/λ, so the test rebuilds them from the recorded s, λ and α). The direction and the
+step are recorded for GOLDEN_CG_ITERS = 3 CG iterations (see there why not 10); the scripts'
+10-iteration step is recorded by its scalars (`cg10`).
 
 Everything is computed in float64 (the reference's code runs as written, with the default dtype
 set to float64; its hard-coded float32 spots — the CG iterate, the GAE buffer, the episode
@@ -65,6 +67,12 @@ MASK64 = (1 << 64) - 1
 
 SETTINGS = dict(gamma=0.95, tau=1.0, fast_lr=0.5, max_kl=1e-2, cg_iters=10, cg_damping=1e-5,
                 ls_max_steps=15, ls_backtrack_ratio=0.8)  # arguments.py defaults / the scripts
+# CG iterations of the step whose direction and parameters are recorded. The KL Hessian of these
+# batches has rank ≤ ~55 of P (the other eigenvalues are the damping 1e-5), and from about the
+# 6th iteration the reference's own float64 CG moves by 1e-2..1e-1 when its products are
+# perturbed at float32 rounding (1e-7), so the 10-iteration direction is not a float32-testable
+# quantity; its step's outcome is recorded as `cg10` (scalars).
+GOLDEN_CG_ITERS = 3
 
 
 class SplitMix64:
@@ -336,16 +344,30 @@ def run_case(ref, spec, batch, theta_seed, vector_seed, dtype):
     hvp = learner.hessian_vector_product(episodes, damping=SETTINGS["cg_damping"])
     v = fixed_vector(offset, vector_seed)
     hv = hvp(to_ref(v))
-    stepdir = ref["metalearner"].conjugate_gradient(hvp, grads, cg_iters=SETTINGS["cg_iters"])
+    out.update(loss=old_loss.item(), gradient=to_ours(grads), hvp=to_ours(hv))
+    # The step with GOLDEN_CG_ITERS iterations (vectors recorded) and with the scripts' 10.
+    theta_old = parameters_to_vector(policy.parameters()).detach().clone()
+    for iters in (GOLDEN_CG_ITERS, SETTINGS["cg_iters"]):
+        vector_to_parameters(theta_old.clone(), policy.parameters())
+        r = trpo_step(ref, learner, policy, episodes, hvp, grads, iters, dtype)
+        if iters == GOLDEN_CG_ITERS:
+            out.update(cg_direction=to_ours(r.pop("stepdir")), **r)
+        else:
+            r.pop("stepdir")
+            out["cg%d" % iters] = r
+    return out
+
+
+def trpo_step(ref, learner, policy, episodes, hvp, grads, cg_iters, dtype):
+    """The CG direction, shs and λ as MetaLearner.step computes them, then step() itself."""
+    from torch.nn.utils.convert_parameters import parameters_to_vector
+    stepdir = ref["metalearner"].conjugate_gradient(hvp, grads, cg_iters=cg_iters)
     shs = 0.5 * torch.dot(stepdir, hvp(stepdir))
     lagrange = torch.sqrt(shs / SETTINGS["max_kl"])
-    out.update(loss=old_loss.item(), gradient=to_ours(grads), hvp=to_ours(hv),
-               cg_direction=to_ours(stepdir), shs=shs.item(), lagrange=lagrange.item())
-    # The whole step, as main.py calls it; it prints improve / kl / step_size.
     old = parameters_to_vector(policy.parameters()).detach().clone()
     printed = io.StringIO()
-    with contextlib.redirect_stdout(printed):
-        learner.step(episodes, max_kl=SETTINGS["max_kl"], cg_iters=SETTINGS["cg_iters"],
+    with contextlib.redirect_stdout(printed):  # step() prints improve / kl / step_size
+        learner.step(episodes, max_kl=SETTINGS["max_kl"], cg_iters=cg_iters,
                      cg_damping=SETTINGS["cg_damping"], ls_max_steps=SETTINGS["ls_max_steps"],
                      ls_backtrack_ratio=SETTINGS["ls_backtrack_ratio"])
     text = printed.getvalue()
@@ -364,10 +386,9 @@ def run_case(ref, spec, batch, theta_seed, vector_seed, dtype):
               file=sys.stderr)
     tries = (round(math.log(step_size) / math.log(SETTINGS["ls_backtrack_ratio"])) + 1
              if accepted else SETTINGS["ls_max_steps"])
-    out.update(accepted=accepted, step_size=step_size if accepted else 0.0, line_search_tries=tries,
-               new_loss=old_loss.item() + improve if accepted else old_loss.item(),
-               kl=kl if accepted else 0.0)
-    return out
+    return dict(stepdir=stepdir, shs=shs.item(), lagrange=lagrange.item(), accepted=accepted,
+                step_size=step_size if accepted else 0.0, line_search_tries=tries,
+                improve=improve if accepted else 0.0, kl=kl if accepted else 0.0)
 
 
 CASES = [
@@ -420,7 +441,7 @@ def main():
         generator="tools/golden/cavia_update.py",
         reference="dlpbc/nm-metarl e90252a nm_cavia/rl (metalearner.py, policies/, baseline.py, "
                   "episode.py, rl_utils/)",
-        dtype=args.dtype, settings=SETTINGS, batches=batches, cases=cases)
+        dtype=args.dtype, settings=dict(SETTINGS, golden_cg_iters=GOLDEN_CG_ITERS), batches=batches, cases=cases)
     if args.out:
         with open(args.out, "w") as f:
             json.dump(compact(fixture), f, separators=(",", ":"))

@@ -2,8 +2,9 @@
 // dlpbc/nm-metarl e90252a `nm_cavia/rl/metalearner.py`, `policies/`, `baseline.py`, `episode.py`,
 // run by tools/golden/cavia_update.py, which wrote testdata/cavia_golden.json): the inner losses
 // and adapted contexts, the surrogate loss and its meta-gradient, one Hessian-vector product, the
-// conjugate-gradient direction, ½sᵀHs and the accepted TRPO step — for an SPN and an NPN (hard
-// and soft gate) on a CT-graph d2 batch and an SPN and a hard-gate NPN on a 2D-navigation batch.
+// conjugate-gradient direction, ½sᵀHs and the accepted TRPO step (3 CG iterations; the scripts'
+// 10-iteration step by its outcome, see below) — for an SPN and an NPN (hard and soft gate) on a
+// CT-graph d2 batch and an SPN and a hard-gate NPN on a 2D-navigation batch.
 // The batch goes through the public pieces MetaTrainer uses (FitBaseline, Advantages, PackRows,
 // InnerStep, MetaObjective, TrpoStep), in float32; every quantity must match the reference's
 // float64 values within 1e-4 relative (vectors: max |Δ| / max |reference|).
@@ -31,8 +32,9 @@ namespace {
 constexpr double kTolerance = 1e-4;
 
 const Json& Golden() {
-  static const Json* golden = new Json(Json::parse(ReadFile(
-      std::string(NEUROMOD_SOURCE_DIR) + "/src/neuromod/systems/metarl/testdata/cavia_golden.json")));
+  static const Json* golden =
+      new Json(Json::parse(ReadFile(std::string(NEUROMOD_SOURCE_DIR) +
+                                    "/src/neuromod/systems/metarl/testdata/cavia_golden.json")));
   return *golden;
 }
 
@@ -186,8 +188,8 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
     const double bp = static_cast<double>(t.post.batch);
     PackRows(t.post, t.post_advantages, -1.0 / (bp * static_cast<double>(n)),
              1.0 / (bp * static_cast<double>(n) * a), t.post_rows);
-    inner_error = std::max(
-        inner_error, ScalarError(t.inner_loss, c.at("inner_loss")[static_cast<size_t>(i)]));
+    inner_error = std::max(inner_error,
+                           ScalarError(t.inner_loss, c.at("inner_loss")[static_cast<size_t>(i)]));
     context_error = std::max(
         context_error,
         VectorError(t.adapted,
@@ -214,7 +216,8 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
     MetaObjective objective(engine, head, theta, tasks, options);
     std::vector<float> gradient(p);
     Check("surrogate loss" + tag, ScalarError(objective.LossAndGradient(gradient), c.at("loss")));
-    Check("meta-gradient" + tag, VectorError(gradient, c.at("gradient").get<std::vector<double>>()));
+    Check("meta-gradient" + tag,
+          VectorError(gradient, c.at("gradient").get<std::vector<double>>()));
     // The reference's product includes the damping: hessian_vector_product(damping=cg_damping).
     const std::vector<float> v = FixedVector(p, c.at("vector_seed").get<uint64_t>());
     std::vector<float> hv(p);
@@ -226,21 +229,29 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
       for (size_t k = 0; k < p; ++k) out[k] += damping * x[k];
     };
     std::vector<float> direction(p);
-    rl::ConjugateGradient(damped, gradient, direction,
-                          {.iterations = trpo.cg_iterations,
-                           .residual_tolerance = trpo.cg_residual_tolerance});
-    Check("CG direction" + tag, VectorError(direction, c.at("cg_direction").get<std::vector<double>>()));
+    const int golden_iters = settings.at("golden_cg_iters");
+    rl::ConjugateGradient(
+        damped, gradient, direction,
+        {.iterations = golden_iters, .residual_tolerance = trpo.cg_residual_tolerance});
+    Check("CG direction" + tag,
+          VectorError(direction, c.at("cg_direction").get<std::vector<double>>()));
 
-    // The whole step on a fresh objective (what MetaTrainer::MetaUpdate runs).
+    // The whole step on a fresh objective (what MetaTrainer::MetaUpdate runs), with the CG
+    // iterations whose direction is recorded: every quantity matches.
+    rl::TrpoOptions golden_trpo = trpo;
+    golden_trpo.cg_iterations = golden_iters;
     MetaObjective step_objective(engine, head, theta, tasks, options);
     std::vector<float> after(theta);
-    const rl::TrpoStepResult r = rl::TrpoStep(step_objective, after, trpo);
+    const rl::TrpoStepResult r = rl::TrpoStep(step_objective, after, golden_trpo);
     Check("shs" + tag, ScalarError(r.shs, c.at("shs")));
     ASSERT_EQ(r.accepted, c.at("accepted").get<bool>());
     ASSERT_EQ(r.line_search_tries, c.at("line_search_tries").get<int>());
     EXPECT_DOUBLE_EQ(r.step_size, c.at("step_size").get<double>());
     if (r.accepted) {
-      Check("line-search loss" + tag, ScalarError(r.new_loss, c.at("new_loss")));
+      const double improve = c.at("improve");
+      Check("line-search loss" + tag,
+            ScalarError(r.new_loss, c.at("loss").get<double>() + improve));
+      Check("line-search improvement" + tag, ScalarError(r.new_loss - r.old_loss, improve));
       Check("line-search KL" + tag, ScalarError(r.kl, c.at("kl")));
       // θ_new − θ_old against the reference's −α·s/λ.
       const double alpha = c.at("step_size"), lagrange = c.at("lagrange");
@@ -252,6 +263,24 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
         want[k] = -alpha * s[k] / lagrange;
       }
       Check("TRPO step" + tag, VectorError(moved, want));
+    }
+
+    // The scripts' 10 CG iterations: the KL Hessian has rank ≪ P (the rest is the damping), so
+    // float32 rounding of the products moves the late CG iterates (the reference's own float64 CG
+    // moves by 1e-2..1e-1 under 1e-7 relative noise; docs/fidelity.md). Its outcome is compared
+    // and printed; the step must still be a valid TRPO step when the reference's is.
+    MetaObjective objective10(engine, head, theta, tasks, options);
+    std::vector<float> after10(theta);
+    const rl::TrpoStepResult r10 = rl::TrpoStep(objective10, after10, trpo);
+    const Json& c10 = c.at("cg10");
+    std::printf("[golden] %-14s %-24s shs %.3e (ours %.6g, reference %.6g), tries %d vs %d\n",
+                GetParam().c_str(), ("10-iteration step" + tag).c_str(),
+                ScalarError(r10.shs, c10.at("shs")), r10.shs, c10.at("shs").get<double>(),
+                r10.line_search_tries, c10.at("line_search_tries").get<int>());
+    if (c10.at("accepted").get<bool>()) {
+      EXPECT_TRUE(r10.accepted);
+      EXPECT_LT(r10.new_loss, r10.old_loss);
+      EXPECT_LT(r10.kl, trpo.max_kl);
     }
   }
 }
