@@ -441,7 +441,8 @@ def main():
         generator="tools/golden/cavia_update.py",
         reference="dlpbc/nm-metarl e90252a nm_cavia/rl (metalearner.py, policies/, baseline.py, "
                   "episode.py, rl_utils/)",
-        dtype=args.dtype, settings=dict(SETTINGS, golden_cg_iters=GOLDEN_CG_ITERS), batches=batches, cases=cases)
+        dtype=args.dtype, settings=dict(SETTINGS, golden_cg_iters=GOLDEN_CG_ITERS),
+        batches=batches, cases=cases)
     if args.out:
         with open(args.out, "w") as f:
             json.dump(compact(fixture), f, separators=(",", ":"))
