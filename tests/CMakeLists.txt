@@ -47,3 +47,10 @@ set_tests_properties(install_consumer_test PROPERTIES TIMEOUT 600)
 add_test(NAME source_citations_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/source_citations_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(source_citations_test PROPERTIES TIMEOUT 60)
+
+# docs/results.md: every checked table is what `neuromod report` computes from the committed
+# results/ folders, and an edited number is caught (tools/check_results_page.py).
+add_test(NAME results_page_test
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_results_page.py
+                 --neuromod $<TARGET_FILE:neuromod_cli> --root ${PROJECT_SOURCE_DIR} --self-test)
+set_tests_properties(results_page_test PROPERTIES TIMEOUT 300)

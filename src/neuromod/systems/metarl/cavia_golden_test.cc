@@ -209,9 +209,10 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
   options.cg_iterations = trpo.cg_iterations;
   const auto p = static_cast<size_t>(layout.size());
   const auto damping = static_cast<float>(trpo.cg_damping);
-  for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator}) {
+  for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator, MixedTerm::kShared}) {
     SCOPED_TRACE(MixedTermName(mixed));
-    const std::string tag = mixed == MixedTerm::kExplicit ? "" : " (operator)";
+    const std::string tag =
+        mixed == MixedTerm::kExplicit ? "" : " (" + MixedTermName(mixed) + ")";
     options.mixed_term = mixed;
     MetaObjective objective(engine, head, theta, tasks, options);
     std::vector<float> gradient(p);
