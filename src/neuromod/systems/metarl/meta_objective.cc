@@ -205,6 +205,21 @@ void MetaObjective::PrepareShared() {
   task_dphi_.assign(tasks_.size() * static_cast<size_t>(context_dim_), 0.0f);
 }
 
+void MetaObjective::GatherTaskU() {
+  evolution::Communicator* comm = options_.comm;
+  if (comm == nullptr || comm->size() <= 1) return;
+  const size_t n = tasks_.size(), lanes = lanes_.size(), ctx = static_cast<size_t>(context_dim_);
+  const auto block = comm->BlockOf(comm->rank(), static_cast<int>(lanes));
+  const size_t begin = static_cast<size_t>(block.first) * n / lanes;
+  const size_t end = static_cast<size_t>(block.second) * n / lanes;
+  const std::vector<double> mine(task_u_.begin() + static_cast<int64_t>(begin * ctx),
+                                 task_u_.begin() + static_cast<int64_t>(end * ctx));
+  const std::vector<double> all = comm->AllGather(mine);
+  NEUROMOD_CHECK(all.size() == n * ctx, "meta-objective: gathered ", all.size(),
+                 " context gradients, expected ", n * ctx);
+  for (size_t k = 0; k < all.size(); ++k) task_u_[k] = static_cast<float>(all[k]);
+}
+
 void MetaObjective::AddSharedInnerTranspose(float* out) {
   // Σ_i (∂φ'_i/∂θ)ᵀ u_i = −α Σ_r D_{w_r} ∇_θ log π(a_r | o_r) with w_r = Σ_i c_i[r] u_i: one
   // forward-over-reverse pass over the merged rows, each with its own context direction.
@@ -236,22 +251,56 @@ void MetaObjective::AddSharedInnerTranspose(float* out) {
 template <typename Fn>
 std::pair<double, double> MetaObjective::ForEachTask(float* out, Fn&& fn) {
   const size_t n = tasks_.size(), lanes = lanes_.size(), p = theta_.size();
+  evolution::Communicator* comm = options_.comm;
+  const bool distributed = comm != nullptr && comm->size() > 1;
+  size_t first = 0, last = lanes;
+  if (distributed) {
+    const auto block = comm->BlockOf(comm->rank(), static_cast<int>(lanes));
+    first = static_cast<size_t>(block.first);
+    last = static_cast<size_t>(block.second);
+  }
   auto run_lane = [&](size_t l) {
     Lane& lane = lanes_[l];
     lane.loss = 0.0;
     lane.kl = 0.0;
     float* acc = out;
-    if (out != nullptr && l > 0) {
-      lane.acc.assign(p, 0.0f);
+    if (out != nullptr && (l > 0 || distributed)) {
+      lane.acc.assign(p, 0.0f);  // lane 0 of one process adds into the zeroed `out` directly
       acc = lane.acc.data();
     }
     for (size_t i = l * n / lanes; i < (l + 1) * n / lanes; ++i) fn(lane, i, acc);
   };
-  if (pool_ != nullptr && lanes > 1) {
-    pool_->ParallelFor(static_cast<int64_t>(lanes),
-                       [&](int64_t l, int) { run_lane(static_cast<size_t>(l)); });
+  if (pool_ != nullptr && last - first > 1) {
+    pool_->ParallelFor(static_cast<int64_t>(last - first),
+                       [&](int64_t l, int) { run_lane(first + static_cast<size_t>(l)); });
   } else {
-    for (size_t l = 0; l < lanes; ++l) run_lane(l);
+    for (size_t l = first; l < last; ++l) run_lane(l);
+  }
+  if (distributed) {
+    // Every rank's lanes (loss, kl, sums as doubles: exact for floats), gathered in lane order.
+    const size_t width = 2 + (out != nullptr ? p : 0);
+    std::vector<double> mine;
+    mine.reserve((last - first) * width);
+    for (size_t l = first; l < last; ++l) {
+      mine.push_back(lanes_[l].loss);
+      mine.push_back(lanes_[l].kl);
+      if (out != nullptr) mine.insert(mine.end(), lanes_[l].acc.begin(), lanes_[l].acc.end());
+    }
+    const std::vector<double> all = comm->AllGather(mine);
+    NEUROMOD_CHECK(all.size() == lanes * width, "meta-objective: gathered ", all.size(),
+                   " values from the ranks, expected ", lanes * width);
+    for (size_t l = 0; l < lanes; ++l) {
+      const double* v = all.data() + l * width;
+      lanes_[l].loss = v[0];
+      lanes_[l].kl = v[1];
+      if (out == nullptr) continue;
+      if (l == 0) {
+        for (size_t k = 0; k < p; ++k) out[k] = static_cast<float>(v[2 + k]);
+      } else {
+        lanes_[l].acc.resize(p);
+        for (size_t k = 0; k < p; ++k) lanes_[l].acc[k] = static_cast<float>(v[2 + k]);
+      }
+    }
   }
   std::pair<double, double> sums{0.0, 0.0};
   for (size_t l = 0; l < lanes; ++l) {
@@ -377,7 +426,10 @@ double MetaObjective::LossAndGradient(std::span<float> gradient) {
     AddInnerTranspose(lane, nullptr, theta, t.pre_act, t.pre_rows, lane.pvec.data(), acc);
   };
   const double loss = ForEachTask(gradient.data(), task_gradient).first;
-  if (shared_) AddSharedInnerTranspose(gradient.data());
+  if (shared_) {
+    GatherTaskU();
+    AddSharedInnerTranspose(gradient.data());
+  }
   return loss;
 }
 
@@ -469,7 +521,10 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
     for (size_t k = 0; k < p; ++k) acc[k] += lane.adapted[k];
     AddInnerTranspose(lane, nullptr, theta, t.pre_act, pre, lane.adapted.data(), acc);
   });
-  if (shared_) AddSharedInnerTranspose(out.data());
+  if (shared_) {
+    GatherTaskU();
+    AddSharedInnerTranspose(out.data());
+  }
 }
 
 void MetaObjective::KlGradient(const float* theta, float* out) {

@@ -17,7 +17,8 @@
 //
 // Threads: the meta-batch's tasks are split into a fixed number of lanes (kTaskLanes contiguous
 // blocks, whatever the thread count); each lane accumulates its tasks in order into its own
-// buffer and the lanes are summed in lane order, so `threads` 1, 2, ... give the same bits.
+// buffer and the lanes are summed in lane order, so `threads` 1, 2, ... give the same bits, and
+// so do MPI ranks that split the lanes between them (`mpirun -np K neuromod run metarl-…`).
 #ifndef NEUROMOD_SYSTEMS_METARL_META_OBJECTIVE_H_
 #define NEUROMOD_SYSTEMS_METARL_META_OBJECTIVE_H_
 
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "neuromod/core/parallel.h"
+#include "neuromod/evolution/communicator.h"
 #include "neuromod/rl/trpo.h"
 #include "neuromod/systems/metarl/mlp_engine.h"
 #include "neuromod/systems/metarl/policy_head.h"
@@ -64,6 +66,11 @@ struct MetaObjectiveOptions {
   MixedTerm mixed_term = MixedTerm::kAuto;
   int cg_iterations = 10;  // for kAuto's cost comparison
   int threads = 1;         // compute threads over the task lanes (results do not depend on it)
+  // MPI ranks (mpirun): each rank computes a contiguous block of the lanes, the lanes' sums are
+  // gathered to every rank and added in lane order — the same bits as one process. Every rank
+  // holds every task's data (sampling and inner steps are repeated on each rank). Null: one
+  // process.
+  evolution::Communicator* comm = nullptr;
 };
 
 // Contiguous blocks of the meta-batch's tasks, each accumulated on its own (see above).
@@ -143,6 +150,8 @@ class MetaObjective : public rl::TrpoObjective {
   void PrepareShared();
   // kShared: out += Σ_i (∂φ'_i/∂θ)ᵀ u_i for the tasks' u_i in task_u_.
   void AddSharedInnerTranspose(float* out);
+  // Under MPI: every rank's tasks' u_i to every rank (before AddSharedInnerTranspose).
+  void GatherTaskU();
 
   MlpEngine& engine_;
   const PolicyHead& head_;

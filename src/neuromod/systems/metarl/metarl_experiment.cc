@@ -12,6 +12,7 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
+#include "neuromod/evolution/communicator.h"
 #include "neuromod/experiment/experiment.h"
 #include "neuromod/experiment/run_jobs.h"
 #include "neuromod/systems/metarl/metarl_job.h"
@@ -151,8 +152,12 @@ experiment::RunResults RunMetaRl(const Json& resolved_in, const experiment::RunR
   progress.total = static_cast<int64_t>(jobs.size()) * config.iterations;
   progress.done = &iterations_done;
   progress.quiet = request.quiet || request.eval_only;
+  // Under mpirun every rank runs the same jobs in the same order, their meta-updates split over
+  // the ranks (meta_objective.h): runs one after another, threads inside each run.
+  const bool distributed = evolution::WorldCommunicator().size() > 1;
+  if (distributed) progress.quiet = progress.quiet || evolution::WorldCommunicator().rank() != 0;
   experiment::RunResults results = experiment::RunJobsSideBySide(
-      jobs, request.threads, progress, [&](const experiment::RunJob& job) {
+      jobs, distributed ? 1 : request.threads, progress, [&](const experiment::RunJob& job) {
         MetaRlJobSpec spec;
         spec.experiment = name;
         spec.config = &config;
@@ -163,7 +168,9 @@ experiment::RunResults RunMetaRl(const Json& resolved_in, const experiment::RunR
         spec.eval_only = request.eval_only;
         // A run alone (or with spare threads) splits its meta-batch's tasks over them.
         spec.threads =
-            std::max(1, request.threads / std::max<int>(1, static_cast<int>(jobs.size())));
+            distributed
+                ? request.threads
+                : std::max(1, request.threads / std::max<int>(1, static_cast<int>(jobs.size())));
         spec.iterations_done = &iterations_done;
         const MetaRlJobOutcome outcome = RunMetaRlJob(spec);
         return experiment::JobResult{outcome.status, outcome.message};

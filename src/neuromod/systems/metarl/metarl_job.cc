@@ -9,6 +9,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/evolution/communicator.h"
 #include "neuromod/experiment/interrupt.h"
 #include "neuromod/experiment/run_checkpoint.h"
 #include "neuromod/experiment/run_directory.h"
@@ -33,10 +34,11 @@ class MetaRlJob {
         config_(*spec.config),
         run_(config_, spec.policy, spec.seed, spec.threads),
         checkpoint_(spec.dir),
-        policy_name_(PolicyKindName(spec.policy)) {}
+        policy_name_(PolicyKindName(spec.policy)),
+        writer_(evolution::WorldCommunicator().rank() == 0) {}
 
   MetaRlJobOutcome Execute() {
-    fs::create_directories(spec_.dir);
+    if (writer_) fs::create_directories(spec_.dir);
     if (spec_.eval_only) return EvaluateOnly();
     const std::string summary_path = spec_.dir + "/summary.json";
     if (spec_.resume && FileExists(summary_path)) {
@@ -46,8 +48,8 @@ class MetaRlJob {
       Count(config_.iterations);
       return done;
     }
-    if (spec_.resume) experiment::RemoveStaleTemporaries(spec_.dir);
-    WriteFileAtomic(spec_.dir + "/config.yaml", ToYaml(RunConfig()));
+    if (writer_ && spec_.resume) experiment::RemoveStaleTemporaries(spec_.dir);
+    if (writer_) WriteFileAtomic(spec_.dir + "/config.yaml", ToYaml(RunConfig()));
     start_ = Clock::now();
     if (spec_.resume) LoadCheckpoint();
     Count(run_.state().next_iteration);
@@ -122,11 +124,13 @@ class MetaRlJob {
   }
 
   void FlushLogs() {
+    if (!writer_) return;
     WriteFileAtomic(spec_.dir + "/train.csv", TrainCsvHeader() + train_rows_);
     WriteFileAtomic(spec_.dir + "/meta_test.csv", MetaTestCsvHeader() + meta_test_rows_);
   }
 
   void SaveCheckpoint() {
+    if (!writer_) return;  // under mpirun only rank 0 writes; every rank holds the same state
     const MetaRlState& s = run_.state();
     const Json state = {
         {"policy", policy_name_},
@@ -220,7 +224,7 @@ class MetaRlJob {
     analysis_json["policy"] = policy_name_;
     analysis_json["seed"] = spec_.seed;
     analysis_json["iteration"] = config_.iterations;
-    WriteFileAtomic(spec_.dir + "/analysis.json", analysis_json.dump() + "\n");
+    if (writer_) WriteFileAtomic(spec_.dir + "/analysis.json", analysis_json.dump() + "\n");
     FlushLogs();
 
     experiment::RunSummary base;
@@ -255,7 +259,7 @@ class MetaRlJob {
     summary["best_iteration"] = s.best_iteration;
     summary["best_return"] = s.best_iteration >= 0 ? Json(s.best_return) : Json(nullptr);
     summary["meta_test_env_steps"] = test_env_steps_;
-    WriteFileAtomic(spec_.dir + "/summary.json", summary.dump(2) + "\n");
+    if (writer_) WriteFileAtomic(spec_.dir + "/summary.json", summary.dump(2) + "\n");
     return summary;
   }
 
@@ -270,7 +274,7 @@ class MetaRlJob {
                       {"seed", spec_.seed},
                       {"iteration", run_.state().next_iteration},
                       {"meta_test", MetaTestJson(r)}};
-    WriteFileAtomic(spec_.dir + "/eval_only.json", out.dump(2) + "\n");
+    if (writer_) WriteFileAtomic(spec_.dir + "/eval_only.json", out.dump(2) + "\n");
     outcome.status = RunStatus::kCompleted;
     outcome.summary = out;
     return outcome;
@@ -295,6 +299,7 @@ class MetaRlJob {
   MetaRlRun run_;
   experiment::RunCheckpoint checkpoint_;
   std::string policy_name_;
+  bool writer_;  // rank 0 (or the only process) writes the run's files
   std::string train_rows_, meta_test_rows_;
   int64_t env_steps_ = 0, test_env_steps_ = 0;
   int64_t last_checkpoint_ = -1;

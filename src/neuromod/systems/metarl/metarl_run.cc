@@ -42,6 +42,8 @@ MetaRlRun::MetaRlRun(const MetaRlConfig& config, PolicyKind kind, uint64_t seed,
   policy->CopyParametersTo(state_.theta.data());
   MetaTrainerOptions options = TrainerOptions(config);
   options.objective.threads = threads;
+  if (evolution::WorldCommunicator().size() > 1)
+    options.objective.comm = &evolution::WorldCommunicator();
   trainer_ = std::make_unique<MetaTrainer>(layout_, state_.theta, make_env_, options, seed);
   tester_ = std::make_unique<MetaTester>(layout_, make_env_, TestOptions(config, false));
 }
