@@ -1,5 +1,7 @@
 """Gymnasium registration: `neuromod.gym.register_all()` makes every neuromod environment
-available as `gymnasium.make("neuromod/<name>-v0", **flags)`.
+available as `gymnasium.make("neuromod/<name>-v0", **flags)` and
+`gymnasium.make_vec("neuromod/<name>-v0", num_envs, **flags)` (the C++ `neuromod.VectorEnv` by
+default; `vectorization_mode="sync"`/`"async"` wraps single environments instead).
 
 Import-guarded: without the `gymnasium` package, `register_all()` raises ImportError with a
 clear message and everything else in neuromod works the same, with duck-typed spaces.
@@ -7,7 +9,7 @@ clear message and everything else in neuromod works the same, with duck-typed sp
 
 from __future__ import annotations
 
-from .env import environment_names, make
+from .env import _Maker, _VectorMaker, env_id, environment_names
 
 __all__ = ["register_all", "gymnasium_available", "env_id"]
 
@@ -19,18 +21,6 @@ def gymnasium_available() -> bool:
     except ImportError:
         return False
     return True
-
-
-def env_id(name: str) -> str:
-    """The Gymnasium id of neuromod environment `name`."""
-    return f"neuromod/{name}-v0"
-
-
-def _entry_point(name: str):
-    def factory(**kwargs):
-        return make(name, **kwargs)
-
-    return factory
 
 
 def register_all() -> list[str]:
@@ -47,6 +37,7 @@ def register_all() -> list[str]:
         gid = env_id(name)
         if gid not in gymnasium.registry:
             # No max_episode_steps: the C++ environments truncate themselves.
-            gymnasium.register(id=gid, entry_point=_entry_point(name))
+            gymnasium.register(id=gid, entry_point=_Maker(name),
+                               vector_entry_point=_VectorMaker(name))
         ids.append(gid)
     return ids

@@ -146,7 +146,7 @@ def run(tasks: Sequence[Callable[[], Any]], method: str | Iterable[str] = "mask-
         observation_scale: float | None = None,
         method_overrides: dict | None = None, name: str = "python-curriculum",
         threads: int | None = 1, resume: bool = False, force: bool = False,
-        quiet: bool = True, with_report: bool = True) -> dict:
+        quiet: bool = True, with_report: bool = True, progress=None) -> dict:
     """Runs a curriculum of Python tasks with neuromod's C++ methods (ppo, ewc-mh, mask-blc, ...).
 
     `tasks`: factories, one per task, in curriculum order. Labels default to the task index and
@@ -155,7 +155,8 @@ def run(tasks: Sequence[Callable[[], Any]], method: str | Iterable[str] = "mask-
     `agent={"ppo": {"learning_rate": 1e-3}}`). `observation_scale` multiplies observations
     before the network: by default 1/255 for uint8 observations (the methods' default, made for
     images) and 1.0 for float observations. Everything else is as `neuromod.run`; the
-    resolved experiment is written to `out/experiment.yaml`. `threads` > 1 runs seeds side by
+    resolved experiment is written to `out/experiment.yaml` (output and `progress` as
+    `neuromod.run`: nothing printed from C++). `threads` > 1 runs seeds side by
     side, but Python environments step one at a time (the GIL).
     """
     tasks = list(tasks)
@@ -199,7 +200,7 @@ def run(tasks: Sequence[Callable[[], Any]], method: str | Iterable[str] = "mask-
         with open(path, "w", encoding="utf-8") as f:
             json.dump(tree, f)  # JSON is YAML
         return _runs.run(path, seeds=seeds, seed=seed, out=out, threads=threads, resume=resume,
-                         force=force, quiet=quiet, with_report=with_report)
+                         force=force, quiet=quiet, with_report=with_report, progress=progress)
 
 
 def load_agent(run_dir, tasks: Sequence[Callable[[], Any]],

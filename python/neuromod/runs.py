@@ -7,6 +7,8 @@ from __future__ import annotations
 import json
 import os
 import re
+import sys
+import tempfile
 from typing import Any, Iterable
 
 import numpy as np
@@ -45,6 +47,13 @@ def _count(value, name: str, lo: int = 1) -> str:
     return str(int(value))
 
 
+def _print_progress(line: dict) -> None:
+    """quiet=False's progress: one plain line per update on Python's sys.stderr."""
+    sys.stderr.write(f"{line['label']}: {100 * line['fraction']:.1f}% {line['status']} "
+                     f"(elapsed {line['elapsed']:.0f} s, ETA {line['eta']:.0f} s)\n")
+    sys.stderr.flush()
+
+
 def _run_statuses(out: str) -> list[dict]:
     """Every method/seed run under `out`: completed (summary.json) or the status.json it left."""
     runs = []
@@ -78,7 +87,7 @@ def run(experiment: str, methods: Iterable[str] | None = None, seeds: int | None
         force: bool = False, quiet: bool = True, steps_per_task: int | None = None,
         iterations: int | None = None, generations: int | None = None,
         population: int | None = None, allow_config_change: bool = False,
-        with_report: bool = True) -> dict:
+        with_report: bool = True, progress=None) -> dict:
     """Runs an experiment exactly as `neuromod run` does (same run directory and outputs).
 
     `experiment` is a built-in name or a YAML file; `methods` the methods (or policies) to run;
@@ -88,6 +97,14 @@ def run(experiment: str, methods: Iterable[str] | None = None, seeds: int | None
     Bad options raise ValueError before anything is written; failed runs raise RuntimeError
     naming what failed and what was kept. Returns {"out", "runs": [...], "report"}: each run's
     method, seed, dir and status, and (with `with_report`) `report(out, plots=False)`.
+
+    Output: nothing is printed from C++. What `neuromod run` prints is returned as
+    `result["output"]` (the report Markdown) and `result["log"]` (notes on failed or stopped
+    runs); with `quiet=False` they are written to Python's `sys.stdout`/`sys.stderr` (so
+    `contextlib.redirect_stdout` and notebooks see them) and progress lines go to `sys.stderr`.
+    `progress` is a callable taking each progress line as a dict (`label`, `done`, `total`,
+    `fraction`, `status`, `elapsed`, `eta`, `final`), e.g. to drive a tqdm bar; given, it is called
+    whatever `quiet` says.
     """
     args = [os.fspath(experiment)]
     if methods is not None:
@@ -112,11 +129,19 @@ def run(experiment: str, methods: Iterable[str] | None = None, seeds: int | None
         if value is not None:
             args += [flag, _count(value, flag.lstrip("-").replace("-", "_"))]
     args += _override_args(overrides)
-    for flag, on in (("--resume", resume), ("--force", force), ("--quiet", quiet),
+    if progress is None and not quiet:
+        progress = _print_progress
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be a callable taking a dict, got {progress!r}")
+    for flag, on in (("--resume", resume), ("--force", force),
+                     ("--quiet", quiet and progress is None),
                      ("--allow-config-change", allow_config_change)):
         if on:
             args.append(flag)
-    status, stop_signal = _neuromod._run(args)
+    status, stop_signal, output, log = _neuromod._run(args, progress)
+    if not quiet:
+        sys.stdout.write(output)
+        sys.stderr.write(log)
     runs = _run_statuses(out)
     if stop_signal or status in (130, 143):
         unfinished = "; ".join(f"{r['method']} seed {r['seed']}: {r.get('message', r['status'])}"
@@ -128,7 +153,7 @@ def run(experiment: str, methods: Iterable[str] | None = None, seeds: int | None
         failed = [f"{r['method']} seed {r['seed']}: {r.get('message', r['status'])}"
                   for r in runs if r["status"] != "completed"]
         raise RuntimeError("neuromod.run: some runs failed: " + "; ".join(failed))
-    result = {"out": out, "runs": runs, "report": None}
+    result = {"out": out, "runs": runs, "report": None, "output": output, "log": log}
     if with_report:
         result["report"] = report(out, plots=False)
     return result
@@ -215,15 +240,46 @@ class Agent(_neuromod._Agent):
     `act(obs, task=k, greedy=True)` takes one observation (-> an int, or a float32 vector for Box
     actions) or a batch (B, *shape) (-> an array); `greedy=False` samples with the agent's own
     seeded generator. `action_probabilities(obs, task=k)` -> float32 array (discrete actions).
+    `task` may be left out only for a one-task agent (a ValueError otherwise).
+    Pickling stores the agent's saved files (its reloaded checkpoint), not the run directory; the
+    sampling generator of an unpickled agent starts afresh.
     """
 
     def __init__(self, run_dir):
         _neuromod._Agent.__init__(self, os.fspath(run_dir))
+        self._init_spaces()
+
+    def _init_spaces(self) -> None:
         self.observation_space = from_description(self._observation_space)
         self.action_space = from_description(self._action_space)
 
+    def __reduce__(self):
+        with tempfile.TemporaryDirectory(prefix="neuromod-agent-") as d:
+            self._save_agent(d)
+            files = {}
+            for root, _, names in os.walk(d):
+                for name in names:
+                    path = os.path.join(root, name)
+                    with open(path, "rb") as f:
+                        files[os.path.relpath(path, d)] = f.read()
+        return (_restore_agent, (self.run_dir, self._config, self._experiment, files,
+                                 self.completed_tasks))
+
     def __repr__(self) -> str:
         return f"<neuromod.Agent {self.method} tasks={len(self.task_names)} from {self.run_dir}>"
+
+
+def _restore_agent(run_dir, config, experiment, files, completed_tasks) -> Agent:
+    agent = Agent.__new__(Agent)
+    with tempfile.TemporaryDirectory(prefix="neuromod-agent-") as d:
+        for rel, data in files.items():
+            path = os.path.join(d, rel)
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+            with open(path, "wb") as f:
+                f.write(data)
+        _neuromod._Agent.__init__(agent, run_dir, config, experiment, d, completed_tasks)
+    agent._init_spaces()
+    return agent
 
 
 def load_agent(run_dir) -> Agent:

@@ -134,5 +134,8 @@ def from_description(description: dict, batch: int | None = None):
     if dtype == np.uint8:
         low = np.asarray(low).astype(np.uint8) if np.ndim(low) else int(low)
         high = np.asarray(high).astype(np.uint8) if np.ndim(high) else int(high)
+    elif np.ndim(low) or np.ndim(high):  # bounds in the space's dtype (gymnasium warns otherwise)
+        low = np.broadcast_to(np.asarray(low, dtype=dtype), shape)
+        high = np.broadcast_to(np.asarray(high, dtype=dtype), shape)
     cls = Box if gs is None else gs.Box
     return cls(low=low, high=high, shape=shape, dtype=dtype)

@@ -1,7 +1,7 @@
 // The C++ environments seen from Python: `_Env` (one instance, Gymnasium's reset/step
-// signatures) and `_VectorEnv` (N copies stepped in C++ with same-step auto-reset, batched numpy
-// arrays in and out). The pure-Python layer (neuromod/env.py) adds the spaces, `spec` and the
-// Gymnasium base class; stepping stays here, so a step costs one C++ call.
+// signatures, inspectable) and `_VectorEnv` (vector_env_bindings.cc). The pure-Python layer
+// (neuromod/env.py) adds the spaces, `spec`, `np_random`, pickling and the Gymnasium base class;
+// stepping stays here, so a step costs one C++ call.
 //
 // Rules a Python user sees: observations are fresh numpy arrays of the C++ dtype (uint8 images
 // stay uint8); `step` before the first `reset`, or after an episode ended, raises ResetNeeded;
@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,8 @@ class StateNames {
 
 class PyEnv {
  public:
-  PyEnv(const std::string& name, py::handle config) : name_(name) {
+  PyEnv(const std::string& name, py::handle config, py::handle default_seed) : name_(name) {
+    if (!default_seed.is_none()) default_seed_ = ParseSeed(default_seed);
     const auto& type = env::EnvironmentRegistry::Global().Get(name, "environment");
     const Json tree = config.is_none() ? Json::object() : ToJson(config, "config");
     env_ = type.factory(tree);
@@ -57,10 +59,12 @@ class PyEnv {
     RejectOptions(options);
     py::array obs = NewArray(obs_dtype_, static_cast<int>(obs_shape_.size()), obs_shape_.data());
     const std::span<std::byte> out(static_cast<std::byte*>(obs.mutable_data()), last_obs_.size());
-    if (!seed.is_none()) {
-      env_->Reset(ParseSeed(seed), out);
-    } else if (!started_) {
-      env_->Reset(0, out);  // a fresh environment's stream is seed 0 (deterministic)
+    if (!seed.is_none() || !started_) {
+      // A fresh environment reset without a seed draws one from the OS (Gymnasium's rule), or
+      // takes the default seed it was made with (deterministic runs).
+      seed_ = !seed.is_none() ? ParseSeed(seed) : default_seed_ ? *default_seed_ : EntropySeed();
+      ++seed_epoch_;
+      env_->Reset(seed_, out);
     } else {
       env_->Reset(out);  // continues the environment's random stream
     }
@@ -90,52 +94,8 @@ class PyEnv {
     return py::make_tuple(std::move(obs), r.reward, r.terminated, r.truncated, Info());
   }
 
-  // The current observation as an H×W×3 uint8 picture: 2-D uint8 observations (CT-graph images)
-  // in grey, else the environment's own first picture when it draws one of the current state
-  // (Minigrid: the full grid; the default pictures of other observations are one-row strips of
-  // every distinct observation, not of the current one), else the current observation as a
-  // one-row strip scaled to its bounds (or to its own range when unbounded).
-  py::array Render() const {
-    const env::Space& space = env_->observation_space();
-    int h = 0, w = 0;
-    std::vector<uint8_t> rgb;
-    if (space.dtype == env::DType::kUInt8 && space.shape.size() == 2) {
-      h = static_cast<int>(space.shape[0]);
-      w = static_cast<int>(space.shape[1]);
-      rgb.resize(static_cast<size_t>(h * w * 3));
-      for (size_t i = 0; i < last_obs_.size(); ++i) {
-        rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = static_cast<uint8_t>(last_obs_[i]);
-      }
-    } else if (auto images = env_->RenderImages(); !images.empty() && images[0].height > 1) {
-      h = images[0].height;
-      w = images[0].width;
-      rgb = std::move(images[0].rgb);
-    } else {
-      const auto n = static_cast<size_t>(space.numel());
-      std::vector<double> v(n);
-      for (size_t i = 0; i < n; ++i) {
-        v[i] = space.dtype == env::DType::kUInt8
-                   ? static_cast<double>(static_cast<uint8_t>(last_obs_[i]))
-                   : reinterpret_cast<const float*>(last_obs_.data())[i];
-      }
-      double lo = space.min_low(), hi = space.max_high();
-      if (!std::isfinite(lo) || !std::isfinite(hi) || hi <= lo) {
-        lo = *std::min_element(v.begin(), v.end());
-        hi = *std::max_element(v.begin(), v.end());
-      }
-      h = 1;
-      w = static_cast<int>(n);
-      rgb.resize(n * 3);
-      for (size_t i = 0; i < n; ++i) {
-        const double x = hi > lo ? (v[i] - lo) * 255.0 / (hi - lo) : 0.0;
-        rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] =
-            static_cast<uint8_t>(std::clamp(x, 0.0, 255.0));
-      }
-    }
-    py::array_t<uint8_t> out({h, w, 3});
-    std::memcpy(out.mutable_data(), rgb.data(), rgb.size());
-    return out;
-  }
+  // The current observation as an H×W×3 uint8 picture (see RenderPicture).
+  py::array Render() const { return RenderPicture(*env_, last_obs_); }
 
   const std::string& name() const { return name_; }
   py::object config() const { return FromJson(resolved_); }
@@ -153,6 +113,37 @@ class PyEnv {
     started_ = true;
     episode_over_ = false;
   }
+  // The seed of the last seeded reset (explicit, default or drawn) and how many there were: the
+  // Python layer's `np_random` follows them.
+  py::object seed() const { return seed_epoch_ ? py::object(py::int_(seed_)) : py::none(); }
+  int64_t seed_epoch() const { return seed_epoch_; }
+
+  // Everything pickling needs on top of the constructor's arguments.
+  py::dict PickleState() const {
+    py::dict d;
+    d["env"] = FromJson(env_->GetState());
+    d["started"] = started_;
+    d["episode_over"] = episode_over_;
+    d["obs"] = py::bytes(reinterpret_cast<const char*>(last_obs_.data()), last_obs_.size());
+    d["seed"] = seed();
+    d["seed_epoch"] = seed_epoch_;
+    return d;
+  }
+  void RestorePickleState(py::dict d) {
+    env_->SetState(ToJson(d["env"], "state"));
+    const std::string obs = d["obs"].cast<std::string>();
+    if (obs.size() != last_obs_.size()) {
+      throw py::value_error("environment '" + name_ + "': pickled observation has " +
+                            std::to_string(obs.size()) + " bytes; expected " +
+                            std::to_string(last_obs_.size()));
+    }
+    std::memcpy(last_obs_.data(), obs.data(), obs.size());
+    started_ = d["started"].cast<bool>();
+    episode_over_ = d["episode_over"].cast<bool>();
+    seed_ = d["seed"].is_none() ? 0 : ParseSeed(d["seed"]);
+    seed_epoch_ = d["seed_epoch"].cast<int64_t>();
+  }
+
   py::list DistinctObservations() const {
     py::list out;
     const env::Space& space = env_->observation_space();
@@ -186,6 +177,9 @@ class PyEnv {
   std::vector<float> action_values_;
   bool started_ = false;
   bool episode_over_ = false;
+  std::optional<uint64_t> default_seed_;
+  uint64_t seed_ = 0;
+  int64_t seed_epoch_ = 0;
   StateNames states_;
   py::str state_key_ = py::str("state");
 };
@@ -246,25 +240,36 @@ PyObject* FastEnvReset(PyObject* self, PyObject* const* args, Py_ssize_t nargs, 
   }
 }
 
+// The docstrings open with CPython's text-signature block, so that inspect.signature (which
+// Gymnasium's environment checkers call) sees the real parameters of these C functions.
 PyMethodDef kEnvReset = {
     "reset", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&FastEnvReset)),
-    METH_FASTCALL | METH_KEYWORDS, "reset(*, seed=None, options=None) -> (obs, info)"};
-PyMethodDef kEnvStep = {
-    "step",
-    reinterpret_cast<PyCFunction>(
-        reinterpret_cast<void (*)()>(&FastUnaryMethod<PyEnv, py::tuple, &PyEnv::Step>)),
-    METH_FASTCALL, "step(action) -> (obs, reward, terminated, truncated, info)"};
+    METH_FASTCALL | METH_KEYWORDS,
+    "reset($self, /, *, seed=None, options=None)\n--\n\n"
+    "Starts an episode -> (obs, info). With a seed the environment's generator is reseeded; "
+    "without one the episode continues its stream (a fresh environment draws its seed from the "
+    "OS unless made with default_seed=)."};
+PyMethodDef kEnvStep = {"step",
+                        reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(
+                            &FastUnaryMethod<PyEnv, py::tuple, &PyEnv::Step>)),
+                        METH_FASTCALL,
+                        "step($self, action, /)\n--\n\n"
+                        "One step -> (obs, reward, terminated, truncated, info)."};
 }  // namespace
 
 void BindEnvironments(py::module_& m) {
   auto env_class = py::class_<PyEnv>(m, "_Env", py::dynamic_attr())
-                       .def(py::init<const std::string&, py::handle>(), py::arg("name"),
-                            py::arg("config") = py::none())
+                       .def(py::init<const std::string&, py::handle, py::handle>(), py::arg("name"),
+                            py::arg("config") = py::none(), py::arg("default_seed") = py::none())
                        .def("render", &PyEnv::Render)
                        .def("describe", &PyEnv::Describe)
                        .def("get_state", &PyEnv::GetState)
                        .def("set_state", &PyEnv::SetState, py::arg("state"))
                        .def("distinct_observations", &PyEnv::DistinctObservations)
+                       .def("_pickle_state", &PyEnv::PickleState)
+                       .def("_restore_pickle_state", &PyEnv::RestorePickleState)
+                       .def_property_readonly("_seed", &PyEnv::seed)
+                       .def_property_readonly("_seed_epoch", &PyEnv::seed_epoch)
                        .def_property_readonly("name", &PyEnv::name)
                        .def_property_readonly("config", &PyEnv::config)
                        .def_property_readonly("state_name", &PyEnv::state_name)

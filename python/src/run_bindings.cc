@@ -1,15 +1,21 @@
 // Runs, reports and trained agents from Python.
 //
-// `_run(args)` is the CLI's `neuromod run` flow itself (cli/run_command.cc: strict options,
-// resolve before writing, run-directory rules, checkpoints, statuses, the kind's report), run
-// with the GIL released. During the run SIGINT/SIGTERM only request a clean stop (the runs finish
-// their iteration, checkpoint and return); Python's own handlers are put back afterwards and the
-// caller raises KeyboardInterrupt. `_report(dirs, ...)` is the kind's report; `_Agent` reloads a
-// curriculum run's checkpointed agent (as `--eval-only` does) and acts for a chosen task.
+// `_run(args, progress)` is the CLI's `neuromod run` flow itself (cli/run_command.cc: strict
+// options, resolve before writing, run-directory rules, checkpoints, statuses, the kind's report),
+// run with the GIL released. Nothing reaches the process's stdout/stderr from C++ meanwhile: what
+// the CLI would print (the report, failure notes) is captured and returned, and progress lines go
+// to the Python callable `progress` (or nowhere). During the run SIGINT/SIGTERM only request a
+// clean stop (the runs finish their iteration, checkpoint and return); Python's own handlers are
+// put back afterwards and the caller raises KeyboardInterrupt. `_report(dirs, ...)` is the kind's
+// report; `_Agent` reloads a curriculum run's checkpointed agent (as `--eval-only` does) and acts
+// for a chosen task.
 #include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <sstream>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -17,6 +23,7 @@
 #include "neuromod/cli/commands.h"
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
+#include "neuromod/core/progress.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/experiment/experiment.h"
 #include "neuromod/experiment/interrupt.h"
@@ -58,18 +65,115 @@ class StopSignalScope {
   struct sigaction previous_term_ {};
 };
 
-// Returns {exit_status, stop_signal}.
-py::tuple Run(const std::vector<std::string>& args) {
+// A stream buffer collecting text from any thread (std::cout/std::cerr during a run).
+class CaptureBuffer : public std::streambuf {
+ public:
+  std::string Take() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return std::exchange(text_, {});
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    text_.push_back(traits_type::to_char_type(c));
+    return c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    text_.append(s, static_cast<size_t>(n));
+    return n;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::string text_;
+};
+
+// Points std::cout and std::cerr at capture buffers for its lifetime.
+class CaptureScope {
+ public:
+  CaptureScope()
+      : previous_out_(std::cout.rdbuf(&out_)),
+        previous_err_(std::cerr.rdbuf(&err_)),
+        previous_log_(std::clog.rdbuf(&err_)) {}
+  ~CaptureScope() {
+    std::cout.rdbuf(previous_out_);
+    std::cerr.rdbuf(previous_err_);
+    std::clog.rdbuf(previous_log_);
+  }
+  CaptureScope(const CaptureScope&) = delete;
+  CaptureScope& operator=(const CaptureScope&) = delete;
+  std::string TakeOut() { return out_.Take(); }
+  std::string TakeErr() { return err_.Take(); }
+
+ private:
+  CaptureBuffer out_, err_;
+  std::streambuf* previous_out_;
+  std::streambuf* previous_err_;
+  std::streambuf* previous_log_;
+};
+
+// Progress lines for a Python callable (called with the GIL held, from the reporting thread).
+// The first exception it raises is kept (and re-raised after the run); later lines are dropped.
+ProgressSink PythonProgressSink(py::object callback, std::shared_ptr<py::object> error) {
+  return [callback = std::move(callback), error](const ProgressEvent& e) {
+    py::gil_scoped_acquire gil;
+    if (*error) return;
+    try {
+      py::dict d;
+      d["label"] = e.label;
+      d["done"] = e.done;
+      d["total"] = e.total;
+      d["fraction"] =
+          e.total > 0 ? static_cast<double>(e.done) / static_cast<double>(e.total) : 1.0;
+      d["status"] = e.status;
+      d["elapsed"] = e.elapsed_seconds;
+      d["eta"] = e.eta_seconds;
+      d["final"] = e.final_line;
+      callback(d);
+    } catch (py::error_already_set& failure) {
+      *error = failure.value();
+    }
+  };
+}
+
+// Returns {exit_status, stop_signal, stdout text, stderr text}.
+py::tuple Run(const std::vector<std::string>& args, py::object progress) {
   int status = 0;
+  std::string out, err;
+  auto progress_error = std::make_shared<py::object>();
   {
     StopSignalScope signals;
-    py::gil_scoped_release release;
-    status = cli::RunCommand(args);
-    std::cout.flush();
+    CaptureScope capture;
+    ProgressSink sink;
+    if (!progress.is_none()) sink = PythonProgressSink(progress, progress_error);
+    const bool with_sink = static_cast<bool>(sink);
+    ProgressSink installed;  // taken back after the run, released with the GIL held
+    {
+      py::gil_scoped_release release;
+      if (with_sink) SetProgressSink(std::move(sink));
+      try {
+        status = cli::RunCommand(args);
+      } catch (...) {
+        if (with_sink) installed = SetProgressSink({});  // the runs are over
+        throw;
+      }
+      if (with_sink) installed = SetProgressSink({});
+      std::cout.flush();
+    }
+    out = capture.TakeOut();
+    err = capture.TakeErr();
+  }
+  if (*progress_error) {
+    py::object e = *progress_error;
+    PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(e.ptr())), e.ptr());
+    throw py::error_already_set();
   }
   const int stop_signal = experiment::StopRequested() ? experiment::StopExitStatus() - 128 : 0;
   experiment::ClearStopRequest();
-  return py::make_tuple(status, stop_signal);
+  return py::make_tuple(status, stop_signal, out, err);
 }
 
 py::dict Report(const std::vector<std::string>& dirs, const std::string& against, bool plots,
@@ -114,29 +218,7 @@ class PyAgent {
     }
     const Json config = LoadYamlFile(config_path);
     const Json experiment = LoadYamlFile(experiment_path.string());
-    if (experiment.value("kind", std::string("curriculum")) != "curriculum") {
-      throw py::value_error("load_agent: '" + run_dir + "' is a " +
-                            experiment.value("kind", std::string()) +
-                            " run; load_agent reloads curriculum agents");
-    }
-    method_ = config.at("method").get<std::string>();
-    if (lifelong::IsSingleTaskExpert(method_)) {
-      throw py::value_error("load_agent: '" + method_ +
-                            "' trains a fresh expert per task and keeps no agent for the whole "
-                            "curriculum; load a run of a lifelong method");
-    }
-    const int label_dim = config.value("label_dim", 0);
-    tasks_ = lifelong::ParseTasks(experiment.at("tasks"), cli::ConfigRoot(), label_dim);
-    auto probe = env::MakeEnvironment(tasks_[0].env, tasks_[0].env_config);
-    lifelong::AgentContext context;
-    context.observation_space = probe->observation_space();
-    context.action_space = probe->action_space();
-    context.num_tasks = static_cast<int>(tasks_.size());
-    context.label_dim = label_dim;
-    context.seed = config.at("seed").get<uint64_t>();
-    context.threads = 1;
-    observation_space_ = context.observation_space;
-    action_space_ = context.action_space;
+    Build(config, experiment);
     const auto snapshot = experiment::RunCheckpoint(run_dir).Load();
     if (!snapshot) throw py::value_error("load_agent: '" + run_dir + "' holds no checkpoint");
     if (!snapshot->state.value("has_agent", false)) {
@@ -144,15 +226,25 @@ class PyAgent {
                             "' holds no trained agent (the run stopped before its first task "
                             "ended)");
     }
-    agent_ = lifelong::MethodRegistry::Global()
-                 .Get(method_, "method")
-                 .factory(config.at("method_config"), context);
     agent_->Load(snapshot->dir + "/agent");
     completed_tasks_ = snapshot->state.value("next_task", 0);
   }
 
+  // Unpickling: the run's config and experiment trees and the agent saved into `agent_dir`.
+  PyAgent(const std::string& run_dir, py::handle config, py::handle experiment,
+          const std::string& agent_dir, int completed_tasks)
+      : run_dir_(run_dir), completed_tasks_(completed_tasks) {
+    Build(ToJson(config, "config"), ToJson(experiment, "experiment"));
+    agent_->Load(agent_dir);
+  }
+
+  // For pickling: the trees the agent was built from, and its saved files.
+  py::object config_tree() const { return FromJson(config_); }
+  py::object experiment_tree() const { return FromJson(experiment_); }
+  void SaveAgent(const std::string& dir) const { agent_->Save(dir); }
+
   // `observations`: one observation (the space's shape) or a batch (B, *shape).
-  py::object Act(py::handle observations, int task, bool greedy) {
+  py::object Act(py::handle observations, py::handle task, bool greedy) {
     int batch = 0;
     const py::array obs = Observations(observations, &batch);
     Select(task);
@@ -173,7 +265,7 @@ class PyAgent {
     return actions;
   }
 
-  py::array_t<float> ActionProbabilities(py::handle observation, int task) {
+  py::array_t<float> ActionProbabilities(py::handle observation, py::handle task) {
     int batch = 0;
     const py::array obs = Observations(observation, &batch);
     if (batch != 1 || !single_) {
@@ -202,13 +294,64 @@ class PyAgent {
   py::object analysis() const { return FromJson(agent_->Analysis()); }
 
  private:
-  void Select(int task) {
-    if (task < 0 || task >= static_cast<int>(tasks_.size())) {
-      throw py::value_error("task " + std::to_string(task) + " is outside the curriculum's " +
-                            std::to_string(tasks_.size()) + " tasks (0.." +
-                            std::to_string(tasks_.size() - 1) + ")");
+  void Build(const Json& config, const Json& experiment) {
+    config_ = config;
+    experiment_ = experiment;
+    if (experiment.value("kind", std::string("curriculum")) != "curriculum") {
+      throw py::value_error("load_agent: '" + run_dir_ + "' is a " +
+                            experiment.value("kind", std::string()) +
+                            " run; load_agent reloads curriculum agents");
     }
-    agent_->SelectTask(lifelong::TaskId{task, tasks_[static_cast<size_t>(task)].label});
+    method_ = config.at("method").get<std::string>();
+    if (lifelong::IsSingleTaskExpert(method_)) {
+      throw py::value_error("load_agent: '" + method_ +
+                            "' trains a fresh expert per task and keeps no agent for the whole "
+                            "curriculum; load a run of a lifelong method");
+    }
+    const int label_dim = config.value("label_dim", 0);
+    tasks_ = lifelong::ParseTasks(experiment.at("tasks"), cli::ConfigRoot(), label_dim);
+    auto probe = env::MakeEnvironment(tasks_[0].env, tasks_[0].env_config);
+    lifelong::AgentContext context;
+    context.observation_space = probe->observation_space();
+    context.action_space = probe->action_space();
+    context.num_tasks = static_cast<int>(tasks_.size());
+    context.label_dim = label_dim;
+    context.seed = config.at("seed").get<uint64_t>();
+    context.threads = 1;
+    observation_space_ = context.observation_space;
+    action_space_ = context.action_space;
+    agent_ = lifelong::MethodRegistry::Global()
+                 .Get(method_, "method")
+                 .factory(config.at("method_config"), context);
+  }
+
+  // `task`: the curriculum index; may be left out (None) only when there is one task.
+  void Select(py::handle task) {
+    const auto count = static_cast<int>(tasks_.size());
+    int index = 0;
+    if (task.is_none()) {
+      if (count > 1) {
+        throw py::value_error("this " + method_ + " agent was trained on " + std::to_string(count) +
+                              " tasks; say which one with task= (0.." + std::to_string(count - 1) +
+                              ")");
+      }
+    } else {
+      if (PyBool_Check(task.ptr()) || PyFloat_Check(task.ptr()) ||
+          !py::hasattr(task, "__index__")) {
+        throw py::type_error("task must be an integer index, got " +
+                             py::repr(task).cast<std::string>());
+      }
+      const py::int_ value(py::reinterpret_steal<py::object>(PyNumber_Index(task.ptr())));
+      const long long v = PyLong_AsLongLong(value.ptr());
+      if (PyErr_Occurred() || v < 0 || v >= count) {
+        PyErr_Clear();
+        throw py::value_error("task " + py::repr(task).cast<std::string>() +
+                              " is outside the curriculum's " + std::to_string(count) +
+                              " tasks (0.." + std::to_string(count - 1) + ")");
+      }
+      index = static_cast<int>(v);
+    }
+    agent_->SelectTask(lifelong::TaskId{index, tasks_[static_cast<size_t>(index)].label});
   }
 
   py::array Observations(py::handle observations, int* batch) {
@@ -254,6 +397,7 @@ class PyAgent {
   }
 
   std::string run_dir_;
+  Json config_, experiment_;
   std::string method_;
   std::vector<lifelong::TaskSpec> tasks_;
   env::Space observation_space_;
@@ -266,18 +410,25 @@ class PyAgent {
 }  // namespace
 
 void BindRuns(py::module_& m) {
-  m.def("_run", &Run, py::arg("args"),
-        "Runs `neuromod run <args>`; returns (exit status, stop signal or 0).");
+  m.def("_run", &Run, py::arg("args"), py::arg("progress") = py::none(),
+        "Runs `neuromod run <args>` printing nothing; returns (exit status, stop signal or 0, "
+        "what it would print on stdout, on stderr); progress lines go to `progress(dict)`.");
   m.def("_report", &Report, py::arg("dirs"), py::arg("against") = "", py::arg("plots") = true,
         py::arg("options") = py::none());
   m.def("_experiment_names", [] { return experiment::ExperimentRegistry::Global().Names(); });
   m.def("_method_names", [] { return lifelong::MethodRegistry::Global().Names(); });
   py::class_<PyAgent>(m, "_Agent", py::dynamic_attr())
       .def(py::init<const std::string&>(), py::arg("run_dir"))
-      .def("act", &PyAgent::Act, py::arg("obs"), py::kw_only(), py::arg("task") = 0,
+      .def(py::init<const std::string&, py::handle, py::handle, const std::string&, int>(),
+           py::arg("run_dir"), py::arg("config"), py::arg("experiment"), py::arg("agent_dir"),
+           py::arg("completed_tasks"))
+      .def("act", &PyAgent::Act, py::arg("obs"), py::kw_only(), py::arg("task") = py::none(),
            py::arg("greedy") = true)
       .def("action_probabilities", &PyAgent::ActionProbabilities, py::arg("obs"), py::kw_only(),
-           py::arg("task") = 0)
+           py::arg("task") = py::none())
+      .def("_save_agent", &PyAgent::SaveAgent, py::arg("dir"))
+      .def_property_readonly("_config", &PyAgent::config_tree)
+      .def_property_readonly("_experiment", &PyAgent::experiment_tree)
       .def("analysis", &PyAgent::analysis)
       .def_property_readonly("method", &PyAgent::method)
       .def_property_readonly("run_dir", &PyAgent::run_dir)

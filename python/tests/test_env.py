@@ -66,7 +66,7 @@ def test_gymnasium_contract(name):
     assert obs.dtype == env.observation_space.dtype
     assert obs.shape == env.observation_space.shape
     assert env.observation_space.contains(obs)
-    assert env.unwrapped is env and env.spec.id == name
+    assert env.unwrapped is env and env.spec.id == f"neuromod/{name}-v0"
     trajectory = []
     for a in action_sequence(env, 200, seed=1):
         assert env.action_space.contains(a)
@@ -171,13 +171,13 @@ def test_bad_actions_raise_clear_errors():
 
 def test_vector_env_matches_single_envs_and_auto_resets():
     n, seed = 5, 11
-    venv = neuromod.VectorEnv("ctgraph", n, depth=2)
+    venv = neuromod.VectorEnv("ctgraph", n, depth=2, autoreset_mode="same_step")
     singles = [neuromod.make("ctgraph", depth=2) for _ in range(n)]
     obs, _ = venv.reset(seed=seed)
     assert obs.shape == (n, 12, 12) and obs.dtype == np.uint8
     assert venv.observation_space.shape == (n, 12, 12)
     for i, e in enumerate(singles):
-        o, _ = e.reset(seed=neuromod._neuromod.derive_seed(seed, i))
+        o, _ = e.reset(seed=seed + i)  # Gymnasium's rule: copy i gets seed + i
         assert o.tobytes() == obs[i].tobytes()
     rng = np.random.default_rng(0)
     ended = 0
@@ -191,8 +191,8 @@ def test_vector_env_matches_single_envs_and_auto_resets():
             assert (r, te, tr) == (rewards[i], terminated[i], truncated[i])
             if te or tr:
                 ended += 1
-                assert infos["_final_observation"][i]
-                assert infos["final_observation"][i].tobytes() == o.tobytes()
+                assert infos["_final_obs"][i]
+                assert infos["final_obs"][i].tobytes() == o.tobytes()
                 o, _ = e.reset()  # same-step auto-reset continues the copy's stream
             assert o.tobytes() == obs[i].tobytes()
     assert ended > 0

@@ -1,8 +1,11 @@
 """run + report + load_agent on a short CT8 run: the CLI's outputs, the report as data, a
 reloaded agent acting per task, bad input, and a clean Ctrl-C stop followed by resume."""
 
+import contextlib
+import io
 import json
 import os
+import pickle
 import signal
 import subprocess
 import threading
@@ -86,6 +89,66 @@ def test_load_agent_acts_per_task(ct8_run):
         agent.act(np.zeros((5, 5), np.uint8))
     with pytest.raises(TypeError, match="cannot be read"):
         agent.act(np.zeros((12, 12), np.float32))
+
+
+def test_agent_needs_a_task_and_pickles(ct8_run):
+    out, _ = ct8_run
+    agent = neuromod.load_agent(out / "mask-blc" / "seed0")
+    obs, _ = neuromod.make("ctgraph", config="ctgraph/d3_imgseed1_pomdp_wait.yaml").reset(seed=0)
+    with pytest.raises(ValueError, match="trained on 8 tasks; say which one with task="):
+        agent.act(obs)
+    with pytest.raises(ValueError, match="task="):
+        agent.action_probabilities(obs)
+    with pytest.raises(TypeError, match="integer"):
+        agent.act(obs, task=1.0)
+    clone = pickle.loads(pickle.dumps(agent))
+    assert clone.method == agent.method and clone.task_names == agent.task_names
+    assert clone.completed_tasks == agent.completed_tasks
+    for task in range(8):
+        assert np.array_equal(clone.action_probabilities(obs, task=task),
+                              agent.action_probabilities(obs, task=task))
+
+
+TWO_TASKS = {"tasks": [{"env": "ctgraph", "set": {"goal": g}, "label": g} for g in range(2)],
+             "label_dim": 2, "analysis_task": -1, "eval_interval": 1, "eval_episodes": 2}
+
+
+def test_quiet_run_prints_nothing_from_cpp(capfd, tmp_path):
+    result = neuromod.run("ct8", methods=["ppo"], seed=0, steps_per_task=512, threads=1,
+                          overrides=TWO_TASKS, out=tmp_path / "quiet")
+    captured = capfd.readouterr()  # the process's file descriptors 1 and 2
+    assert captured.out == "" and captured.err == ""
+    assert result["runs"][0]["status"] == "completed"
+    assert result["output"] == (tmp_path / "quiet" / "report.md").read_text()
+    assert "| ppo |" in result["output"]
+
+
+def test_loud_run_goes_through_python_streams_and_the_progress_callback(capfd, tmp_path):
+    lines = []
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        result = neuromod.run("ct8", methods=["ppo"], seed=0, steps_per_task=512, threads=1,
+                              overrides=TWO_TASKS, out=tmp_path / "loud", quiet=False,
+                              progress=lines.append)
+    captured = capfd.readouterr()
+    assert captured.out == "" and captured.err == ""  # nothing bypassed Python's streams
+    assert stdout.getvalue() == result["output"] and "| ppo |" in stdout.getvalue()
+    assert lines and lines[-1]["final"] and lines[-1]["fraction"] == pytest.approx(1.0)
+    assert {"label", "done", "total", "status", "elapsed", "eta"} <= set(lines[0])
+    # Without a callback, quiet=False writes plain progress lines to sys.stderr.
+    stderr = io.StringIO()
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(stderr):
+        neuromod.run("ct8", methods=["ppo"], seed=0, steps_per_task=512, threads=1,
+                     overrides=TWO_TASKS, out=tmp_path / "loud2", quiet=False)
+    assert "100.0%" in stderr.getvalue()
+    assert capfd.readouterr().err == ""
+
+    def broken(line):
+        raise KeyError("from the callback")
+
+    with pytest.raises(KeyError, match="from the callback"):
+        neuromod.run("ct8", methods=["ppo"], seed=0, steps_per_task=512, threads=1,
+                     overrides=TWO_TASKS, out=tmp_path / "broken", progress=broken)
 
 
 def test_bad_input_raises_before_anything_is_written(tmp_path, ct8_run):

@@ -3,9 +3,24 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <mutex>
+#include <utility>
 
 namespace neuromod {
 namespace {
+std::mutex& SinkMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+ProgressSink& Sink() {
+  static ProgressSink sink;
+  return sink;
+}
+bool HasSink() {
+  const std::lock_guard<std::mutex> lock(SinkMutex());
+  return static_cast<bool>(Sink());
+}
+
 std::string FormatSeconds(double s) {
   char buf[32];
   const int total = static_cast<int>(s + 0.5);
@@ -18,10 +33,15 @@ std::string FormatSeconds(double s) {
 }
 }  // namespace
 
+ProgressSink SetProgressSink(ProgressSink sink) {
+  const std::lock_guard<std::mutex> lock(SinkMutex());
+  return std::exchange(Sink(), std::move(sink));
+}
+
 bool Progress::StderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }
 
 Progress::Progress(std::string label, int64_t total, bool quiet)
-    : label_(std::move(label)), total_(total), quiet_(quiet), tty_(StderrIsTty()) {
+    : label_(std::move(label)), total_(total), quiet_(quiet), tty_(StderrIsTty() && !HasSink()) {
   start_ = last_print_ = std::chrono::steady_clock::now();
 }
 
@@ -34,7 +54,7 @@ void Progress::Update(int64_t done, const std::string& status) {
   status_ = status;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();
-  if (since >= (tty_ ? 0.2 : 5.0)) {
+  if (since >= (tty_ ? 0.2 : HasSink() ? 1.0 : 5.0)) {
     last_print_ = now;
     Print(false);
   }
@@ -53,6 +73,13 @@ void Progress::Print(bool final_line) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double fraction = total_ > 0 ? static_cast<double>(done_) / static_cast<double>(total_) : 1;
   const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+  {
+    const std::lock_guard<std::mutex> lock(SinkMutex());
+    if (Sink()) {
+      Sink()({label_, done_, total_, status_, elapsed, eta, final_line});
+      return;
+    }
+  }
   if (tty_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);
