@@ -119,7 +119,8 @@ def test_quiet_run_prints_nothing_from_cpp(capfd, tmp_path):
     captured = capfd.readouterr()  # the process's file descriptors 1 and 2
     assert captured.out == "" and captured.err == ""
     assert result["runs"][0]["status"] == "completed"
-    assert result["output"] == (tmp_path / "quiet" / "report.md").read_text()
+    # The report the CLI prints: report.md, then the list of figures.
+    assert result["output"].startswith((tmp_path / "quiet" / "report.md").read_text().rstrip())
     assert "| ppo |" in result["output"]
 
 
