@@ -76,6 +76,9 @@ def main():
         for copy in (True, False):
             venv = neuromod.VectorEnv(name, 64, copy=copy, **flags)
             rows.append((f"{name} VectorEnv x64 copy={copy}", best(vector, venv, s, n)))
+        venv = neuromod.VectorEnv(name, 64, copy=False, state_infos=False, **flags)
+        rows.append((f"{name} VectorEnv x64 copy=False state_infos=False",
+                     best(vector, venv, s, n)))
     rows.append(("pure-Python chain env, same loop", best(single, PythonChain(), s, 2)))
     try:
         import gymnasium  # noqa: PLC0415

@@ -327,13 +327,14 @@ class VectorEnv(_neuromod._VectorEnv, *_VectorEnvBase):
     `reset()` continues every copy's stream (copies never reset draw an OS seed, or
     `default_seed + i`); `options={"reset_mask": mask}` resets only those copies. `infos["state"]`
     (object array) and `infos["_state"]` hold each copy's info, as SyncVectorEnv merges them.
+    `state_infos=False` leaves those out (SyncVectorEnv's infos no longer match; fastest).
     Arrays: obs of the C++ dtype, rewards float64, flags bool; with `copy=False` they are
     read-only views of the C++ buffers, overwritten by the next step (fastest).
     """
 
     def __init__(self, name: str, num_envs: int, config=None, overrides: dict | None = None,
                  copy: bool = True, autoreset_mode="next_step", render_mode: str | None = None,
-                 default_seed: int | None = None, **flags):
+                 default_seed: int | None = None, state_infos: bool = True, **flags):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise TypeError(f"num_envs must be an integer, got {num_envs!r}")
         mode, cpp_mode = _autoreset_mode(autoreset_mode)
@@ -341,7 +342,7 @@ class VectorEnv(_neuromod._VectorEnv, *_VectorEnvBase):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         resolved = resolve_config(name, config, overrides, **flags)
         _neuromod._VectorEnv.__init__(self, name, int(num_envs), resolved, bool(copy), cpp_mode,
-                                      default_seed)
+                                      default_seed, bool(state_infos))
         self.name = name
         self.config = _deep_copy(resolved)
         self.metadata = {**METADATA, "autoreset_mode": mode}
@@ -358,7 +359,7 @@ class VectorEnv(_neuromod._VectorEnv, *_VectorEnvBase):
             spec_kwargs["overrides"] = overrides
         self.spec = make_spec(name, spec_kwargs)
         self._init_args = (name, int(num_envs), _deep_copy(config), _deep_copy(overrides),
-                           bool(copy), cpp_mode, render_mode, default_seed,
+                           bool(copy), cpp_mode, render_mode, default_seed, bool(state_infos),
                            dict(flags))
         self._np_random, self._np_random_seed = None, None
 
@@ -446,9 +447,10 @@ class VectorEnv(_neuromod._VectorEnv, *_VectorEnvBase):
 
 
 def _restore_vector_env(init_args, state, rng, closed, spec) -> VectorEnv:
-    (name, num_envs, config, overrides, copy, mode, render_mode, default_seed, flags) = init_args
+    (name, num_envs, config, overrides, copy, mode, render_mode, default_seed, state_infos,
+     flags) = init_args
     venv = VectorEnv(name, num_envs, config, overrides, copy, mode, render_mode, default_seed,
-                     **flags)
+                     state_infos, **flags)
     venv._restore_pickle_state(state)
     venv._np_random, venv._np_random_seed = rng
     venv.closed = closed

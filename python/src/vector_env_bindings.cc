@@ -43,8 +43,8 @@ class InternedNames {
 class PyVectorEnv {
  public:
   PyVectorEnv(const std::string& name, int num_envs, py::handle config, bool copy,
-              const std::string& autoreset, py::handle default_seed)
-      : copy_(copy) {
+              const std::string& autoreset, py::handle default_seed, bool states)
+      : copy_(copy), states_(states) {
     if (num_envs < 1) {
       throw py::value_error("num_envs must be at least 1, got " + std::to_string(num_envs));
     }
@@ -321,6 +321,7 @@ class PyVectorEnv {
   // infos["state"] (an object array) and infos["_state"] for the copies in `mask` that name a
   // state, as SyncVectorEnv merges the copies' {"state": ...} infos.
   void AddStates(py::dict& infos, const std::vector<uint8_t>& mask) {
+    if (!states_) return;
     const auto n = envs_.size();
     std::vector<PyObject*> states(n, nullptr);
     bool any = false;
@@ -406,6 +407,7 @@ class PyVectorEnv {
   std::vector<std::unique_ptr<env::Environment>> envs_;
   size_t obs_bytes_ = 0;
   bool copy_ = true;
+  bool states_ = true;  // per-copy `state` infos (state_infos=False drops them: fastest)
   bool same_step_ = false;
   std::optional<uint64_t> default_seed_;
   // The C++ buffers (addresses never change, so copy=False views stay valid).
@@ -448,11 +450,11 @@ PyMethodDef kVectorEnvStep = {
 void BindVectorEnv(py::module_& m) {
   auto vector_class =
       py::class_<PyVectorEnv>(m, "_VectorEnv", py::dynamic_attr())
-          .def(
-              py::init<const std::string&, int, py::handle, bool, const std::string&, py::handle>(),
-              py::arg("name"), py::arg("num_envs"), py::arg("config") = py::none(),
-              py::arg("copy") = true, py::arg("autoreset_mode") = "next_step",
-              py::arg("default_seed") = py::none())
+          .def(py::init<const std::string&, int, py::handle, bool, const std::string&, py::handle,
+                        bool>(),
+               py::arg("name"), py::arg("num_envs"), py::arg("config") = py::none(),
+               py::arg("copy") = true, py::arg("autoreset_mode") = "next_step",
+               py::arg("default_seed") = py::none(), py::arg("state_infos") = true)
           .def("reset", &PyVectorEnv::Reset, py::kw_only(), py::arg("seed") = py::none(),
                py::arg("options") = py::none())
           .def("render", &PyVectorEnv::Render)

@@ -242,3 +242,10 @@ def test_vector_env_pickles_with_its_autoreset_state():
             a, b = venv.step(actions), clone.step(actions)
             for x, y in zip(a[:4], b[:4]):
                 assert np.array_equal(x, y)
+
+
+def test_state_infos_can_be_left_out():
+    venv = neuromod.VectorEnv("ctgraph", 2, state_infos=False)
+    _, infos = venv.reset(seed=0)
+    assert infos == {} and venv.step(np.array([1, 1]))[4] == {}
+    assert "state" in neuromod.VectorEnv("ctgraph", 2).reset(seed=0)[1]
