@@ -336,6 +336,7 @@ class VectorEnv(_neuromod._VectorEnv, *_VectorEnvBase):
                  copy: bool = True, autoreset_mode="next_step", render_mode: str | None = None,
                  default_seed: int | None = None, state_infos: bool = True, **flags):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+            # (not int(): 2.5 would be truncated to 2 copies)
             raise TypeError(f"num_envs must be an integer, got {num_envs!r}")
         mode, cpp_mode = _autoreset_mode(autoreset_mode)
         if render_mode not in (None, "rgb_array"):

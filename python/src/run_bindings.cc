@@ -309,6 +309,11 @@ class PyAgent {
                             "curriculum; load a run of a lifelong method");
     }
     const int label_dim = config.value("label_dim", 0);
+    if (!experiment.contains("tasks") || !experiment["tasks"].is_array() ||
+        experiment["tasks"].empty()) {
+      throw py::value_error("load_agent: " + run_dir_ +
+                            ": the experiment's key 'tasks' is not a non-empty list of tasks");
+    }
     tasks_ = lifelong::ParseTasks(experiment.at("tasks"), cli::ConfigRoot(), label_dim);
     auto probe = env::MakeEnvironment(tasks_[0].env, tasks_[0].env_config);
     lifelong::AgentContext context;
