@@ -8,7 +8,8 @@ EvaluationResult EvaluateIndividual(const Phenotype& phenotype, TaskEnvironment&
                                     const std::vector<Trial>& schedule, int episodes,
                                     const InputTable& inputs, const EvaluationOptions& options,
                                     uint64_t seed, Network& network,
-                                    std::vector<uint16_t>* observed, StepObserver* observer) {
+                                    std::vector<uint16_t>* observed, StepObserver* observer,
+                                    NoiseSource* noise_source) {
   NEUROMOD_CHECK(inputs.num_inputs == phenotype.num_inputs, "input table of ", inputs.num_inputs,
                  " for a network of ", phenotype.num_inputs, " inputs");
   EvaluationResult result;
@@ -31,12 +32,15 @@ EvaluationResult EvaluateIndividual(const Phenotype& phenotype, TaskEnvironment&
                                                 options.max_episode_steps, " steps"));
         }
         if (observed != nullptr) observed->push_back(static_cast<uint16_t>(id));
-        const float y = network.Step(inputs.row(id), options.passes, options.noise, rng);
-        const TaskStep s = env.Step(DiscreteAction(y));
+        const double y = noise_source != nullptr
+                             ? network.Step(inputs.row(id), options.passes, *noise_source)
+                             : network.Step(inputs.row(id), options.passes, options.noise, rng);
+        const int64_t action = DiscreteAction(y);
+        const TaskStep s = env.Step(action);
         episode_reward += s.reward;
         ++result.steps;
         if (observer != nullptr) {
-          observer->OnStep(static_cast<int>(t), e, step, id, network, s.reward);
+          observer->OnStep(static_cast<int>(t), e, step, id, y, action, network, s.reward);
         }
         if (s.done) break;
         id = s.observation;

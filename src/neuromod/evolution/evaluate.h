@@ -24,6 +24,9 @@ struct EvaluationOptions {
   int passes = 5;                // synchronous passes per environment step (CT-graph 5, T-maze 3)
   float noise = 0.001f;          // transmission noise ν
   int max_episode_steps = 1000;  // safety bound; the shipped environments end far earlier
+  // Arithmetic of the networks the evolution loop builds (network.h; kReference: the authors'
+  // float64 activations, several times slower).
+  Precision precision = Precision::kFloat;
 };
 
 // Row `id` (num_inputs floats) is the network input for observation id.
@@ -44,18 +47,21 @@ struct EvaluationResult {
 // Optional per-step record for analysis (Figs. 3.7, 3.8): called after each network step.
 struct StepObserver {
   virtual ~StepObserver() = default;
-  virtual void OnStep(int trial, int episode, int step, int observation, const Network& net,
-                      double reward) = 0;
+  // `y` is the network's noisy output, `action` the action it mapped to.
+  virtual void OnStep(int trial, int episode, int step, int observation, double y, int64_t action,
+                      const Network& net, double reward) = 0;
 };
 
-// Evaluates `phenotype` on `schedule`. Trial t draws its noise from Rng(DeriveSeed(seed, t)).
+// Evaluates `phenotype` on `schedule`. Trial t draws its noise from Rng(DeriveSeed(seed, t)), or
+// every noise value comes from `noise_source` if one is given (tests: the reference's stream).
 // Observation ids acted on are appended to `observed` (if given), in order.
 EvaluationResult EvaluateIndividual(const Phenotype& phenotype, TaskEnvironment& env,
                                     const std::vector<Trial>& schedule, int episodes,
                                     const InputTable& inputs, const EvaluationOptions& options,
                                     uint64_t seed, Network& network,
                                     std::vector<uint16_t>* observed = nullptr,
-                                    StepObserver* observer = nullptr);
+                                    StepObserver* observer = nullptr,
+                                    NoiseSource* noise_source = nullptr);
 
 }  // namespace neuromod::evolution
 

@@ -64,7 +64,7 @@ Evolution::Evolution(const EvolutionOptions& options, std::string env_name, Json
   }
   for (int w = 0; w < pool_.size(); ++w) {
     envs_.push_back(MakeTaskEnvironment(env_name, env_config));
-    networks_.emplace_back(64);
+    networks_.emplace_back(64, options_.evaluation.precision);
   }
   if (envs_[0]->num_goals() != options_.schedule.num_goals) {
     throw UsageError(internal::Concat("evolution: the schedule has ", options_.schedule.num_goals,

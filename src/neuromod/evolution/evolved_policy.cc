@@ -47,7 +47,7 @@ void EvolvedPolicy::Act(std::span<const std::byte> observations, int batch, env:
     const auto n = static_cast<size_t>(latent);
     LatentToInput(std::span<const float>(latents_).subspan(offset, n),
                   std::span<float>(inputs_).subspan(offset, n));
-    const float y =
+    const double y =
         networks_[static_cast<size_t>(r)].Step(inputs_.data() + offset, passes_, noise_, rng_);
     actions.discrete[static_cast<size_t>(r)] = DiscreteAction(y);
   }

@@ -16,7 +16,9 @@ void LatentToInput(std::span<const float> latent, std::span<float> input) {
     input[i] = latent[i] == 0.0f ? kEps : latent[i];
     max = std::max(max, input[i]);
   }
-  const float scale = max + kEps;
+  // numpy: a float32 maximum plus the Python float 1e−5 is a float64, cast back to float32 when it
+  // divides the float32 array (value-based casting).
+  const auto scale = static_cast<float>(static_cast<double>(max) + 1e-5);
   for (float& x : input) {
     const float z = x / scale;
     const float logit = std::log(z / (1.0f - z));

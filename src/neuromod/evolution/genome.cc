@@ -30,7 +30,8 @@ Genome ZeroGenome(int num_inputs, int num_outputs, int standard, int modulatory)
 Genome RandomInitialGenome(int num_inputs, int num_outputs, int standard, int modulatory,
                            double precision, Rng& rng) {
   Genome g = ZeroGenome(num_inputs, num_outputs, standard, modulatory);
-  for (double& gene : g.rule) gene = rng.Uniform(-1.0, 1.0);
+  // The reference's rule genes are a float32 array (np.random.uniform(...).astype(np.float32)).
+  for (double& gene : g.rule) gene = static_cast<float>(rng.Uniform(-1.0, 1.0));
   Mutate(g, precision, rng);
   return g;
 }
@@ -45,7 +46,12 @@ void Mutate(Genome& genome, double precision, Rng& rng) {
     gene = std::clamp(gene + MutationStep(rng.Uniform(-1.0, 1.0), precision), -1.0, 1.0);
   };
   for (double& gene : genome.weights) step(gene);
-  for (double& gene : genome.rule) step(gene);
+  // Rule genes stay float32 values, as in the reference (float32 array += float64 steps).
+  for (double& gene : genome.rule) {
+    const double u = rng.Uniform(-1.0, 1.0);
+    gene = std::clamp(static_cast<double>(static_cast<float>(gene + MutationStep(u, precision))),
+                      -1.0, 1.0);
+  }
 }
 
 namespace {

@@ -67,7 +67,8 @@ Genome RandomInitialGenome(int num_inputs, int num_outputs, int standard, int mo
                            double precision, Rng& rng);
 
 // g += sign(u)·exp(−P·|u|) with u ~ U(−1, 1) for every weight gene (row-major order) then every
-// rule gene, each clipped to [−1, 1].
+// rule gene, each clipped to [−1, 1]; rule genes are rounded to float32 (the reference keeps them
+// in a float32 array), weight genes stay double (a float64 array there).
 void Mutate(Genome& genome, double precision, Rng& rng);
 // The mutation step for one uniform draw u in (−1, 1): sign(u)·exp(−P·|u|) (0 for u = 0).
 double MutationStep(double u, double precision);

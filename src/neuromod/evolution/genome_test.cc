@@ -48,7 +48,10 @@ TEST(Mutation, EveryGeneMovesByTheDrawnStepAndIsClipped) {
     EXPECT_DOUBLE_EQ(mutated.weights[i], expected);
   }
   for (size_t i = 0; i < g.rule.size(); ++i) {
-    EXPECT_DOUBLE_EQ(mutated.rule[i], MutationStep(replay.Uniform(-1.0, 1.0), 10.0));
+    // Rule genes are float32 values, as in the reference.
+    EXPECT_EQ(
+        mutated.rule[i],
+        static_cast<double>(static_cast<float>(MutationStep(replay.Uniform(-1.0, 1.0), 10.0))));
   }
   // Clipping: a +0.99 step from 0.95 ends at 1.
   Genome edge = g;

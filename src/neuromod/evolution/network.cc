@@ -160,17 +160,22 @@ NEUROMOD_CLONES void PassAnyBlocks(const KernelArgs& k, const float* in, const f
 float Tanh(float x) { return TanhV(Splat(x))[0]; }
 
 float PhenotypeWeight(double gene) {
-  const auto w = static_cast<float>(kMaxWeight * gene * gene * gene);
+  const auto w = static_cast<float>(kMaxWeight * (gene * gene * gene));
   return (w > -kWeightCut && w < kWeightCut) ? 0.0f : w;
 }
 
 float RuleCoefficient(double gene) {
-  const auto c = static_cast<float>(gene * gene * gene);
-  return (c > -kRuleCut && c < kRuleCut) ? 0.0f : c;
+  // The reference's rule genes are a float32 array, cubed in float32 (numpy's powf loop), and
+  // compared with ±0.01 in float32.
+  const float c = std::pow(static_cast<float>(gene), 3.0f);
+  constexpr auto kCut = static_cast<float>(kRuleCut);
+  return (c > -kCut && c < kCut) ? 0.0f : c;
 }
 
 float LearningRate(double gene) {
-  const auto eta = static_cast<float>(kMaxLearningRate * gene * gene * gene);
+  // A float32 scalar raised to the power 3 is a float64 in numpy; 100·that, stored as float32.
+  const double g = static_cast<float>(gene);
+  const auto eta = static_cast<float>(kMaxLearningRate * std::pow(g, 3.0));
   return std::clamp(eta, static_cast<float>(-kMaxLearningRate),
                     static_cast<float>(kMaxLearningRate));
 }
@@ -215,7 +220,9 @@ Phenotype MakePhenotype(const Genome& genome, bool plasticity) {
   return p;
 }
 
-Network::Network(int max_rows) { Reserve(max_rows, (max_rows + kLanes - 1) / kLanes * kLanes); }
+Network::Network(int max_rows, Precision precision) : precision_(precision) {
+  Reserve(max_rows, (max_rows + kLanes - 1) / kLanes * kLanes);
+}
 
 void Network::Reserve(int rows, int stride) {
   const auto cells = static_cast<size_t>(rows) * static_cast<size_t>(stride);
@@ -228,6 +235,17 @@ void Network::Reserve(int rows, int stride) {
     noise_.resize(static_cast<size_t>(rows) + 1);
     scratch_.resize(3 * static_cast<size_t>(rows));
   }
+  if (precision_ == Precision::kReference) {
+    if (outputs_d_.size() < static_cast<size_t>(stride)) {
+      outputs_d_.resize(static_cast<size_t>(stride));
+      modulation_d_.resize(static_cast<size_t>(stride));
+    }
+    if (noise_d_.size() < static_cast<size_t>(rows) + 1) {
+      noise_d_.resize(static_cast<size_t>(rows) + 1);
+      pre_d_.resize(static_cast<size_t>(rows));
+      x_d_.resize(static_cast<size_t>(rows));
+    }
+  }
 }
 
 void Network::Reset(const Phenotype& phenotype) {
@@ -236,11 +254,18 @@ void Network::Reset(const Phenotype& phenotype) {
   std::copy(phenotype.weights.begin(), phenotype.weights.end(), weights_.begin());
   std::fill(outputs_.begin(), outputs_.end(), 0.0f);
   std::fill(modulation_.begin(), modulation_.end(), 0.0f);
+  std::fill(outputs_d_.begin(), outputs_d_.end(), 0.0);
+  std::fill(modulation_d_.begin(), modulation_d_.end(), 0.0);
 }
 
 void Network::Pass(const float* inputs, const float* noise) {
   NEUROMOD_CHECK(p_ != nullptr, "Network::Pass before Reset");
   const Phenotype& p = *p_;
+  if (precision_ == Precision::kReference) {
+    for (int j = 0; j < p.rows; ++j) noise_d_[static_cast<size_t>(j)] = noise[j];
+    PassReference(inputs, noise_d_.data());
+    return;
+  }
   const size_t rows = static_cast<size_t>(p.rows);
   const KernelArgs k{p.num_inputs,
                      p.rows,
@@ -269,7 +294,7 @@ void Network::Pass(const float* inputs, const float* noise) {
   }
 }
 
-float Network::Step(const float* inputs, int passes, float noise, Rng& rng) {
+double Network::Step(const float* inputs, int passes, float noise, Rng& rng) {
   const int rows = p_->rows;
   for (int i = 0; i < passes; ++i) {
     FillUniformNoise(rng, noise, noise_.data(), rows);
@@ -277,7 +302,80 @@ float Network::Step(const float* inputs, int passes, float noise, Rng& rng) {
   }
   float output_noise;
   FillUniformNoise(rng, noise, &output_noise, 1);
-  return outputs_[0] + output_noise;
+  if (precision_ == Precision::kReference) return outputs_d_[0] + static_cast<double>(output_noise);
+  return static_cast<double>(outputs_[0] + output_noise);
+}
+
+double Network::Step(const float* inputs, int passes, NoiseSource& noise) {
+  NEUROMOD_CHECK(p_ != nullptr, "Network::Step before Reset");
+  const int rows = p_->rows;
+  if (noise_d_.size() < static_cast<size_t>(rows) + 1)
+    noise_d_.resize(static_cast<size_t>(rows) + 1);
+  for (int i = 0; i < passes; ++i) {
+    noise.Fill(noise_d_.data(), rows);
+    if (precision_ == Precision::kReference) {
+      PassReference(inputs, noise_d_.data());
+    } else {
+      for (int j = 0; j < rows; ++j)
+        noise_[static_cast<size_t>(j)] = static_cast<float>(noise_d_[static_cast<size_t>(j)]);
+      Pass(inputs, noise_.data());
+    }
+  }
+  double output_noise;
+  noise.Fill(&output_noise, 1);
+  if (precision_ == Precision::kReference) return outputs_d_[0] + output_noise;
+  return static_cast<double>(outputs_[0] + static_cast<float>(output_noise));
+}
+
+// The reference's forward_pass and update_weights (core/agent.py, class Agent) in float64 with
+// float32 weight storage: x = [input, 1, o_prev] + noise; a_i = Σ_std W_ji·x_j, m_i = Σ_mod
+// W_ji·x_j; o = tanh(a/2); if plastic: mod = tanh(m/2), p = [input, 1, o_new], Δ_ji =
+// mod_i·(η·(((A·(p_j·o_i)) + B·p_j) + C·o_i) + D)) for standard rows j, W_ji = float32(W_ji + Δ_ji)
+// clipped to ±10, absent links back to 0.
+void Network::PassReference(const float* inputs, const double* noise) {
+  const Phenotype& p = *p_;
+  const int n_in = p.num_inputs, rows = p.rows, targets = p.targets;
+  const auto stride = static_cast<size_t>(p.stride);
+  double* pre = pre_d_.data();
+  double* x = x_d_.data();
+  double* o = outputs_d_.data();
+  double* mod = modulation_d_.data();
+  for (int j = 0; j < n_in; ++j) pre[j] = static_cast<double>(inputs[j]);
+  pre[n_in] = 1.0;
+  for (int j = n_in + 1; j < rows; ++j) pre[j] = o[j - n_in - 1];
+  for (int j = 0; j < rows; ++j) x[j] = pre[j] + noise[j];
+  // Every target reads o_prev (in x) before any o_new is written.
+  for (int i = 0; i < targets; ++i) {
+    double a = 0.0, m = 0.0;
+    for (int j = 0; j < rows; ++j) {
+      const double w = weights_[static_cast<size_t>(j) * stride + static_cast<size_t>(i)];
+      if (p.standard_source[static_cast<size_t>(j)] != 0.0f) {
+        a += x[j] * w;
+      } else {
+        m += x[j] * w;
+      }
+    }
+    o[i] = std::tanh(a / 2.0);
+    mod[i] = p.plastic ? std::tanh(m / 2.0) : 0.0;
+  }
+  if (p.plastic) {
+    for (int j = n_in + 1; j < rows; ++j) pre[j] = o[j - n_in - 1];
+    const double A = p.a, B = p.b, C = p.c, D = p.d, eta = p.eta;
+    for (int j = 0; j < rows; ++j) {
+      if (p.standard_source[static_cast<size_t>(j)] == 0.0f) continue;
+      for (int i = 0; i < targets; ++i) {
+        const size_t at = static_cast<size_t>(j) * stride + static_cast<size_t>(i);
+        const double delta = mod[i] * (eta * ((A * (pre[j] * o[i]) + B * pre[j]) + C * o[i] + D));
+        float w = static_cast<float>(static_cast<double>(weights_[at]) + delta);
+        w = std::clamp(w, -10.0f, 10.0f);
+        weights_[at] = p.active[at] != 0.0f ? w : 0.0f;
+      }
+    }
+  }
+  for (int i = 0; i < targets; ++i) {
+    outputs_[static_cast<size_t>(i)] = static_cast<float>(o[i]);
+    modulation_[static_cast<size_t>(i)] = static_cast<float>(mod[i]);
+  }
 }
 
 void FillUniformNoise(Rng& rng, float amplitude, float* out, int n) {

@@ -119,8 +119,12 @@ TEST(Network, WeightsAreClippedToTen) {
 
 TEST(Network, StepUsesPassesAndDiscretisesAtThirds) {
   EXPECT_EQ(DiscreteAction(0.34f), 2);
-  EXPECT_EQ(DiscreteAction(0.33f), 0);
-  EXPECT_EQ(DiscreteAction(-0.33f), 0);
+  // Compared in double like the reference's `output > 0.33`: 0.33 itself waits, the float 0.33f
+  // (0.33000001) is above it.
+  EXPECT_EQ(DiscreteAction(0.33), 0);
+  EXPECT_EQ(DiscreteAction(-0.33), 0);
+  EXPECT_EQ(DiscreteAction(0.33f), 2);
+  EXPECT_EQ(DiscreteAction(-0.33f), 1);
   EXPECT_EQ(DiscreteAction(-0.331f), 1);
   const Phenotype p = MakePhenotype(ThreeNeuronGenome());
   Network a(4), b(4);

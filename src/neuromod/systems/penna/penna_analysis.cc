@@ -29,7 +29,8 @@ class ActivationRecorder : public evolution::StepObserver {
   ActivationRecorder(const evolution::TaskEnvironment& env, int neurons)
       : env_(env), by_step_(static_cast<size_t>(neurons)), cue_(neurons), no_cue_(neurons) {}
 
-  void OnStep(int, int, int step, int, const evolution::Network& net, double reward) override {
+  void OnStep(int, int, int step, int, double, int64_t, const evolution::Network& net,
+              double reward) override {
     const auto out = net.outputs();
     if (step == 0) previous_state_.clear();
     for (size_t k = 0; k < by_step_.size() && k < out.size(); ++k) {
@@ -105,7 +106,7 @@ NetworkAnalysis AnalyseBestNetwork(const std::string& run_dir, const std::string
   const auto schedule = evolution::DrawSchedule(options.evolution.schedule, schedule_rng);
   auto env = evolution::MakeTaskEnvironment(options.env_name, options.env_config);
   ActivationRecorder recorder(*env, genome.targets());
-  evolution::Network network;
+  evolution::Network network(64, options.evolution.evaluation.precision);
   const auto result = evolution::EvaluateIndividual(
       phenotype, *env, schedule, e.episodes, run.evolution().inputs(), options.evolution.evaluation,
       DeriveSeed(seed, 1), network, nullptr, &recorder);

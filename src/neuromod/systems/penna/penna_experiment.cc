@@ -100,6 +100,10 @@ const Schema<PennaExperiment>& PennaExperimentSchema() {
                 AtLeast(0))
            .Add("passes", &E::passes, "synchronous network passes per environment step", AtLeast(1))
            .Add("noise", &E::noise, "transmission noise ν (uniform in ±ν)", InRange(0.0, 1.0))
+           .Add("precision", &E::precision,
+                "network arithmetic: float (float32, fast) or reference (float64 activations as "
+                "the authors' numpy code)",
+                OneOf({"float", "reference"}))
            .Add("plasticity", &E::plasticity, "neuromodulated Hebbian plasticity on")
            .AddSection("ga", &E::ga, GaSchema(), "genetic algorithm")
            .Add("buffer_factor", &E::buffer_factor,
@@ -210,6 +214,8 @@ PennaOptions ToPennaOptions(const PennaExperiment& e, uint64_t run_seed, int thr
                                             : evolution::SwitchRule::kCtGraph};
   v.evaluation.passes = e.passes;
   v.evaluation.noise = static_cast<float>(e.noise);
+  v.evaluation.precision =
+      e.precision == "reference" ? evolution::Precision::kReference : evolution::Precision::kFloat;
   v.plasticity = e.plasticity;
   v.buffer_factor = e.buffer_factor;
   v.train_extractor = e.train_extractor;

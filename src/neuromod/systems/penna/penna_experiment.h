@@ -39,6 +39,8 @@ struct PennaExperiment {
   int modulatory_neurons = 3;
   int passes = 5;
   double noise = 0.001;
+  // "float" (fast, float32) or "reference" (the authors' float64 activations; network.h).
+  std::string precision = "float";
   bool plasticity = true;
   // Genetic algorithm.
   evolution::GaOptions ga;  // population and neuron counts come from the keys above

@@ -1,0 +1,2 @@
+"""Stand-in for gym.envs."""
+from . import registration  # noqa: F401

@@ -1,0 +1,1 @@
+"""Stand-in for gym.error (nothing used)."""

@@ -1,0 +1,2 @@
+"""Stand-in for gym.utils."""
+from . import seeding  # noqa: F401

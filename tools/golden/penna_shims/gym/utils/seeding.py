@@ -1,0 +1,1 @@
+"""Stand-in for gym.utils.seeding (imported, not used)."""
