@@ -6,8 +6,8 @@ Prints, per implementation, the best and mean fitness per generation (mean and s
 deviation over seeds) at every `--every`-th generation as a markdown table, and draws both
 curves with ±1 sd bands into --plot.
 
-  /usr/bin/python3 tools/penna_ab_compare.py --reference /work/runs/penna/ref-* \
-      --ours /work/runs/penna/ours-p100-g30 --plot results/penna-ab/curves.png
+  /usr/bin/python3 tools/penna_ab_compare.py --reference runs/penna/ref-* \
+      --ours runs/penna/ours-p100-g30 --plot results/penna-ab/curves.png
 """
 import argparse
 import csv
