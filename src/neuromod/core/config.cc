@@ -95,6 +95,21 @@ void Walk(const Json& node, std::vector<std::string>& path,
                                level.empty() && prefix.empty() ? "" : "'", ": ", list));
     }
     if (!is_leaf && it.value().is_object()) Walk(it.value(), path, known, prefix);
+    if (!is_leaf && !it.value().is_object() && !it.value().is_null()) {
+      // A section (e.g. graph_shape, whose keys are graph_shape.depth, ...) given a scalar or a
+      // list: nothing would read it, so it is an error, not a silently ignored value.
+      std::set<std::string> valid;
+      for (const auto& k : known) {
+        if (k.size() > path.size() && std::equal(path.begin(), path.end(), k.begin())) {
+          valid.insert(k[path.size()]);
+        }
+      }
+      std::string list;
+      for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
+      throw ConfigError(Concat("config key '", prefix, JoinPath(path, path.size()), "': value ",
+                               ValueText(it.value()), " is ", TypeName(it.value()),
+                               "; expected a mapping with keys: ", list));
+    }
     path.pop_back();
   }
 }

@@ -71,6 +71,22 @@ TEST(Config, UnknownKeyNamesTheKeyAndListsValidOnes) {
   EXPECT_NE(nested.find("mode, rate"), std::string::npos) << nested;
 }
 
+TEST(Config, AScalarForASectionIsAnErrorNotIgnored) {
+  // `shape` only has sub-keys (shape.depth): a value given for it would be read by nothing.
+  const std::string e = ParseError(ParseYaml("shape: 5\n"));
+  EXPECT_NE(e.find("config key 'shape'"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a mapping with keys: depth"), std::string::npos) << e;
+  EXPECT_NE(ParseError(ParseYaml("inner: [1]\n")).find("'inner'"), std::string::npos);
+  EXPECT_EQ(ParseError(ParseYaml("shape: ~\n")), "");  // empty section: the defaults
+}
+
+TEST(ConfigYaml, InvalidUtf8IsRefused) {
+  EXPECT_THROW(ParseYaml("name: \"\xff\xfe\"\n"), ConfigError);
+  EXPECT_THROW(ParseYaml("name: \xc0\xaf\n"), ConfigError);      // overlong
+  EXPECT_THROW(ParseYaml("name: \xed\xa0\x80\n"), ConfigError);  // a surrogate
+  EXPECT_EQ(ParseYaml("name: \"d3:\xc3\xa9\"\n")["name"], "d3:\xc3\xa9");
+}
+
 TEST(Config, BadValuesNameKeyValueAndAllowedRange) {
   const std::string e = ParseError(ParseYaml("shape: {depth: 0}"));
   EXPECT_NE(e.find("'shape.depth'"), std::string::npos) << e;
