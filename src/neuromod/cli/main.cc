@@ -9,6 +9,7 @@
 
 #include "neuromod/cli/commands.h"
 #include "neuromod/core/error.h"
+#include "neuromod/core/json_file.h"
 
 namespace {
 
@@ -58,7 +59,9 @@ int main(int argc, char** argv) {
     std::cerr << "neuromod " << command << ": " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "neuromod " << command << ": error: " << e.what() << "\n";
+    // One line naming the problem: no nlohmann prefixes, LibTorch backtraces or raw
+    // filesystem_error text.
+    std::cerr << "neuromod " << command << ": error: " << neuromod::OneLine(e) << "\n";
     return 1;
   }
 }

@@ -6,6 +6,7 @@
 #include "neuromod/core/checksum.h"
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
+#include "neuromod/core/json_file.h"
 
 namespace neuromod::experiment {
 namespace fs = std::filesystem;
@@ -25,6 +26,16 @@ Json Manifest(const std::string& dir) {
   return files;
 }
 
+// A manifest entry names a file inside the checkpoint: relative, without "..".
+bool InsideCheckpoint(const std::string& rel) {
+  const fs::path p(rel);
+  if (rel.empty() || p.is_absolute()) return false;
+  for (const auto& part : p) {
+    if (part == "..") return false;
+  }
+  return true;
+}
+
 void Verify(const std::string& dir) {
   const std::string manifest_path = dir + "/" + kManifest;
   if (!fs::exists(manifest_path)) {
@@ -33,21 +44,28 @@ void Verify(const std::string& dir) {
   }
   Json manifest;
   try {
-    manifest = Json::parse(ReadFile(manifest_path));
-  } catch (const Json::exception& e) {
-    throw RuntimeFailure("checkpoint manifest " + manifest_path + " is not valid JSON");
+    manifest = ReadJsonFile(manifest_path);
+  } catch (const RuntimeFailure& e) {
+    throw RuntimeFailure(std::string("checkpoint manifest: ") + e.what());
   }
   if (!manifest.is_object() || !manifest.contains("files") || !manifest["files"].is_object()) {
     throw RuntimeFailure("checkpoint manifest " + manifest_path + " is malformed");
   }
   for (const auto& [rel, info] : manifest["files"].items()) {
-    const std::string file = dir + "/" + rel;
-    if (!fs::exists(file)) throw RuntimeFailure("checkpoint file " + file + " is missing");
-    if (!info.is_object() || !info.contains("size") || !info.contains("sha256")) {
+    if (!InsideCheckpoint(rel) || !info.is_object() || !info.contains("size") ||
+        !info["size"].is_number_unsigned() || !info.contains("sha256") ||
+        !info["sha256"].is_string()) {
       throw RuntimeFailure("checkpoint manifest " + manifest_path + " is malformed at '" + rel +
                            "'");
     }
-    if (fs::file_size(file) != info["size"].get<uint64_t>() ||
+    const std::string file = dir + "/" + rel;
+    std::error_code error;
+    if (!fs::exists(file, error)) throw RuntimeFailure("checkpoint file " + file + " is missing");
+    // A device or pipe in place of a payload file would be hashed forever.
+    if (!fs::is_regular_file(file, error)) {
+      throw RuntimeFailure("checkpoint file " + file + " is not a regular file");
+    }
+    if (fs::file_size(file, error) != info["size"].get<uint64_t>() || error ||
         Sha256OfFile(file) != info["sha256"].get<std::string>()) {
       throw RuntimeFailure("checkpoint file " + file +
                            " does not match its checksum (corrupted or edited); delete the run's "
@@ -98,9 +116,9 @@ std::optional<RunCheckpoint::Snapshot> RunCheckpoint::Load() const {
   Snapshot s;
   s.dir = dir;
   try {
-    s.state = Json::parse(ReadFile(file));
-  } catch (const Json::exception&) {
-    throw RuntimeFailure("checkpoint state " + file + " is not valid JSON");
+    s.state = ReadJsonFile(file);
+  } catch (const RuntimeFailure& e) {
+    throw RuntimeFailure(std::string("checkpoint state: ") + e.what());
   }
   if (!s.state.is_object()) throw RuntimeFailure("checkpoint state " + file + " is not an object");
   return s;

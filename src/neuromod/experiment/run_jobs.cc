@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <exception>
 
+#include "neuromod/core/json_file.h"
 #include "neuromod/core/parallel.h"
 #include "neuromod/core/progress.h"
 #include "neuromod/experiment/interrupt.h"
@@ -39,7 +40,7 @@ RunOutcomeLine RunOneJob(const RunJob& job, const JobFunction& run) {
     line.message = std::move(result.message);
   } catch (const std::exception& e) {
     line.status = RunStatus::kFailed;
-    line.message = e.what();
+    line.message = OneLine(e);  // one line naming the problem, not a library's trace
   }
   return line;
 }
