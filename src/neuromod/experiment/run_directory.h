@@ -1,7 +1,16 @@
 // Run directories (CONTRACT.md: DIR/experiment.yaml, DIR/<method>/seed<k>/...) and the rules that
 // keep their contents safe: an existing non-empty directory is refused unless the user asks to
-// resume it or to replace it; only a directory that holds a neuromod run (its marker file or
-// experiment.yaml) is ever deleted; a resumed run must have the configuration it was started with.
+// resume it or to replace it; a resumed run must have the configuration it was started with.
+//
+// neuromod never deletes what it did not write. A directory is a run directory if it holds the
+// marker file `.neuromod-run` (written when neuromod creates or first uses the directory). A
+// directory from before the marker existed is accepted if it looks exactly like a run: an
+// experiment.yaml that is a mapping with `kind` and a `methods` list, at least one
+// `<method>/seed<k>/` folder of a listed method, and nothing else at the top level but report.md
+// and plots/ — a folder holding a user's own experiment.yaml beside other files is not one.
+// --force (kReplace) then removes only what runs write at the top level (the marker,
+// experiment.yaml, report.md, plots/, `<method>/` folders holding only `seed<k>/` folders) and
+// refuses, listing them, if anything else is there.
 #ifndef NEUROMOD_EXPERIMENT_RUN_DIRECTORY_H_
 #define NEUROMOD_EXPERIMENT_RUN_DIRECTORY_H_
 
@@ -18,7 +27,7 @@ inline constexpr const char* kRunMarker = ".neuromod-run";
 // How `PrepareRunDirectory` treats an existing non-empty directory.
 enum class ExistingDirectory { kRefuse, kResume, kReplace };
 
-// True if `dir` holds a neuromod run (the marker or an experiment.yaml).
+// True if `dir` holds a neuromod run (the marker, or an unmarked run as described above).
 bool IsRunDirectory(const std::string& dir);
 
 // Ensures `dir` exists and carries the run marker. If it exists and is not empty: kRefuse throws
@@ -32,8 +41,8 @@ void PrepareRunDirectory(const std::string& dir, ExistingDirectory mode);
 std::vector<std::string> ConfigDifferences(const Json& a, const Json& b,
                                            const std::vector<std::string>& ignore = {});
 
-// Deletes temporary files (`<name>.tmp.<pid>`) that a killed writer left under `dir`; returns
-// how many it removed.
+// Deletes the temporaries (`<name>.neuromod-tmp.<pid>`, core/files.h) that a killed writer left
+// under `dir`; any other file stays. Returns how many it removed.
 int RemoveStaleTemporaries(const std::string& dir);
 
 }  // namespace neuromod::experiment

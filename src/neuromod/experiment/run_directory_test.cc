@@ -7,6 +7,7 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
+#include "neuromod/experiment/experiment.h"
 
 namespace neuromod::experiment {
 namespace {
@@ -22,12 +23,13 @@ TEST(RunDirectory, RefusesResumesAndReplacesOnlyRunDirectories) {
   const fs::path dir = Fresh("a");
   PrepareRunDirectory(dir.string(), ExistingDirectory::kRefuse);  // new: created and marked
   EXPECT_TRUE(IsRunDirectory(dir.string()));
-  std::ofstream(dir / "eval.csv") << "x";
+  fs::create_directories(dir / "ppo" / "seed0");
+  std::ofstream(dir / "ppo" / "seed0" / "eval.csv") << "x";
   EXPECT_THROW(PrepareRunDirectory(dir.string(), ExistingDirectory::kRefuse), UsageError);
   PrepareRunDirectory(dir.string(), ExistingDirectory::kResume);
-  EXPECT_TRUE(fs::exists(dir / "eval.csv"));
+  EXPECT_TRUE(fs::exists(dir / "ppo" / "seed0" / "eval.csv"));
   PrepareRunDirectory(dir.string(), ExistingDirectory::kReplace);
-  EXPECT_FALSE(fs::exists(dir / "eval.csv"));
+  EXPECT_FALSE(fs::exists(dir / "ppo"));
   EXPECT_TRUE(IsRunDirectory(dir.string()));
   // A folder of someone else's files is never emptied, nor resumed in.
   const fs::path other = Fresh("b");
@@ -48,16 +50,85 @@ TEST(RunDirectory, ConfigDifferencesNameEveryChangedKey) {
   EXPECT_TRUE(ConfigDifferences(a, a).empty());
 }
 
-TEST(RunDirectory, StaleTemporariesAreRemoved) {
+TEST(RunDirectory, OnlyNeuromodsOwnTemporariesAreRemoved) {
   const fs::path dir = Fresh("c");
-  fs::create_directories(dir / "m" / "seed0");
-  std::ofstream(dir / "m" / "seed0" / "eval.csv.tmp.12345") << "x";
+  fs::create_directories(dir / "m" / "seed0" / "checkpoint");
+  std::ofstream(dir / "m" / "seed0" / "eval.csv.neuromod-tmp.12345") << "x";
+  std::ofstream(dir / "m" / "seed0" / "checkpoint" / "state.json.neuromod-tmp.7") << "x";
   std::ofstream(dir / "m" / "seed0" / "eval.csv") << "keep";
+  std::ofstream(dir / "m" / "seed0" / "notes.tmp.1") << "a user's";
+  std::ofstream(dir / "m" / "seed0" / "eval.csv.tmp.99") << "a user's, or an old version's";
   std::ofstream(dir / "notes.tmp.txt") << "keep";
-  EXPECT_EQ(RemoveStaleTemporaries(dir.string()), 1);
+  EXPECT_EQ(RemoveStaleTemporaries(dir.string()), 2);
   EXPECT_TRUE(fs::exists(dir / "m" / "seed0" / "eval.csv"));
+  EXPECT_TRUE(fs::exists(dir / "m" / "seed0" / "notes.tmp.1"));
+  EXPECT_TRUE(fs::exists(dir / "m" / "seed0" / "eval.csv.tmp.99"));
   EXPECT_TRUE(fs::exists(dir / "notes.tmp.txt"));
   fs::remove_all(dir);
+}
+
+TEST(RunDirectory, AUsersExperimentYamlDoesNotMakeARunDirectory) {
+  const fs::path dir = Fresh("d");
+  fs::create_directories(dir);
+  std::ofstream(dir / "experiment.yaml") << "kind: curriculum
+      methods : [ppo] ";
+                std::ofstream(dir / "draft.md")
+                                         << "precious";
+  EXPECT_FALSE(IsRunDirectory(dir.string()));
+  EXPECT_THROW(PrepareRunDirectory(dir.string(), ExistingDirectory::kReplace), UsageError);
+  EXPECT_TRUE(fs::exists(dir / "draft.md"));
+  // Only the config: still not a run (no <method>/seed<k>/ output).
+  fs::remove(dir / "draft.md");
+  EXPECT_FALSE(IsRunDirectory(dir.string()));
+  // A run from before the marker: experiment.yaml, a method folder of seeds, report and plots.
+  fs::create_directories(dir / "ppo" / "seed0");
+  fs::create_directories(dir / "plots");
+  std::ofstream(dir / "report.md") << "table";
+  EXPECT_TRUE(IsRunDirectory(dir.string()));
+  // ... but not with a stranger beside it, nor when the method folder holds other things.
+  std::ofstream(dir / "ppo" / "thesis.tex") << "precious";
+  EXPECT_FALSE(IsRunDirectory(dir.string()));
+  fs::remove(dir / "ppo" / "thesis.tex");
+  PrepareRunDirectory(dir.string(), ExistingDirectory::kReplace);
+  EXPECT_FALSE(fs::exists(dir / "ppo"));
+  EXPECT_TRUE(fs::exists(dir / kRunMarker));
+  fs::remove_all(dir);
+}
+
+TEST(RunDirectory, ForceRefusesWhileForeignEntriesSitBesideARun) {
+  const fs::path dir = Fresh("e");
+  PrepareRunDirectory(dir.string(), ExistingDirectory::kRefuse);
+  fs::create_directories(dir / "ppo" / "seed0");
+  std::ofstream(dir / "ppo" / "seed0" / "eval.csv") << "x";
+  std::ofstream(dir / "experiment.yaml") << "kind: curriculum
+      methods : [ppo] ";
+                std::ofstream(dir / "my notes.txt")
+                                         << "precious";
+  fs::create_directories(dir / "data");
+  try {
+    PrepareRunDirectory(dir.string(), ExistingDirectory::kReplace);
+    ADD_FAILURE() << "replaced";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("data, my notes.txt"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(dir / "ppo" / "seed0" / "eval.csv"));
+  EXPECT_TRUE(fs::exists(dir / "my notes.txt"));
+  fs::remove_all(dir / "data");
+  fs::remove(dir / "my notes.txt");
+  PrepareRunDirectory(dir.string(), ExistingDirectory::kReplace);
+  EXPECT_FALSE(fs::exists(dir / "ppo"));
+  fs::remove_all(dir);
+}
+
+TEST(RunDirectory, NetworkKeyChangesMatchPatternsAndSections) {
+  const std::vector<std::string> patterns = {"label_dim", "resolved_methods.*.ppo.hidden_sizes"};
+  EXPECT_EQ(
+      NetworkKeyChanges({"resolved_methods.ppo.ppo.hidden_sizes", "resolved_methods.ppo.ppo.gamma",
+                         "label_dim", "eval_episodes", "resolved_methods.ppo"},
+                        patterns),
+      (std::vector<std::string>{"resolved_methods.ppo.ppo.hidden_sizes", "label_dim",
+                                "resolved_methods.ppo"}));
+  EXPECT_TRUE(NetworkKeyChanges({"steps_per_task"}, patterns).empty());
 }
 
 }  // namespace
