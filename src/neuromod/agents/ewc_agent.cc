@@ -118,9 +118,20 @@ void EwcAgent::LoadExtra(torch::serialize::InputArchive& archive) {
   if (flag.item<int64_t>() != 0) {
     archive.read("fisher", fisher_, true);
     archive.read("anchor", anchor_, true);
+    const auto& params = ppo().optimizer().flat_params();
+    if (fisher_.sizes() != params.sizes() || anchor_.sizes() != params.sizes() ||
+        fisher_.scalar_type() != params.scalar_type() ||
+        anchor_.scalar_type() != params.scalar_type()) {
+      throw RuntimeFailure(internal::Concat(
+          "EWC state: the Fisher diagonal and anchor hold ", fisher_.numel(), " and ",
+          anchor_.numel(), " values; the network has ", params.numel(), " parameters"));
+    }
   }
   archive.read("num_rollouts", count, true);
   rollouts_.clear();
+  if (count.numel() != 1 || count.item<int64_t>() < 0 || count.item<int64_t>() > (1 << 20)) {
+    throw RuntimeFailure("EWC state: 'num_rollouts' is malformed");
+  }
   for (int64_t i = 0; i < count.item<int64_t>(); ++i) {
     const std::string k = "rollout_" + std::to_string(i) + "_";
     rl::PpoSamples s;

@@ -4,8 +4,10 @@
 #include <torch/torch.h>
 
 #include <filesystem>
+#include <limits>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/checked_load.h"
 #include "neuromod/nn/runtime.h"
 
 namespace neuromod::agents {
@@ -120,34 +122,57 @@ void PpoAgent::Save(const std::string& dir) const {
 }
 
 void PpoAgent::Load(const std::string& dir) {
-  torch::serialize::InputArchive archive;
-  archive.load_from(CheckpointPath(dir));
-  torch::Tensor tasks, seen, state;
-  archive.read("tasks", tasks, true);
-  archive.read("seen", seen, true);
-  NEUROMOD_CHECK(seen.numel() == static_cast<int64_t>(seen_.size()), "checkpoint has ",
-                 seen.numel(), " tasks; agent has ", seen_.size());
-  for (size_t i = 0; i < seen_.size(); ++i) {
-    seen_[i] = static_cast<uint8_t>(seen[static_cast<int64_t>(i)].item<int64_t>());
+  const std::string file = CheckpointPath(dir);
+  const std::string what = "checkpoint " + file;
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(file);
+    const int64_t num_tasks = static_cast<int64_t>(seen_.size());
+    const std::vector<int64_t> five = {5}, tasks_size = {num_tasks};
+    const torch::Tensor tasks =
+        nn::ReadTensorChecked(archive, "tasks", true, what, &five).to(torch::kLong);
+    const torch::Tensor seen =
+        nn::ReadTensorChecked(archive, "seen", true, what, &tasks_size).to(torch::kLong);
+    for (size_t i = 0; i < seen_.size(); ++i) {
+      seen_[i] = static_cast<uint8_t>(seen[static_cast<int64_t>(i)].item<int64_t>() != 0);
+    }
+    const auto task_index = [&](int64_t i) {
+      const int64_t v = tasks[i].item<int64_t>();
+      if (v < 0 || v >= num_tasks) {
+        throw RuntimeFailure(
+            internal::Concat(what, ": task index ", v, " is outside [0, ", num_tasks - 1, "]"));
+      }
+      return static_cast<int>(v);
+    };
+    const auto label = [&](int64_t i) {
+      const int64_t v = tasks[i].item<int64_t>();
+      if (v < 0 || v > std::numeric_limits<int>::max()) {
+        throw RuntimeFailure(internal::Concat(what, ": task label ", v, " is out of range"));
+      }
+      return static_cast<int>(v);
+    };
+    current_ = {task_index(0), label(1)};
+    in_task_ = tasks[2].item<int64_t>() != 0;
+    eval_ = {task_index(3), label(4)};
+    torch::serialize::InputArchive net_archive;
+    if (!archive.try_read("network", net_archive)) {
+      throw RuntimeFailure(what + ": the network is missing");
+    }
+    // Shapes checked tensor by tensor; copied into the configured network's own storages.
+    nn::LoadModuleChecked(*network_, net_archive, what);
+    generator_.set_state(nn::ReadTensorChecked(archive, "generator", true, what));
+    // Re-select the training task and rebind the optimiser's flat buffers to the parameters.
+    network_->SetTask(current_.index, false);
+    ppo_->SetTrainable(network_->TrainableParameters());
+    torch::serialize::InputArchive opt_archive;
+    archive.read("optimizer", opt_archive);
+    ppo_->optimizer().Load(opt_archive);
+    torch::serialize::InputArchive extra;
+    archive.read("extra", extra);
+    LoadExtra(extra);
+  } catch (const c10::Error& e) {
+    throw RuntimeFailure(what + " cannot be loaded: " + e.what_without_backtrace());
   }
-  current_ = {static_cast<int>(tasks[0].item<int64_t>()),
-              static_cast<int>(tasks[1].item<int64_t>())};
-  in_task_ = tasks[2].item<int64_t>() != 0;
-  eval_ = {static_cast<int>(tasks[3].item<int64_t>()), static_cast<int>(tasks[4].item<int64_t>())};
-  torch::serialize::InputArchive net_archive;
-  archive.read("network", net_archive);
-  network_->load(net_archive);  // note: replaces parameter storages
-  archive.read("generator", state, true);
-  generator_.set_state(state);
-  // Re-select the training task and rebind the optimiser's flat buffers to the loaded tensors.
-  network_->SetTask(current_.index, false);
-  ppo_->SetTrainable(network_->TrainableParameters());
-  torch::serialize::InputArchive opt_archive;
-  archive.read("optimizer", opt_archive);
-  ppo_->optimizer().Load(opt_archive);
-  torch::serialize::InputArchive extra;
-  archive.read("extra", extra);
-  LoadExtra(extra);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -81,8 +81,28 @@ const char* StatusName(experiment::RunStatus s) {
 // CLI adds (the method list may grow: new methods are new runs).
 const std::vector<std::string> kNotCompared = {"methods", "resolved_methods", "_config_root"};
 
+// `<method>/seed<k>` of every run under `out_dir` that finished (its summary is written).
+std::vector<std::string> FinishedRuns(const std::string& out_dir) {
+  std::vector<std::string> out;
+  std::error_code error;
+  for (const auto& method : fs::directory_iterator(out_dir, error)) {
+    if (!method.is_directory()) continue;
+    for (const auto& seed : fs::directory_iterator(method.path(), error)) {
+      if (!seed.is_directory() || !seed.path().filename().string().starts_with("seed")) continue;
+      if (fs::exists(seed.path() / "summary.json") || fs::exists(seed.path() / "compare.json")) {
+        out.push_back(method.path().filename().string() + "/" + seed.path().filename().string());
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// --resume (and --eval-only) in `out_dir`: the resolved config must equal the one the run was
+// started with, except where the user allows a change — and never where the change alters the
+// networks the checkpoints hold, nor (for --resume) once runs have finished with the old values.
 void CheckResumedConfig(const std::string& out_dir, const Json& resolved, bool allow_change,
-                        Json& written) {
+                        bool eval_only, const experiment::ExperimentKind& kind, Json& written) {
   const std::string path = out_dir + "/experiment.yaml";
   if (!fs::exists(path)) return;  // started but never got this far: nothing to compare
   const Json stored = LoadYamlFile(path);
@@ -98,11 +118,31 @@ void CheckResumedConfig(const std::string& out_dir, const Json& resolved, bool a
       }
     }
   }
-  if (!differences.empty() && !allow_change) {
+  if (!differences.empty() && !allow_change && !eval_only) {
     throw UsageError("--resume: the configuration differs from the one " + out_dir +
                      " was started with (" + path + ") at: " + Joined(differences, ", ") +
                      "; rerun with the original options, or pass --allow-config-change to "
                      "continue with the new values");
+  }
+  const std::string flag = eval_only ? "--eval-only" : "--resume --allow-config-change";
+  const auto network = experiment::NetworkKeyChanges(differences, kind.network_keys);
+  if (!network.empty()) {
+    throw UsageError(flag + ": the configuration differs from the one " + out_dir +
+                     " was trained with (" + path + ") at: " + Joined(network, ", ") +
+                     "; these keys define the networks its checkpoints hold, which only load "
+                     "into the network they were trained with — use the original values, or "
+                     "train a new run with another --out");
+  }
+  if (!differences.empty() && !eval_only) {
+    const auto finished = FinishedRuns(out_dir);
+    if (!finished.empty()) {
+      throw UsageError(
+          flag + ": " + Joined(finished, ", ") + " in " + out_dir +
+          " finished with the configuration of " + path +
+          "; their results would not follow the new values at: " + Joined(differences, ", ") +
+          " — resume without the change, or train the new configuration with "
+          "another --out (or --force)");
+    }
   }
   // Keep the union of methods in experiment.yaml.
   std::vector<std::string> methods;
@@ -169,6 +209,14 @@ int RunCommand(const Args& args) {
       {"--population", &population, "evolution: population size"}};
   for (const auto& s : shortcut_options) app.add_option(s.flag, *s.text, s.help);
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
+  // An option given with an empty value is a mistake, not a request for its default.
+  for (const char* flag : {"--seeds", "--seed", "--out", "--threads", "--steps-per-task",
+                           "--iterations", "--algo", "--generations", "--population"}) {
+    const CLI::Option* option = app.get_option(flag);
+    if (option->count() > 0 && option->as<std::string>().empty()) {
+      throw UsageError(std::string(flag) + ": the value is empty");
+    }
+  }
   if (resume && force) throw UsageError("--resume and --force exclude each other");
   if (!seeds_text.empty() && !seed_text.empty()) {
     throw UsageError("--seeds and --seed exclude each other");
@@ -219,6 +267,26 @@ int RunCommand(const Args& args) {
   Json to_run = resolved;
   to_run["_config_root"] = root;
   if (request.methods.empty()) request.methods = kind.methods(resolved);
+  if (request.methods.empty()) {
+    throw ConfigError("config key 'methods': the list is empty; expected at least one method");
+  }
+  for (size_t i = 0; i < request.methods.size(); ++i) {
+    if (std::find(request.methods.begin(), request.methods.begin() + static_cast<ptrdiff_t>(i),
+                  request.methods[i]) != request.methods.begin() + static_cast<ptrdiff_t>(i)) {
+      throw ConfigError("config key 'methods': '" + request.methods[i] +
+                        "' is listed twice (two runs would share one directory)");
+    }
+  }
+  if (eval_only && !kind.supports_eval_only) {
+    std::vector<std::string> supported;
+    for (const auto& [n, k] : experiment::ExperimentKindRegistry::Global().entries()) {
+      if (k.supports_eval_only) supported.push_back(n);
+    }
+    throw UsageError("--eval-only does not apply to " + kind.name +
+                     " experiments: their evaluation is part of training (the run's "
+                     "summary.json); kinds with --eval-only: " +
+                     Joined(supported, ", "));
+  }
 
   const std::string name = resolved.contains("experiment") && resolved["experiment"].is_string()
                                ? resolved["experiment"].get<std::string>()
@@ -245,7 +313,7 @@ int RunCommand(const Args& args) {
   Json written = resolved;
   written["methods"] = request.methods;
   if (resume || eval_only) {
-    CheckResumedConfig(request.out_dir, resolved, allow_change || eval_only, written);
+    CheckResumedConfig(request.out_dir, resolved, allow_change, eval_only, kind, written);
   }
   const bool primary = evolution::WorldCommunicator().rank() == 0;
   if (primary) {
@@ -271,7 +339,13 @@ int RunCommand(const Args& args) {
   if (!eval_only) {
     try {
       experiment::ReportRequest report_request;
-      report_request.against = resolved.value("against", std::string());
+      // The config's reference method, if this directory has runs of it (else the kind's
+      // default; an explicit `report --against` of a method without runs is an error).
+      const Json against = resolved.value("against", Json(""));
+      const auto& in_dir = written["methods"];
+      if (against.is_string() && std::find(in_dir.begin(), in_dir.end(), against) != in_dir.end()) {
+        report_request.against = against.get<std::string>();
+      }
       std::cout << kind.report({request.out_dir}, report_request).markdown;
     } catch (const UsageError& e) {
       std::cerr << "no report: " << e.what() << "\n";  // no run finished

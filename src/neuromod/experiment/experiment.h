@@ -89,7 +89,20 @@ struct ExperimentKind {
     std::string label, name, summary;
   };
   std::function<std::vector<CatalogEntry>()> catalog;
+  // Whether `run` implements request.eval_only; the CLI refuses --eval-only (exit 2) for kinds
+  // that do not.
+  bool supports_eval_only = false;
+  // Key paths of the resolved config that define the trained networks (their sizes, their inputs
+  // and outputs, their function), e.g. "resolved_methods.*.ppo.hidden_sizes" ("*" matches one
+  // key). --eval-only and --resume --allow-config-change refuse a change at any of them (or at a
+  // section holding one), naming it: a checkpoint only fits the network it was trained with.
+  std::vector<std::string> network_keys = {};
 };
+
+// The differences (ConfigDifferences key paths) that fall under one of `patterns` (see
+// ExperimentKind::network_keys): the pattern itself, a key inside it, or a section holding it.
+std::vector<std::string> NetworkKeyChanges(const std::vector<std::string>& differences,
+                                           const std::vector<std::string>& patterns);
 
 struct ExperimentType {
   std::string name;

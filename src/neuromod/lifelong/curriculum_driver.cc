@@ -3,6 +3,7 @@
 // single-task experts, and reports through lifelong/curriculum_report.h.
 #include <atomic>
 
+#include "neuromod/env/registry.h"
 #include "neuromod/experiment/run_jobs.h"
 #include "neuromod/lifelong/agent.h"
 #include "neuromod/lifelong/curriculum.h"
@@ -85,6 +86,18 @@ Json ResolveCurriculum(const Json& config) {
                       " is not allowed; expected -1 (off) or a task index in [0, " +
                       std::to_string(tasks.size() - 1) + "]");
   }
+  // A curriculum's tasks share one observation and action space (one network learns them all):
+  // checked here, before anything is written, not when the first run starts.
+  const auto first = env::MakeEnvironment(tasks[0].env, tasks[0].env_config);
+  for (size_t i = 1; i < tasks.size(); ++i) {
+    const auto e = env::MakeEnvironment(tasks[i].env, tasks[i].env_config);
+    if (!(e->observation_space() == first->observation_space()) ||
+        !(e->action_space() == first->action_space())) {
+      throw ConfigError("config key 'tasks[" + std::to_string(i) + "]': task '" + tasks[i].name +
+                        "' has a different observation or action space from task '" +
+                        tasks[0].name + "'; a curriculum's tasks must share them");
+    }
+  }
   ValidateMethods(options);
   Json resolved = CurriculumSchema().ToJson(options);
   Json task_list = Json::array();
@@ -156,6 +169,11 @@ NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
     CurriculumMethods,
     RunCurriculum,
     ReportCurriculum,
-    {}}));
+    {},
+    /*supports_eval_only=*/true,
+    // The agents' networks: trunk sizes, mask kind and threshold (per resolved method), the
+    // observation + label inputs (tasks, label_dim).
+    {"label_dim", "tasks", "resolved_methods.*.ppo.hidden_sizes", "resolved_methods.*.mask_type",
+     "resolved_methods.*.strict_threshold"}}));
 
 }  // namespace neuromod::lifelong

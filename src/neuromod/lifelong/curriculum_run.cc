@@ -335,6 +335,23 @@ class CurriculumRun {
     FlushLogs();
   }
 
+  // The checkpoint is this run's: its method, seed and task count (a checkpoint copied or moved
+  // from another run's folder is refused, naming the key).
+  void CheckIdentity(const experiment::StateReader& r, const Json& state) const {
+    const auto num_tasks = static_cast<int64_t>(tasks_.size());
+    if (state.contains("method") && state["method"] != spec_.method) {
+      r.Fail("method", "is " + state["method"].dump() + "; this run is '" + spec_.method + "'");
+    }
+    if (state.contains("seed") && state["seed"] != spec_.seed) {
+      r.Fail("seed", "is " + state["seed"].dump() + "; this run's seed is " +
+                         std::to_string(spec_.seed) + " (a checkpoint of another run)");
+    }
+    if (state.contains("num_tasks") && state["num_tasks"] != num_tasks) {
+      r.Fail("num_tasks", "is " + state["num_tasks"].dump() + "; the experiment has " +
+                              std::to_string(num_tasks) + " tasks");
+    }
+  }
+
   // Restores the run from its checkpoint (validated against this experiment); returns true if it
   // stopped mid-task.
   bool LoadCheckpoint(std::unique_ptr<env::VectorEnv>* envs) {
@@ -343,13 +360,7 @@ class CurriculumRun {
     const Json& state = snapshot->state;
     const experiment::StateReader r(state, snapshot->dir + "/state.json");
     const auto num_tasks = static_cast<int64_t>(tasks_.size());
-    if (state.contains("method") && state["method"] != spec_.method) {
-      r.Fail("method", "is " + state["method"].dump() + "; this run is '" + spec_.method + "'");
-    }
-    if (state.contains("num_tasks") && state["num_tasks"] != num_tasks) {
-      r.Fail("num_tasks", "is " + state["num_tasks"].dump() + "; the experiment has " +
-                              std::to_string(num_tasks) + " tasks");
-    }
+    CheckIdentity(r, state);
     task_ = static_cast<int>(r.Int("next_task", 0, num_tasks));
     const bool mid_task = r.Bool("mid_task");
     if (mid_task && task_ >= num_tasks) r.Fail("mid_task", "is true after the last task");
@@ -487,6 +498,7 @@ class CurriculumRun {
     }
     const experiment::StateReader r(snapshot->state, snapshot->dir + "/state.json");
     const auto num_tasks = static_cast<int64_t>(tasks_.size());
+    CheckIdentity(r, snapshot->state);
     if (!r.Bool("has_agent")) {
       throw UsageError("--eval-only: the checkpoint in " + snapshot->dir +
                        " holds no trained agent" +

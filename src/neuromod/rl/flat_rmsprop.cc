@@ -122,7 +122,12 @@ void FlatRmsprop::Save(torch::serialize::OutputArchive& archive) const {
 void FlatRmsprop::Load(torch::serialize::InputArchive& archive) {
   torch::Tensor v;
   archive.read("square_avg", v, /*is_buffer=*/true);
-  NEUROMOD_CHECK(v.numel() == square_avg_.numel(), "optimiser state size mismatch");
+  if (!v.defined() || v.sizes() != square_avg_.sizes() ||
+      v.scalar_type() != square_avg_.scalar_type()) {
+    throw RuntimeFailure(internal::Concat("optimiser state 'square_avg' holds ",
+                                          v.defined() ? v.numel() : 0, " values; the network has ",
+                                          square_avg_.numel(), " parameters"));
+  }
   torch::NoGradGuard no_grad;
   square_avg_.copy_(v);
 }

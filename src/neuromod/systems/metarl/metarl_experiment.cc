@@ -193,7 +193,11 @@ NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
     MetaRlMethods,
     RunMetaRl,
     ReportMetaRlKind,
-    MetaRlCatalog}));
+    MetaRlCatalog,
+    /*supports_eval_only=*/true,
+    // The policy network and what sizes its input and output (the job also checks the
+    // checkpoint's parameter count).
+    {"env", "policy", "algorithm"}}));
 
 NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
     "metarl-nav2d", "Chapter 4 meta-RL: 2D navigation, SPN vs NPN with CAVIA (Fig. 4.2a)",

@@ -66,7 +66,11 @@ NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
     PearlMethods,
     RunPearlExperiment,
     ReportPearlExperiment,
-    PearlCatalog}));
+    PearlCatalog,
+    /*supports_eval_only=*/false,
+    // The encoder, actor and critics' sizes and the environment that sizes their inputs.
+    {"preset", "pearl.env", "pearl.latent_size", "pearl.net_size", "pearl.encoder_size",
+     "pearl.nm_size", "pearl.use_information_bottleneck"}}));
 
 NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
     "pearl-point-robot", "Chapter 4 PEARL on the 2D point robot, spn vs npn (Fig. 4.3a, Table 4.3)",

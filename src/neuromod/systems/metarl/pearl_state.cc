@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/checked_load.h"
 #include "neuromod/systems/metarl/pearl_algorithm.h"
 #include "neuromod/systems/metarl/pearl_learner.h"
 
@@ -25,10 +26,16 @@ void WriteSub(torch::serialize::OutputArchive& archive, const char* key, const S
 }
 
 template <class Loadable>
-void ReadSub(torch::serialize::InputArchive& archive, const char* key, Loadable& item) {
+void ReadSub(torch::serialize::InputArchive& archive, const char* key, Loadable& item,
+             const std::string& path) {
   torch::serialize::InputArchive sub;
   archive.read(key, sub);
-  item.load(sub);
+  if constexpr (std::is_base_of_v<torch::nn::Module, Loadable>) {
+    // Networks: every tensor's shape checked (a checkpoint of other sizes is refused by name).
+    nn::LoadModuleChecked(item, sub, "PEARL checkpoint '" + path + "' " + key);
+  } else {
+    item.load(sub);
+  }
 }
 
 }  // namespace
@@ -54,17 +61,17 @@ void PearlLearner::Load(const std::string& path) {
   try {
     torch::serialize::InputArchive archive;
     archive.load_from(path);
-    ReadSub(archive, "encoder", *encoder_);
-    ReadSub(archive, "qf1", *qf1_);
-    ReadSub(archive, "qf2", *qf2_);
-    ReadSub(archive, "vf", *vf_);
-    ReadSub(archive, "target_vf", *target_vf_);
-    ReadSub(archive, "policy", *policy_);
-    ReadSub(archive, "policy_opt", *policy_opt_);
-    ReadSub(archive, "qf1_opt", *qf1_opt_);
-    ReadSub(archive, "qf2_opt", *qf2_opt_);
-    ReadSub(archive, "vf_opt", *vf_opt_);
-    ReadSub(archive, "context_opt", *context_opt_);
+    ReadSub(archive, "encoder", *encoder_, path);
+    ReadSub(archive, "qf1", *qf1_, path);
+    ReadSub(archive, "qf2", *qf2_, path);
+    ReadSub(archive, "vf", *vf_, path);
+    ReadSub(archive, "target_vf", *target_vf_, path);
+    ReadSub(archive, "policy", *policy_, path);
+    ReadSub(archive, "policy_opt", *policy_opt_, path);
+    ReadSub(archive, "qf1_opt", *qf1_opt_, path);
+    ReadSub(archive, "qf2_opt", *qf2_opt_, path);
+    ReadSub(archive, "vf_opt", *vf_opt_, path);
+    ReadSub(archive, "context_opt", *context_opt_, path);
     torch::Tensor state;
     archive.read("generator", state, /*is_buffer=*/true);
     generator_.set_state(state);

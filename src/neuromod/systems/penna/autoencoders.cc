@@ -10,6 +10,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/nn/blas.h"
+#include "neuromod/nn/checked_load.h"
 
 namespace neuromod::systems::penna {
 namespace {
@@ -364,10 +365,10 @@ void Autoencoder::Save(std::ostream& out) const {
 void Autoencoder::Load(std::istream& in) {
   torch::serialize::InputArchive archive;
   archive.load_from(in);
-  encoder_->load(archive);
+  neuromod::nn::LoadModuleChecked(*encoder_, archive, "autoencoder checkpoint encoder");
   torch::serialize::InputArchive decoder;
   archive.read("decoder", decoder);
-  decoder_->load(decoder);
+  neuromod::nn::LoadModuleChecked(*decoder_, decoder, "autoencoder checkpoint decoder");
   torch::serialize::InputArchive optimizer;
   archive.read("optimizer", optimizer);
   optimizer_->load(optimizer);
