@@ -1,5 +1,6 @@
 // `neuromod bench env|ppo`: throughput figures (steps per second) measured in-process.
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -169,6 +170,12 @@ int BenchCommand(const Args& args) {
   app.add_option("--workers", workers, "environment copies (bench ppo)")->check(CLI::Range(1, 256));
   app.add_option("--config", config_path, "environment config file (bench ppo)");
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
+  // CLI11's Range lets NaN through (every comparison with it is false).
+  if (!std::isfinite(seconds) || seconds < 0.01 || seconds > 60.0) {
+    throw UsageError("--seconds: value " + std::to_string(seconds) +
+                     " is not allowed; expected a number in [0.01, 60]");
+  }
+  if (!env_name.empty()) env::EnvironmentRegistry::Global().Get(env_name, "environment");
   if (what == "env") return BenchEnv(env_name, seconds);
   Json config = config_path.empty() ? Json::object() : LoadYamlFile(config_path);
   return BenchAgent(method, env_name.empty() ? "ctgraph" : env_name, config, iterations, workers);

@@ -175,9 +175,19 @@ int EnvCommand(const Args& args) {
   if (int code = ParseOrExitCode(app, rest); code >= 0) return code;
   actions_given = actions_opt->count() > 0;
 
+  for (const char* flag : {"--config", "--seed", "--render", "--dump-observations"}) {
+    const CLI::Option* option = app.get_option(flag);
+    if (option->count() > 0 && option->as<std::string>().empty()) {
+      throw UsageError(std::string(flag) + ": the value is empty");
+    }
+  }
   Json config = Json::object();
   if (!config_path.empty()) config = LoadYamlFile(config_path);
   if (config.is_null()) config = Json::object();
+  if (!config.is_object()) {
+    throw ConfigError("config file '" + config_path + "' holds " + internal::TypeName(config) +
+                      "; expected a mapping of config keys");
+  }
   for (size_t i = 0; i < alias_opts.size(); ++i) {
     if (alias_opts[i]->count() == 0) continue;
     internal::Assign(config, internal::SplitPath(type.cli_options[i].config_key),

@@ -1,6 +1,7 @@
 // `neuromod report DIR...`: prints the experiment kind's table (thesis style) with its
 // statistics, and writes DIR/report.md and DIR/plots/*.png. The kind is read from the first
 // directory's experiment.yaml.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -10,6 +11,7 @@
 #include "neuromod/experiment/experiment.h"
 
 namespace neuromod::cli {
+namespace fs = std::filesystem;
 
 int ReportCommand(const Args& args) {
   CLI::App app("Tables, statistics and plots from finished runs.", "report");
@@ -42,16 +44,38 @@ int ReportCommand(const Args& args) {
   }
   if (!forward_transfer.empty()) request.options["forward_transfer"] = forward_transfer;
   if (!significance.empty()) request.options["significance"] = significance;
-  const std::string experiment_file = dirs[0] + "/experiment.yaml";
-  if (!std::filesystem::is_directory(dirs[0])) {
-    throw UsageError("report: '" + dirs[0] + "' is not a directory");
+  // Every directory is a run directory of one kind, given once (a repeated folder would count
+  // each of its seeds twice; a folder without runs would be skipped without a word).
+  std::string kind_name;
+  std::vector<std::string> seen;
+  for (const auto& dir : dirs) {
+    std::error_code error;
+    if (!fs::is_directory(dir, error)) throw UsageError("report: '" + dir + "' is not a directory");
+    const std::string canonical = fs::weakly_canonical(dir, error).string();
+    if (std::find(seen.begin(), seen.end(), canonical) != seen.end()) {
+      throw UsageError("report: '" + dir + "' is given twice (its seeds would count twice)");
+    }
+    seen.push_back(canonical);
+    const std::string experiment_file = dir + "/experiment.yaml";
+    if (!fs::exists(experiment_file)) {
+      throw UsageError("report: '" + dir +
+                       "' holds no experiment.yaml; give run directories made by `neuromod run`");
+    }
+    const Json experiment = LoadYamlFile(experiment_file);
+    if (!experiment.is_object()) {
+      throw ConfigError("report: '" + experiment_file + "' is not a mapping");
+    }
+    const Json kind_value = experiment.value("kind", Json("curriculum"));
+    if (!kind_value.is_string()) {
+      throw ConfigError("report: '" + experiment_file + "': key 'kind' is not a string");
+    }
+    const std::string k = kind_value.get<std::string>();
+    if (kind_name.empty()) kind_name = k;
+    if (k != kind_name) {
+      throw UsageError("report: '" + dir + "' holds a " + k + " experiment, '" + dirs[0] + "' a " +
+                       kind_name + " one; report each kind separately");
+    }
   }
-  if (!std::filesystem::exists(experiment_file)) {
-    throw UsageError("report: '" + dirs[0] +
-                     "' holds no experiment.yaml; give a run directory made by `neuromod run`");
-  }
-  const Json experiment = LoadYamlFile(experiment_file);
-  const std::string kind_name = experiment.value("kind", std::string("curriculum"));
   const auto& kind = experiment::ExperimentKindRegistry::Global().Get(kind_name, "kind");
   std::cout << kind.report(dirs, request).markdown;
   return 0;

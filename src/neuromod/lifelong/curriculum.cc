@@ -1,5 +1,7 @@
 #include "neuromod/lifelong/curriculum.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -11,6 +13,12 @@
 namespace neuromod::lifelong {
 
 namespace {
+
+std::string Joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
 
 // `reference:` is optional; when present every figure is a [mean, half-width] pair.
 void ValidateReference(const Json& r, const std::string& key) {
@@ -83,6 +91,11 @@ const Schema<CurriculumOptions>& CurriculumSchema() {
              }
              ValidateReference(o.reference, prefix + "reference");
              for (const auto& m : o.methods) MethodRegistry::Global().Get(m, "method");
+             if (!o.against.empty() && !MethodRegistry::Global().Contains(o.against)) {
+               throw ConfigError("config key '" + prefix + "against': value '" + o.against +
+                                 "' is not a method; expected one of: " +
+                                 Joined(MethodRegistry::Global().Names()));
+             }
              for (auto it = o.method_overrides.begin(); it != o.method_overrides.end(); ++it) {
                MethodRegistry::Global().Get(it.key(), "method");
              }
@@ -130,20 +143,34 @@ std::vector<TaskSpec> ParseTasks(const Json& tasks, const std::string& config_ro
     } catch (const ConfigError& e) {
       throw ConfigError(where + "': " + e.what());
     }
-    if (!t.contains("label") || !t["label"].is_number_integer() ||
-        t["label"].get<int64_t>() > std::numeric_limits<int>::max()) {
+    if (!t.contains("label") || !t["label"].is_number_integer()) {
       throw ConfigError(where + ".label': expected an integer label index");
     }
-    spec.label = t["label"].get<int>();
-    if (spec.label < 0 || (label_dim > 0 && spec.label >= label_dim)) {
-      throw ConfigError(where + ".label': value " + std::to_string(spec.label) +
-                        " is not allowed; expected a value in [0, " +
-                        std::to_string(label_dim - 1) + "]");
+    // Range-checked in 64 bits before narrowing: -4294967296 must not wrap to label 0.
+    const int64_t label = t["label"].is_number_unsigned()
+                              ? static_cast<int64_t>(std::min<uint64_t>(t["label"].get<uint64_t>(),
+                                                                        uint64_t{INT64_MAX}))
+                              : t["label"].get<int64_t>();
+    const int64_t max_label =
+        label_dim > 0 ? int64_t{label_dim} - 1 : int64_t{std::numeric_limits<int>::max()};
+    if (label < 0 || label > max_label) {
+      throw ConfigError(where + ".label': value " + t["label"].dump() +
+                        " is not allowed; expected a value in [0, " + std::to_string(max_label) +
+                        "]");
     }
+    spec.label = static_cast<int>(label);
     if (t.contains("name") && (!t["name"].is_string() || t["name"].get<std::string>().empty())) {
       throw ConfigError(where + ".name': expected a non-empty string");
     }
     spec.name = t.contains("name") ? t["name"].get<std::string>() : "task" + std::to_string(i);
+    // Names head eval.csv columns, which are read back line by line: no newlines or other
+    // control characters.
+    for (const char c : spec.name) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
+        throw ConfigError(where + ".name': " + Json(spec.name).dump() +
+                          " holds a control character; expected a name on one line");
+      }
+    }
     for (const auto& earlier : out) {
       if (earlier.name == spec.name) {
         throw ConfigError(where + ".name': '" + spec.name +

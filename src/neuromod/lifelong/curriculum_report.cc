@@ -8,6 +8,7 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/files.h"
+#include "neuromod/core/json_file.h"
 #include "neuromod/lifelong/agent.h"
 #include "neuromod/lifelong/curriculum_plots.h"
 #include "neuromod/metrics/statistics.h"
@@ -111,10 +112,10 @@ void LoadDirectory(const std::string& dir, Loaded& loaded) {
       const fs::path status = seed_dir.path() / "status.json";
       if (fs::exists(status)) {
         try {
-          const Json j = Json::parse(ReadFile(status.string()));
+          const Json j = ReadJsonFile(status.string());
           why = j.value("status", std::string("unfinished")) + ": " +
                 j.value("message", std::string());
-        } catch (const Json::exception&) {
+        } catch (const std::exception&) {  // unreadable status: the run is still unfinished
         }
       }
       loaded.unfinished.push_back(name + "/" + seed_dir.path().filename().string() + " (" + why +
@@ -125,13 +126,12 @@ void LoadDirectory(const std::string& dir, Loaded& loaded) {
       MethodRuns& runs = loaded.methods[name];
       runs.method = name;
       const std::string summary_path = (p / "summary.json").string();
-      Json raw;
-      try {
-        raw = Json::parse(ReadFile(summary_path));
-      } catch (const Json::exception&) {
-        throw RuntimeFailure("summary " + summary_path + " is not valid JSON");
-      }
+      const Json raw = ReadJsonFile(summary_path);
       const CurriculumSummary summary = CurriculumSummary::FromJson(raw, summary_path);
+      if (std::find(runs.seeds.begin(), runs.seeds.end(), summary.run.seed) != runs.seeds.end()) {
+        throw UsageError("report: " + name + " seed " + std::to_string(summary.run.seed) +
+                         " appears twice (" + summary_path + "); each seed may be reported once");
+      }
       runs.single_task_expert = summary.run.single_task_expert;
       runs.reports_forward_transfer = summary.run.reports_forward_transfer;
       FillLegacyMetadata(raw, runs);
@@ -143,7 +143,7 @@ void LoadDirectory(const std::string& dir, Loaded& loaded) {
       runs.train.push_back(fs::exists(p / "train.csv") ? ReadTrainCsv((p / "train.csv").string())
                                                        : std::vector<TrainRow>{});
       auto optional_json = [&p](const char* file) {
-        return fs::exists(p / file) ? Json::parse(ReadFile((p / file).string())) : Json::object();
+        return fs::exists(p / file) ? ReadJsonFile((p / file).string()) : Json::object();
       };
       runs.analysis.push_back(optional_json("analysis.json"));
       runs.action_probabilities.push_back(optional_json("action_probabilities.json"));
@@ -187,6 +187,13 @@ CurriculumReport BuildCurriculumReport(const std::vector<std::string>& dirs,
   for (const auto& d : dirs) {
     if (!fs::is_directory(d)) throw UsageError("report: '" + d + "' is not a directory");
     LoadDirectory(d, loaded);
+  }
+  if (!options.against.empty() && !loaded.methods.contains(options.against)) {
+    std::string found;
+    for (const auto& [name, runs] : loaded.methods) found += (found.empty() ? "" : ", ") + name;
+    throw UsageError("--against '" + options.against +
+                     "': no finished run of that method in the given directories (methods: " +
+                     (found.empty() ? "none" : found) + "); no significance tests against it");
   }
   CurriculumReport report;
   report.task_names = loaded.task_names;

@@ -298,6 +298,12 @@ void HalfCheetahEnv::SetState(const nlohmann::json& state) {
         words.size() != 4 || steps < 0 || steps > options_.max_episode_steps) {
       throw UsageError("inconsistent values");
     }
+    for (const auto* v : {&qpos, &qvel, &warm, &torso}) {
+      for (double x : *v) {
+        if (!std::isfinite(x))
+          throw UsageError("qpos, qvel, qacc_warmstart and torso_xpos must be finite");
+      }
+    }
     SetTask(state.at("task_value").get<double>());
     const mjModel* m = model_->get();
     mj_resetData(m, data_);

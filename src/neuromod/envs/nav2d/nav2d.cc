@@ -126,6 +126,9 @@ void Nav2d::SetState(const nlohmann::json& state) {
         steps > options_.max_episode_steps) {
       throw UsageError("inconsistent values");
     }
+    for (double v : {double{position[0]}, double{position[1]}, goal[0], goal[1]}) {
+      if (!std::isfinite(v)) throw UsageError("position and goal must be finite numbers");
+    }
     SetGoal(goal[0], goal[1]);
     position_ = {position[0], position[1]};
     steps_ = steps;

@@ -129,6 +129,12 @@ Loaded Load(const std::vector<std::string>& dirs, const std::string& against) {
     throw UsageError("no finished meta-RL run (DIR/<policy>/seed<k>/summary.json) under '" +
                      dirs[0] + "'");
   }
+  if (!against.empty() && !found.contains(against)) {  // asked for by name: never dropped silently
+    std::string names;
+    for (const auto& p : loaded.policies) names += (names.empty() ? "" : ", ") + p.policy;
+    throw UsageError("--against '" + against +
+                     "': no finished run of that policy (policies: " + names + ")");
+  }
   return loaded;
 }
 
