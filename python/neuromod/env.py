@@ -9,6 +9,7 @@ An unknown flag or key raises ValueError listing the valid ones.
 
 from __future__ import annotations
 
+import operator
 import os
 from dataclasses import dataclass, field
 from typing import Any
@@ -75,7 +76,12 @@ def _load_config(config) -> dict:
                 raise ValueError(f"config file '{path}' does not exist (nor under {shipped})")
             path = shipped
         tree = _neuromod.load_yaml(path)
-        return tree if isinstance(tree, dict) else {}
+        if tree is None:
+            return {}
+        if not isinstance(tree, dict):
+            raise ValueError(f"config file '{path}' holds a {type(tree).__name__}; expected a "
+                             "mapping of config keys")
+        return tree
     raise TypeError(f"config must be a dict, a YAML file path or None, got {type(config).__name__}")
 
 
@@ -172,7 +178,8 @@ class VectorEnv(_neuromod._VectorEnv):
 
     def __init__(self, name: str, num_envs: int, config=None, overrides: dict | None = None,
                  copy: bool = True, **flags):
-        _neuromod._VectorEnv.__init__(self, name, int(num_envs),
+        # operator.index: 2.5 is refused (int() would truncate it to 2 copies).
+        _neuromod._VectorEnv.__init__(self, name, operator.index(num_envs),
                                       resolve_config(name, config, overrides, **flags), copy)
         self.name = name
         self.single_observation_space = from_description(self._single_observation_space)

@@ -4,7 +4,21 @@
 
 namespace neuromod::python {
 
-Json ToJson(py::handle value, const std::string& where) {
+namespace {
+// Deeper nesting is refused: a dict or list that contains itself would recurse without end.
+constexpr int kMaxDepth = 64;
+
+Json ToJsonAt(py::handle value, const std::string& where, int depth);
+}  // namespace
+
+Json ToJson(py::handle value, const std::string& where) { return ToJsonAt(value, where, 0); }
+
+namespace {
+Json ToJsonAt(py::handle value, const std::string& where, int depth) {
+  if (depth > kMaxDepth) {
+    throw py::value_error(where + ": nested deeper than " + std::to_string(kMaxDepth) +
+                          " levels (does a dict or list contain itself?)");
+  }
   if (value.is_none()) return nullptr;
   if (PyBool_Check(value.ptr())) return value.cast<bool>();
   if (PyLong_Check(value.ptr())) {
@@ -29,25 +43,28 @@ Json ToJson(py::handle value, const std::string& where) {
                              py::repr(item.first).cast<std::string>());
       }
       const auto key = item.first.cast<std::string>();
-      out[key] = ToJson(item.second, where + "." + key);
+      out[key] = ToJsonAt(item.second, where + "." + key, depth + 1);
     }
     return out;
   }
   if (PyList_Check(value.ptr()) || PyTuple_Check(value.ptr())) {
     Json out = Json::array();
     size_t i = 0;
-    for (auto item : value) out.push_back(ToJson(item, where + "[" + std::to_string(i++) + "]"));
+    for (auto item : value) {
+      out.push_back(ToJsonAt(item, where + "[" + std::to_string(i++) + "]", depth + 1));
+    }
     return out;
   }
   // numpy arrays and scalars (np.int64, np.float32, np.bool_): their Python equivalents.
-  if (py::isinstance<py::array>(value)) return ToJson(value.attr("tolist")(), where);
+  if (py::isinstance<py::array>(value)) return ToJsonAt(value.attr("tolist")(), where, depth);
   if (py::hasattr(value, "item") && py::hasattr(value, "dtype")) {
-    return ToJson(value.attr("item")(), where);
+    return ToJsonAt(value.attr("item")(), where, depth + 1);
   }
   throw py::type_error(where + ": cannot use a value of type " +
                        py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>() +
                        " (expected None, bool, int, float, str, list, dict or numpy values)");
 }
+}  // namespace
 
 py::object FromJson(const Json& value) {
   switch (value.type()) {

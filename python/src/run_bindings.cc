@@ -126,6 +126,11 @@ class PyAgent {
                             "curriculum; load a run of a lifelong method");
     }
     const int label_dim = config.value("label_dim", 0);
+    if (!experiment.contains("tasks") || !experiment["tasks"].is_array() ||
+        experiment["tasks"].empty()) {
+      throw py::value_error("load_agent: " + experiment_path.string() +
+                            ": key 'tasks' is not a non-empty list of tasks");
+    }
     tasks_ = lifelong::ParseTasks(experiment.at("tasks"), cli::ConfigRoot(), label_dim);
     auto probe = env::MakeEnvironment(tasks_[0].env, tasks_[0].env_config);
     lifelong::AgentContext context;
@@ -139,6 +144,14 @@ class PyAgent {
     action_space_ = context.action_space;
     const auto snapshot = experiment::RunCheckpoint(run_dir).Load();
     if (!snapshot) throw py::value_error("load_agent: '" + run_dir + "' holds no checkpoint");
+    for (const char* key : {"method", "seed"}) {  // the checkpoint is this run's
+      const Json expected = std::string(key) == "method" ? Json(method_) : config.at("seed");
+      if (snapshot->state.contains(key) && snapshot->state[key] != expected) {
+        throw py::value_error("load_agent: the checkpoint in '" + run_dir + "' is of " + key + " " +
+                              snapshot->state[key].dump() + "; config.yaml says " +
+                              expected.dump());
+      }
+    }
     if (!snapshot->state.value("has_agent", false)) {
       throw py::value_error("load_agent: the checkpoint in '" + run_dir +
                             "' holds no trained agent (the run stopped before its first task "

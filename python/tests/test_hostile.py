@@ -1,0 +1,49 @@
+"""Hostile input through the Python API: errors raise exceptions naming the problem; none kills
+the interpreter or is silently replaced by a default."""
+
+import math
+
+import pytest
+
+import neuromod
+
+
+def test_config_files_that_are_not_mappings_raise(tmp_path):
+    listed = tmp_path / "list.yaml"
+    listed.write_text("[1, 2]\n")
+    with pytest.raises(ValueError, match="list.yaml"):
+        neuromod.make("ctgraph", config=str(listed))
+
+
+def test_cyclic_yaml_and_cyclic_dicts_raise(tmp_path):
+    cyclic = tmp_path / "cyclic.yaml"
+    cyclic.write_text("graph_shape: &a [*a]\n")
+    with pytest.raises(ValueError, match="nested deeper"):
+        neuromod.make("ctgraph", config=str(cyclic))
+    d = {}
+    d["graph_shape"] = d
+    with pytest.raises(ValueError, match="nested deeper"):
+        neuromod.make("ctgraph", config=d)
+
+
+def test_vector_env_copies_must_be_whole():
+    with pytest.raises(TypeError):
+        neuromod.VectorEnv("ctgraph", 2.5)
+
+
+def test_set_state_refuses_non_finite_positions():
+    env = neuromod.make("nav2d")
+    env.reset(seed=0)
+    state = env.get_state()
+    state["position"] = [math.nan, 0.0]
+    with pytest.raises(ValueError, match="finite"):
+        env.set_state(state)
+
+
+def test_load_agent_of_a_run_without_tasks_raises(tmp_path):
+    (tmp_path / "experiment.yaml").write_text("kind: curriculum\nmethods: [ppo]\ntasks: []\n")
+    seed = tmp_path / "ppo" / "seed0"
+    seed.mkdir(parents=True)
+    (seed / "config.yaml").write_text("method: ppo\nseed: 0\nmethod_config: {}\n")
+    with pytest.raises(ValueError, match="tasks"):
+        neuromod.load_agent(str(seed))
