@@ -150,11 +150,14 @@ TEST(CliHardening, ResumeRefusesAChangedConfiguration) {
   EXPECT_NE(set.err.find("entropy_weight"), std::string::npos) << set.err;
   EXPECT_EQ(ReadText(out / "experiment.yaml"), before);  // not rewritten
   EXPECT_EQ(Cli(ShortCt8("mask-ri", out, "--resume")).status, 0);
-  EXPECT_EQ(Cli(ShortCt8("mask-ri", out,
-                         "--resume --allow-config-change "
-                         "--set agent.ppo.entropy_weight=0.2"))
-                .status,
-            0);
+  // The run finished with the old value: a change would leave its summary describing another
+  // configuration than experiment.yaml, so it is refused; an unfinished run continues with it.
+  const std::string change = "--resume --allow-config-change --set agent.ppo.entropy_weight=0.2";
+  const Result finished = Cli(ShortCt8("mask-ri", out, change));
+  EXPECT_EQ(finished.status, 2);
+  EXPECT_NE(finished.err.find("mask-ri/seed0"), std::string::npos) << finished.err;
+  fs::remove(out / "mask-ri" / "seed0" / "summary.json");
+  EXPECT_EQ(Cli(ShortCt8("mask-ri", out, change)).status, 0);
   fs::remove_all(out);
 }
 
@@ -202,10 +205,10 @@ TEST(CliHardening, ResumeAndEvalOnlyReproduceTheUninterruptedRun) {
   fs::copy(a, r, fs::copy_options::recursive);
   const fs::path run_a = a / "mask-blc" / "seed0", run_r = r / "mask-blc" / "seed0";
   fs::remove(run_r / "summary.json");
-  std::ofstream(run_r / "eval.csv.tmp.4242") << "left by a killed writer";
+  std::ofstream(run_r / "eval.csv.neuromod-tmp.4242") << "left by a killed writer";
   const Result resumed = Cli(ShortCt8("mask-blc", r, "--resume"));
   ASSERT_EQ(resumed.status, 0) << resumed.err;
-  EXPECT_FALSE(fs::exists(run_r / "eval.csv.tmp.4242"));
+  EXPECT_FALSE(fs::exists(run_r / "eval.csv.neuromod-tmp.4242"));
   EXPECT_EQ(SummaryWithoutTiming(run_a), SummaryWithoutTiming(run_r));
   EXPECT_EQ(ReadText(run_a / "eval.csv"), ReadText(run_r / "eval.csv"));
   EXPECT_EQ(ReadText(run_a / "analysis.json"), ReadText(run_r / "analysis.json"));
