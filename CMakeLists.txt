@@ -13,6 +13,19 @@ endif()
 option(NEUROMOD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NEUROMOD_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(NEUROMOD_WERROR "Treat warnings in neuromod's own code as errors" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over neuromod's own code, the tests and the CLI
+# (LibTorch and the other system libraries stay uninstrumented). A separate build directory:
+#   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNEUROMOD_SANITIZE=ON
+# The Python bindings are left out (the interpreter would need the ASan runtime preloaded).
+option(NEUROMOD_SANITIZE "Build with -fsanitize=address,undefined (see README)" OFF)
+if(NEUROMOD_SANITIZE)
+  # vptr checks are off: they need type information of LibTorch's uninstrumented classes.
+  set(_neuromod_sanitize -fsanitize=address,undefined -fno-sanitize=vptr
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${_neuromod_sanitize})
+  add_link_options(${_neuromod_sanitize})
+  set(NEUROMOD_BUILD_PYTHON OFF CACHE BOOL "" FORCE)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/NeuromodDependencies.cmake)

@@ -30,6 +30,12 @@ foreach(src IN LISTS _test_sources)
   neuromod_target_options(${name})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+  if(NEUROMOD_SANITIZE)
+    # Leak reports would list LibTorch's and the registries' process-lifetime allocations; a
+    # sanitizer error fails the test (and the CLI the test runs) with a report on stderr.
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
 endforeach()
 # Tests that hash reference datasets (SHA-256 from OpenSSL libcrypto).
 if(TARGET ctgraph_images_test)
