@@ -179,8 +179,12 @@ TEST(CliHostileInput, ValidationGapsExitTwo) {
   ExpectRefused(Cli("env ctgraph --info --config " + (dir / "list.yaml").string()), 2, "mapping",
                 "config list");
   EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
 
-  // report: a folder given twice, a folder without runs, an --against without runs.
+TEST(CliHostileInput, ReportRefusesRepeatedForeignAndUnknownInput) {
+  // A folder given twice, a folder without runs, an --against without runs, a seed twice.
+  const fs::path dir = TempDir("hostile_report");
   const fs::path run = dir / "run";
   ASSERT_EQ(Cli(ShortCt8("--method mask-ri --seed 0", run)).status, 0);
   ExpectRefused(Cli("report --no-plots " + run.string() + " " + run.string()), 2, "twice",

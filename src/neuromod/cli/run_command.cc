@@ -312,6 +312,13 @@ int RunCommand(const Args& args) {
   }
   Json written = resolved;
   written["methods"] = request.methods;
+  if ((resume || eval_only) && !fs::is_empty(request.out_dir) &&
+      !experiment::IsRunDirectory(request.out_dir)) {
+    // Before its experiment.yaml is read as a run's config: it may be the user's own file.
+    throw UsageError(std::string(eval_only ? "--eval-only" : "--resume") + ": '" + request.out_dir +
+                     "' holds no neuromod run (no " + experiment::kRunMarker +
+                     " marker); refusing to resume in it — choose another --out");
+  }
   if (resume || eval_only) {
     CheckResumedConfig(request.out_dir, resolved, allow_change, eval_only, kind, written);
   }
