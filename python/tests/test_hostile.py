@@ -22,8 +22,12 @@ def test_cyclic_yaml_and_cyclic_dicts_raise(tmp_path):
         neuromod.make("ctgraph", config=str(cyclic))
     d = {}
     d["graph_shape"] = d
-    with pytest.raises(ValueError, match="nested deeper"):
+    # make() deep-copies in Python first (RecursionError); the C++ conversion refuses the depth
+    # itself for every other way in (ValueError) — the interpreter survives either way.
+    with pytest.raises((ValueError, RecursionError)):
         neuromod.make("ctgraph", config=d)
+    with pytest.raises(ValueError, match="nested deeper"):
+        neuromod.make("ctgraph", overrides={"graph_shape": d})
 
 
 def test_vector_env_copies_must_be_whole():
