@@ -70,8 +70,7 @@ TEST(RunDirectory, OnlyNeuromodsOwnTemporariesAreRemoved) {
 TEST(RunDirectory, AUsersExperimentYamlDoesNotMakeARunDirectory) {
   const fs::path dir = Fresh("d");
   fs::create_directories(dir);
-  std::ofstream(dir / "experiment.yaml") << "kind: curriculum
-      methods : [ppo] ";
+  std::ofstream(dir / "experiment.yaml") << "kind: curriculum\nmethods: [ppo]\n";
                 std::ofstream(dir / "draft.md")
                                          << "precious";
   EXPECT_FALSE(IsRunDirectory(dir.string()));
@@ -100,8 +99,7 @@ TEST(RunDirectory, ForceRefusesWhileForeignEntriesSitBesideARun) {
   PrepareRunDirectory(dir.string(), ExistingDirectory::kRefuse);
   fs::create_directories(dir / "ppo" / "seed0");
   std::ofstream(dir / "ppo" / "seed0" / "eval.csv") << "x";
-  std::ofstream(dir / "experiment.yaml") << "kind: curriculum
-      methods : [ppo] ";
+  std::ofstream(dir / "experiment.yaml") << "kind: curriculum\nmethods: [ppo]\n";
                 std::ofstream(dir / "my notes.txt")
                                          << "precious";
   fs::create_directories(dir / "data");
