@@ -71,8 +71,7 @@ TEST(RunDirectory, AUsersExperimentYamlDoesNotMakeARunDirectory) {
   const fs::path dir = Fresh("d");
   fs::create_directories(dir);
   std::ofstream(dir / "experiment.yaml") << "kind: curriculum\nmethods: [ppo]\n";
-                std::ofstream(dir / "draft.md")
-                                         << "precious";
+  std::ofstream(dir / "draft.md") << "precious";
   EXPECT_FALSE(IsRunDirectory(dir.string()));
   EXPECT_THROW(PrepareRunDirectory(dir.string(), ExistingDirectory::kReplace), UsageError);
   EXPECT_TRUE(fs::exists(dir / "draft.md"));
@@ -100,8 +99,7 @@ TEST(RunDirectory, ForceRefusesWhileForeignEntriesSitBesideARun) {
   fs::create_directories(dir / "ppo" / "seed0");
   std::ofstream(dir / "ppo" / "seed0" / "eval.csv") << "x";
   std::ofstream(dir / "experiment.yaml") << "kind: curriculum\nmethods: [ppo]\n";
-                std::ofstream(dir / "my notes.txt")
-                                         << "precious";
+  std::ofstream(dir / "my notes.txt") << "precious";
   fs::create_directories(dir / "data");
   try {
     PrepareRunDirectory(dir.string(), ExistingDirectory::kReplace);
