@@ -11,6 +11,7 @@ gymnasium.vector.VectorEnv and `spec` is gymnasium's EnvSpec (docs/python.md).
 
 from __future__ import annotations
 
+import operator
 import os
 from dataclasses import dataclass, field
 from typing import Any
@@ -143,7 +144,12 @@ def _load_config(config) -> dict:
                 raise ValueError(f"config file '{path}' does not exist (nor under {shipped})")
             path = shipped
         tree = _neuromod.load_yaml(path)
-        return tree if isinstance(tree, dict) else {}
+        if tree is None:
+            return {}
+        if not isinstance(tree, dict):
+            raise ValueError(f"config file '{path}' holds a {type(tree).__name__}; expected a "
+                             "mapping of config keys")
+        return tree
     raise TypeError(f"config must be a dict, a YAML file path or None, got {type(config).__name__}")
 
 

@@ -221,6 +221,14 @@ class PyAgent {
     Build(config, experiment);
     const auto snapshot = experiment::RunCheckpoint(run_dir).Load();
     if (!snapshot) throw py::value_error("load_agent: '" + run_dir + "' holds no checkpoint");
+    for (const char* key : {"method", "seed"}) {  // the checkpoint is this run's
+      const Json expected = std::string(key) == "method" ? Json(method_) : config.at("seed");
+      if (snapshot->state.contains(key) && snapshot->state[key] != expected) {
+        throw py::value_error("load_agent: the checkpoint in '" + run_dir + "' is of " + key + " " +
+                              snapshot->state[key].dump() + "; config.yaml says " +
+                              expected.dump());
+      }
+    }
     if (!snapshot->state.value("has_agent", false)) {
       throw py::value_error("load_agent: the checkpoint in '" + run_dir +
                             "' holds no trained agent (the run stopped before its first task "
