@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "neuromod/core/error.h"
+#include "neuromod/systems/metarl/row_hash.h"
 
 namespace neuromod::metarl {
 
@@ -39,18 +40,6 @@ void EnginePolicy::SetRowTasks(std::span<const int32_t> row_task) {
   row_task_.assign(row_task.begin(), row_task.end());
 }
 
-namespace {
-
-uint64_t Fnv1a(uint64_t h, const float* p, int64_t n) {
-  const auto* bytes = reinterpret_cast<const unsigned char*>(p);
-  for (size_t i = 0; i < static_cast<size_t>(n) * sizeof(float); ++i) {
-    h = (h ^ bytes[i]) * 1099511628211ull;
-  }
-  return h;
-}
-
-}  // namespace
-
 bool EnginePolicy::ForwardDistinct(int64_t rows) {
   const int64_t od = encoder_.obs_dim(), ctx = layout_.spec().context_dim,
                 out_dim = layout_.out_dim();
@@ -61,8 +50,8 @@ bool EnginePolicy::ForwardDistinct(int64_t rows) {
   for (size_t g = 0; g < groups; ++g) {
     int32_t c = -1;
     for (size_t k = 0; k < class_group_.size() && ctx > 0; ++k) {
-      if (std::memcmp(group_contexts_.data() + class_group_[k] * ctx,
-                      group_contexts_.data() + g * ctx, sizeof(float) * ctx) == 0) {
+      if (SameFloats(group_contexts_.data() + class_group_[k] * ctx,
+                     group_contexts_.data() + g * ctx, ctx)) {
         c = static_cast<int32_t>(k);
         break;
       }
@@ -85,12 +74,11 @@ bool EnginePolicy::ForwardDistinct(int64_t rows) {
     while (r >= group_end_[g]) ++g;
     const int32_t c = class_of_group_[g];
     const float* o = obs_.data() + r * od;
-    const uint64_t h = Fnv1a(1469598103934665603ull ^ static_cast<uint64_t>(c), o, od);
+    const uint64_t h = HashFloats(kRowHashSeed ^ static_cast<uint64_t>(c), o, od);
     int64_t slot = -1;
     for (auto [it, last] = seen_.equal_range(h); it != last; ++it) {
       const int64_t rep = it->second;
-      if (row_class_[static_cast<size_t>(rep)] == c &&
-          std::memcmp(obs_.data() + rep * od, o, sizeof(float) * od) == 0) {
+      if (row_class_[static_cast<size_t>(rep)] == c && SameFloats(obs_.data() + rep * od, o, od)) {
         slot = row_slot_[static_cast<size_t>(rep)];
         break;
       }

@@ -6,6 +6,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/rl/conjugate_gradient.h"
+#include "neuromod/systems/metarl/row_hash.h"
 
 namespace neuromod::metarl {
 
@@ -148,24 +149,18 @@ bool MetaObjective::MergePreRows() {
   union_.actions.clear();
   std::unordered_multimap<uint64_t, int64_t> seen;
   std::vector<std::vector<std::pair<int64_t, float>>> entries(n);  // (union row, coefficient)
-  auto hash = [](const float* p, size_t count) {
-    uint64_t h = 1469598103934665603ull;
-    const auto* bytes = reinterpret_cast<const unsigned char*>(p);
-    for (size_t i = 0; i < count * sizeof(float); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
-    return h;
-  };
   int64_t u = 0;
   for (size_t i = 0; i < n; ++i) {
     const PackedRows& rows = tasks_[i].pre_rows;
     for (int64_t r = 0; r < rows.rows; ++r) {
       const float* o = rows.obs.data() + r * od;
       const float* a = rows.actions.data() + r * av;
-      const uint64_t h = hash(o, static_cast<size_t>(od)) ^ (hash(a, static_cast<size_t>(av)) * 31);
+      const uint64_t h = HashFloats(HashFloats(kRowHashSeed, o, od), a, av);
       int64_t found = -1;
       for (auto [it, last] = seen.equal_range(h); it != last; ++it) {
         const int64_t q = it->second;
-        if (std::equal(o, o + od, union_.obs.begin() + q * od) &&
-            std::equal(a, a + av, union_.actions.begin() + q * av)) {
+        if (SameFloats(o, union_.obs.data() + q * od, od) &&
+            SameFloats(a, union_.actions.data() + q * av, av)) {
           found = q;
           break;
         }

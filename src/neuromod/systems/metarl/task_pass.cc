@@ -5,6 +5,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/rl/advantages.h"
+#include "neuromod/systems/metarl/row_hash.h"
 
 namespace neuromod::metarl {
 
@@ -57,28 +58,6 @@ std::string RowDedupName(RowDedup mode) {
   return "?";
 }
 
-namespace {
-
-// FNV-1a over a row's bytes (observation then action).
-uint64_t RowHash(const float* obs, int64_t obs_dim, const float* action, int64_t action_values) {
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const float* p, int64_t n) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(p);
-    for (size_t i = 0; i < static_cast<size_t>(n) * sizeof(float); ++i) {
-      h = (h ^ bytes[i]) * 1099511628211ull;
-    }
-  };
-  mix(obs, obs_dim);
-  mix(action, action_values);
-  return h;
-}
-
-bool SameBytes(const float* a, const float* b, int64_t n) {
-  return std::memcmp(a, b, static_cast<size_t>(n) * sizeof(float)) == 0;
-}
-
-}  // namespace
-
 void PackRows(const TaskRollouts& r, const std::vector<float>& advantages, double coef_scale,
               double kappa_scale, PackedRows& out, RowDedup dedup) {
   NEUROMOD_CHECK(static_cast<int64_t>(advantages.size()) == r.steps * r.batch,
@@ -115,12 +94,12 @@ void PackRows(const TaskRollouts& r, const std::vector<float>& advantages, doubl
     for (size_t q = 0; q < rows; ++q) {
       const float* o = out.obs.data() + q * static_cast<size_t>(od);
       const float* a = out.actions.data() + q * static_cast<size_t>(av);
-      const uint64_t h = RowHash(o, od, a, av);
+      const uint64_t h = HashFloats(HashFloats(kRowHashSeed, o, od), a, av);
       int64_t g = -1;
       for (auto [it, last] = seen.equal_range(h); it != last; ++it) {
         const size_t rep = first[static_cast<size_t>(it->second)];
-        if (SameBytes(o, out.obs.data() + rep * static_cast<size_t>(od), od) &&
-            SameBytes(a, out.actions.data() + rep * static_cast<size_t>(av), av)) {
+        if (SameFloats(o, out.obs.data() + rep * static_cast<size_t>(od), od) &&
+            SameFloats(a, out.actions.data() + rep * static_cast<size_t>(av), av)) {
           g = it->second;
           break;
         }
