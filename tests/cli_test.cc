@@ -189,9 +189,33 @@ TEST(Cli, ShortCt8RunEndsWithTheTableAndWritesTheContractOutputs) {
   ASSERT_EQ(report.status, 0) << report.err;
   EXPECT_NE(report.out.find("| ppo | "), std::string::npos);
   EXPECT_EQ(Cli("report " + dir.string() + " --no-plots --forward-transfer evaluation").status, 0);
+  // Tables 5.19–5.23: the per-task table, one column per CT8 task, on request only.
+  EXPECT_EQ(report.out.find("Forward transfer per task"), std::string::npos);
+  const Result per_task = Cli("report " + dir.string() + " --no-plots --per-task");
+  ASSERT_EQ(per_task.status, 0) << per_task.err;
+  EXPECT_NE(per_task.out.find("| Method | 1 | 2 | 3 | 4 | 5 | 6 | 7 | 8 | Avg |"),
+            std::string::npos)
+      << per_task.out;
+  EXPECT_NE(per_task.out.find("| mask-blc | "), std::string::npos) << per_task.out;
   const Result bad_ft = Cli("report " + dir.string() + " --no-plots --forward-transfer eval");
   EXPECT_EQ(bad_ft.status, 2);
   EXPECT_NE(bad_ft.err.find("forward-transfer"), std::string::npos) << bad_ft.err;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, PerTaskForwardTransferIsRefusedForAMetaRlRun) {
+  // A committed meta-RL run folder (docs/results.md, Fig. 4.6a), copied: report writes into it.
+  const fs::path dir = TempDir("per_task_metarl");
+  fs::copy(fs::path(NEUROMOD_SOURCE_DIR) / "results" / "metarl-ct-d2", dir,
+           fs::copy_options::recursive);
+  const Result r = Cli("report " + dir.string() + " --no-plots --per-task");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find("--per-task"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("metarl"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("curriculum"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;  // no table without the one asked for
+  // The same folder reports without the flag.
+  EXPECT_EQ(Cli("report " + dir.string() + " --no-plots").status, 0);
   fs::remove_all(dir);
 }
 

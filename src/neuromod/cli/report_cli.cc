@@ -1,6 +1,7 @@
 // `neuromod report DIR...`: prints the experiment kind's table (thesis style) with its
 // statistics, and writes DIR/report.md and DIR/plots/*.png. The kind is read from the first
-// directory's experiment.yaml.
+// directory's experiment.yaml. --per-task (curricula only; any other kind is a usage error, exit
+// 2) adds the per-task forward-transfer table.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -17,7 +18,7 @@ int ReportCommand(const Args& args) {
   CLI::App app("Tables, statistics and plots from finished runs.", "report");
   std::vector<std::string> dirs;
   experiment::ReportRequest request;
-  bool no_plots = false;
+  bool no_plots = false, per_task = false;
   std::string resamples, bootstrap_seed, forward_transfer, significance;
   app.add_option("dirs", dirs, "run directories")->required();
   app.add_option("--against", request.against,
@@ -32,6 +33,8 @@ int ReportCommand(const Args& args) {
                  "curricula: test forward transfer on per-seed means (default) or on the values "
                  "pooled over seeds x tasks (the thesis)")
       ->check(CLI::IsMember({"per-seed", "pooled"}));
+  app.add_flag("--per-task", per_task,
+               "curricula: also print forward transfer per task (thesis Tables 5.19-5.23)");
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
   request.plots = !no_plots;
@@ -76,6 +79,14 @@ int ReportCommand(const Args& args) {
                        kind_name + " one; report each kind separately");
     }
   }
+  // Only curricula have tasks learned one after another against single-task experts; another
+  // kind would silently print its table without the one asked for.
+  if (per_task && kind_name != "curriculum") {
+    throw UsageError("report: --per-task: '" + dirs[0] + "' holds a " + kind_name +
+                     " experiment; per-task forward transfer exists only for curriculum "
+                     "(Chapter 5) runs");
+  }
+  if (per_task) request.options["per_task"] = true;
   const auto& kind = experiment::ExperimentKindRegistry::Global().Get(kind_name, "kind");
   std::cout << kind.report(dirs, request).markdown;
   return 0;

@@ -63,6 +63,9 @@ experiment::ReportResult ReportCurriculum(const std::vector<std::string>& dirs,
   if (request.options.contains("significance")) {
     options.significance = request.options["significance"].get<std::string>();
   }
+  if (request.options.contains("per_task")) {
+    options.per_task = request.options["per_task"].get<bool>();
+  }
   if (request.options.contains("bootstrap_resamples")) {
     options.bootstrap_resamples = request.options["bootstrap_resamples"].get<int>();
   }

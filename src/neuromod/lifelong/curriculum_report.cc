@@ -11,6 +11,7 @@
 #include "neuromod/core/json_file.h"
 #include "neuromod/lifelong/agent.h"
 #include "neuromod/lifelong/curriculum_plots.h"
+#include "neuromod/lifelong/per_task_forward_transfer.h"
 #include "neuromod/metrics/statistics.h"
 #include "neuromod/report/markdown_table.h"
 
@@ -290,6 +291,9 @@ CurriculumReport BuildCurriculumReport(const std::vector<std::string>& dirs,
       significance.push_back(std::move(row));
     }
     md << report::SignificanceTable(columns, significance);
+  }
+  if (options.per_task) {
+    md << PerTaskForwardTransferSection(report.methods, report.task_names, training);
   }
   if (options.plots) {
     report.plots = WriteReportPlots(report, dirs[0] + "/plots");

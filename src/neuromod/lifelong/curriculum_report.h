@@ -7,7 +7,8 @@
 // Forward transfer's table cell pools seeds × tasks as the thesis does (§5.5). Its significance
 // test by default compares per-seed means (one FT value per run — the independent samples);
 // `significance: pooled` tests the pooled seeds × tasks values instead, as the thesis did. Groups
-// with fewer than 2 values get no test and no interval.
+// with fewer than 2 values get no test and no interval. `per_task` adds the per-task forward
+// transfer (Tables 5.19–5.23).
 #ifndef NEUROMOD_LIFELONG_CURRICULUM_REPORT_H_
 #define NEUROMOD_LIFELONG_CURRICULUM_REPORT_H_
 
@@ -30,6 +31,9 @@ struct CurriculumReportOptions {
   std::string forward_transfer = "training";
   // Forward transfer's significance samples: "per-seed" (one mean per run) or "pooled".
   std::string significance = "per-seed";
+  // Append the per-task forward-transfer table (thesis Tables 5.19–5.23,
+  // per_task_forward_transfer.h) after the significance tests.
+  bool per_task = false;
 };
 
 // Everything read from one method's seed directories.

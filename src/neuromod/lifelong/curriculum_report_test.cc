@@ -126,6 +126,62 @@ TEST(Report, UnfinishedRunsAreListed) {
   fs::remove_all(dir);
 }
 
+TEST(Report, PerTaskForwardTransferTableAsTheThesisAppendix) {
+  const fs::path dir = Fresh("per_task");
+  WriteFileAtomic((dir / "experiment.yaml").string(),
+                  "experiment: toy\nmethods: [mask-lc, mask-ri, ppo]\nagainst: mask-lc\n");
+  // mask-lc task 1: 0.2, 0.4, 0.6 -> 0.40, s = 0.2, half-width t_{.975,2}·0.2/√3 = 0.497;
+  // task 2: 1.0 each -> 1.00 ± 0.00; seed means 0.6, 0.7, 0.8 -> 0.70 ± 0.25.
+  WriteRun(dir, "mask-lc", 0, 10, {0.2, 1.0});
+  WriteRun(dir, "mask-lc", 1, 12, {0.4, 1.0});
+  WriteRun(dir, "mask-lc", 2, 14, {0.6, 1.0});
+  // Mask_RI learns each task from scratch: it reports no forward transfer and gets no row.
+  for (int s = 0; s < 3; ++s) WriteRun(dir, "mask-ri", s, 12, {0.0, 0.0});
+  // ppo has one seed only: means without intervals.
+  WriteRun(dir, "ppo", 0, 3, {-0.5, 0.3});
+  for (int s = 0; s < 3; ++s) WriteRun(dir, "ste", s, 1, {0.0, 0.0}, /*expert=*/true);
+  // The fixture's mask-ri says it reports no forward transfer, as real Mask_RI summaries do.
+  for (int s = 0; s < 3; ++s) {
+    const std::string path =
+        (dir / "mask-ri" / ("seed" + std::to_string(s)) / "summary.json").string();
+    CurriculumSummary summary = CurriculumSummary::Read(path);
+    summary.run.reports_forward_transfer = false;
+    summary.Write(path);
+  }
+  CurriculumReportOptions options;
+  options.plots = false;
+  EXPECT_EQ(BuildCurriculumReport({dir.string()}, options).markdown.find("per task"),
+            std::string::npos);  // only when asked
+  options.per_task = true;
+  const std::string md = BuildCurriculumReport({dir.string()}, options).markdown;
+  EXPECT_NE(md.find("Forward transfer per task (training curves"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Method | 1 | 2 | Avg |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| mask-lc | 0.40 ± 0.50 | 1.00 ± 0.00 | 0.70 ± 0.25 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| ppo | -0.50 | 0.30 | -0.10 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| mask-ri | 0.00"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| ste | 0.00"), std::string::npos) << md;
+  EXPECT_NE(md.find("Tasks: 1 = a, 2 = b."), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
+TEST(Report, PerTaskWithoutExpertRunsSaysWhy) {
+  const fs::path dir = Fresh("per_task_no_expert");
+  WriteFileAtomic((dir / "experiment.yaml").string(), "experiment: toy\nmethods: [ppo]\n");
+  WriteRun(dir, "ppo", 0, 3, {0.0, 0.1});
+  // No expert: the forward-transfer pass leaves per_task empty and mean unset.
+  const std::string path = (dir / "ppo" / "seed0" / "summary.json").string();
+  CurriculumSummary summary = CurriculumSummary::Read(path);
+  summary.forward_transfer = {};
+  summary.Write(path);
+  CurriculumReportOptions options;
+  options.plots = false;
+  options.per_task = true;
+  const std::string md = BuildCurriculumReport({dir.string()}, options).markdown;
+  EXPECT_NE(md.find("No method has a forward transfer"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 TEST(Report, EmptyDirectoryIsAUsageError) {
   const fs::path dir = Fresh("empty");
   fs::create_directories(dir);
