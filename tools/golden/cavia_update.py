@@ -49,7 +49,7 @@ the reference), so the behaviour policy does not enter any recorded quantity.
 Run (Debian's python3-torch 1.13, numpy 1.24):
   git clone https://github.com/dlpbc/nm-metarl && git -C nm-metarl checkout e90252a
   /usr/bin/python3 tools/golden/cavia_update.py --nm-metarl nm-metarl \
-      --out src/neuromod/systems/metarl/testdata/cavia_golden.json
+      --out src/neuromod/systems/metarl/cavia/testdata/cavia_golden.json
 """
 import argparse
 import contextlib

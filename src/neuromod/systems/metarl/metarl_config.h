@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "neuromod/core/config.h"
-#include "neuromod/systems/metarl/meta_tester.h"
-#include "neuromod/systems/metarl/meta_trainer.h"
-#include "neuromod/systems/metarl/mlp_layout.h"
+#include "neuromod/systems/metarl/cavia/meta_tester.h"
+#include "neuromod/systems/metarl/cavia/meta_trainer.h"
+#include "neuromod/systems/metarl/engine/mlp_layout.h"
 
 namespace neuromod::metarl {
 

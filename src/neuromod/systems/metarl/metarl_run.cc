@@ -7,7 +7,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
-#include "neuromod/systems/metarl/policy.h"
+#include "neuromod/systems/metarl/cavia/policy.h"
 
 namespace neuromod::metarl {
 namespace {

@@ -17,8 +17,8 @@
 #include <span>
 #include <vector>
 
+#include "neuromod/systems/metarl/cavia/representations.h"
 #include "neuromod/systems/metarl/metarl_config.h"
-#include "neuromod/systems/metarl/representations.h"
 
 namespace neuromod::metarl {
 

@@ -2,7 +2,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/envs/ctgraph/ctgraph.h"
-#include "neuromod/systems/metarl/task_pass.h"
+#include "neuromod/systems/metarl/cavia/task_pass.h"
 
 namespace neuromod::systems::penna {
 

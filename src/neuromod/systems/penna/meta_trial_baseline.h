@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "neuromod/evolution/schedule.h"
-#include "neuromod/systems/metarl/meta_tester.h"
+#include "neuromod/systems/metarl/cavia/meta_tester.h"
 
 namespace neuromod::systems::penna {
 
