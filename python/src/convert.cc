@@ -124,6 +124,10 @@ void TranslateCurrentException() {
   PyErr_SetString(PyExc_SystemError, "unknown C++ exception");
 }
 
+void ThrowNotInitialised() {
+  throw py::type_error("the object was not initialised (missing __init__ call?)");
+}
+
 void AddFastMethod(py::handle cls, PyMethodDef* def) {
   PyObject* descr = PyDescr_NewMethod(reinterpret_cast<PyTypeObject*>(cls.ptr()), def);
   if (descr == nullptr) throw py::error_already_set();

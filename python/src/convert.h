@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <string>
+#include <utility>
 
 #include "neuromod/core/config.h"
 #include "neuromod/env/space.h"
@@ -43,6 +44,21 @@ class ResetNeeded : public std::runtime_error {
 // module's ResetNeeded, ValueError for invalid_argument, ...).
 void TranslateCurrentException();
 
+// The C++ object of a pybind11 instance of T, or TypeError when its __init__ never ran
+// (`Env.__new__(Env)`, a subclass that skips the base __init__). The holder's flag is the test:
+// pybind11 allocates (uninitialised) storage on a first cast, so the value pointer alone is not.
+[[noreturn]] void ThrowNotInitialised();
+template <typename T>
+T* ObjectOf(py::handle self) {
+  auto* instance = reinterpret_cast<py::detail::instance*>(self.ptr());
+  // Each of these classes is a single pybind11 type (no C++ multiple bases), so its first
+  // value-and-holder is T's; no type lookup on the per-step path.
+  py::detail::value_and_holder v_h = instance->get_value_and_holder();
+  if (!v_h.holder_constructed() || v_h.template value_ptr<T>() == nullptr) {
+    ThrowNotInitialised();
+  }
+  return v_h.template value_ptr<T>();
+}
 // `cls.name(arg)` as a METH_FASTCALL method calling `(self->*Method)(arg)` straight, without
 // pybind11's generic dispatcher (its argument loading and overload resolution cost more than a
 // whole environment step). For the per-step methods only.
@@ -53,18 +69,29 @@ PyObject* FastUnaryMethod(PyObject* self, PyObject* const* args, Py_ssize_t narg
     return nullptr;
   }
   try {
-    auto* instance = reinterpret_cast<py::detail::instance*>(self);
-    T* object = instance->get_value_and_holder().template value_ptr<T>();
-    if (object == nullptr) {
-      PyErr_SetString(PyExc_TypeError, "the object was not initialised (missing __init__ call?)");
-      return nullptr;
-    }
-    return (object->*Method)(py::handle(args[0])).release().ptr();
+    return (ObjectOf<T>(py::handle(self))->*Method)(py::handle(args[0])).release().ptr();
   } catch (...) {
     TranslateCurrentException();
     return nullptr;
   }
 }
+// Wraps a member function for `.def`/`.def_property_readonly`: the call goes through ObjectOf,
+// so an uninitialised instance raises TypeError instead of running on garbage storage.
+template <typename C, typename R, typename... A>
+auto Checked(R (C::*method)(A...)) {
+  return [method](py::handle self, A... args) -> R {
+    if (!py::isinstance<C>(self)) throw py::type_error("the object is not a neuromod object");
+    return (ObjectOf<C>(self)->*method)(std::forward<A>(args)...);
+  };
+}
+template <typename C, typename R, typename... A>
+auto Checked(R (C::*method)(A...) const) {
+  return [method](py::handle self, A... args) -> R {
+    if (!py::isinstance<C>(self)) throw py::type_error("the object is not a neuromod object");
+    return (ObjectOf<C>(self)->*method)(std::forward<A>(args)...);
+  };
+}
+
 // Installs `function` as method `name` of pybind11 class `cls` (`def` must outlive the class).
 void AddFastMethod(py::handle cls, PyMethodDef* def);
 

@@ -227,13 +227,7 @@ PyObject* FastEnvReset(PyObject* self, PyObject* const* args, Py_ssize_t nargs, 
     }
   }
   try {
-    auto* instance = reinterpret_cast<py::detail::instance*>(self);
-    PyEnv* env = instance->get_value_and_holder().value_ptr<PyEnv>();
-    if (env == nullptr) {
-      PyErr_SetString(PyExc_TypeError, "the environment was not initialised");
-      return nullptr;
-    }
-    return env->Reset(seed, options).release().ptr();
+    return ObjectOf<PyEnv>(py::handle(self))->Reset(seed, options).release().ptr();
   } catch (...) {
     TranslateCurrentException();
     return nullptr;
@@ -258,24 +252,25 @@ PyMethodDef kEnvStep = {"step",
 }  // namespace
 
 void BindEnvironments(py::module_& m) {
-  auto env_class = py::class_<PyEnv>(m, "_Env", py::dynamic_attr())
-                       .def(py::init<const std::string&, py::handle, py::handle>(), py::arg("name"),
-                            py::arg("config") = py::none(), py::arg("default_seed") = py::none())
-                       .def("render", &PyEnv::Render)
-                       .def("describe", &PyEnv::Describe)
-                       .def("get_state", &PyEnv::GetState)
-                       .def("set_state", &PyEnv::SetState, py::arg("state"))
-                       .def("distinct_observations", &PyEnv::DistinctObservations)
-                       .def("_pickle_state", &PyEnv::PickleState)
-                       .def("_restore_pickle_state", &PyEnv::RestorePickleState)
-                       .def_property_readonly("_seed", &PyEnv::seed)
-                       .def_property_readonly("_seed_epoch", &PyEnv::seed_epoch)
-                       .def_property_readonly("name", &PyEnv::name)
-                       .def_property_readonly("config", &PyEnv::config)
-                       .def_property_readonly("state_name", &PyEnv::state_name)
-                       .def_property_readonly("max_episode_steps", &PyEnv::max_episode_steps)
-                       .def_property_readonly("_observation_space", &PyEnv::observation_space)
-                       .def_property_readonly("_action_space", &PyEnv::action_space);
+  auto env_class =
+      py::class_<PyEnv>(m, "_Env", py::dynamic_attr())
+          .def(py::init<const std::string&, py::handle, py::handle>(), py::arg("name"),
+               py::arg("config") = py::none(), py::arg("default_seed") = py::none())
+          .def("render", Checked(&PyEnv::Render))
+          .def("describe", Checked(&PyEnv::Describe))
+          .def("get_state", Checked(&PyEnv::GetState))
+          .def("set_state", Checked(&PyEnv::SetState), py::arg("state"))
+          .def("distinct_observations", Checked(&PyEnv::DistinctObservations))
+          .def("_pickle_state", Checked(&PyEnv::PickleState))
+          .def("_restore_pickle_state", Checked(&PyEnv::RestorePickleState))
+          .def_property_readonly("_seed", Checked(&PyEnv::seed))
+          .def_property_readonly("_seed_epoch", Checked(&PyEnv::seed_epoch))
+          .def_property_readonly("name", Checked(&PyEnv::name))
+          .def_property_readonly("config", Checked(&PyEnv::config))
+          .def_property_readonly("state_name", Checked(&PyEnv::state_name))
+          .def_property_readonly("max_episode_steps", Checked(&PyEnv::max_episode_steps))
+          .def_property_readonly("_observation_space", Checked(&PyEnv::observation_space))
+          .def_property_readonly("_action_space", Checked(&PyEnv::action_space));
   AddFastMethod(env_class, &kEnvStep);
   AddFastMethod(env_class, &kEnvReset);
 

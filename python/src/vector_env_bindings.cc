@@ -455,17 +455,18 @@ void BindVectorEnv(py::module_& m) {
                py::arg("name"), py::arg("num_envs"), py::arg("config") = py::none(),
                py::arg("copy") = true, py::arg("autoreset_mode") = "next_step",
                py::arg("default_seed") = py::none(), py::arg("state_infos") = true)
-          .def("reset", &PyVectorEnv::Reset, py::kw_only(), py::arg("seed") = py::none(),
+          .def("reset", Checked(&PyVectorEnv::Reset), py::kw_only(), py::arg("seed") = py::none(),
                py::arg("options") = py::none())
-          .def("render", &PyVectorEnv::Render)
-          .def("_pickle_state", &PyVectorEnv::PickleState)
-          .def("_restore_pickle_state", &PyVectorEnv::RestorePickleState)
-          .def_property_readonly("num_envs", &PyVectorEnv::num_envs)
-          .def_property_readonly("copy", &PyVectorEnv::copy)
-          .def_property_readonly("_autoreset_mode", &PyVectorEnv::autoreset_mode)
+          .def("render", Checked(&PyVectorEnv::Render))
+          .def("_pickle_state", Checked(&PyVectorEnv::PickleState))
+          .def("_restore_pickle_state", Checked(&PyVectorEnv::RestorePickleState))
+          .def_property_readonly("num_envs", Checked(&PyVectorEnv::num_envs))
+          .def_property_readonly("copy", Checked(&PyVectorEnv::copy))
+          .def_property_readonly("_autoreset_mode", Checked(&PyVectorEnv::autoreset_mode))
           .def_property_readonly("_single_observation_space",
-                                 &PyVectorEnv::single_observation_space)
-          .def_property_readonly("_single_action_space", &PyVectorEnv::single_action_space);
+                                 Checked(&PyVectorEnv::single_observation_space))
+          .def_property_readonly("_single_action_space",
+                                 Checked(&PyVectorEnv::single_action_space));
   AddFastMethod(vector_class, &kVectorEnvStep);
 }
 

@@ -51,3 +51,27 @@ def test_load_agent_of_a_run_without_tasks_raises(tmp_path):
     (seed / "config.yaml").write_text("method: ppo\nseed: 0\nmethod_config: {}\n")
     with pytest.raises(ValueError, match="tasks"):
         neuromod.load_agent(str(seed))
+
+
+def _compiled_base(cls):
+    return next(b for b in cls.__mro__ if b.__module__ == "neuromod._neuromod")
+
+
+@pytest.mark.parametrize("cls", [neuromod.Env, neuromod.VectorEnv])
+def test_members_of_an_uninitialised_instance_raise_instead_of_crashing(cls):
+    # `cls.__new__(cls)` skips __init__, so the C++ object does not exist; every compiled member
+    # (taken from the compiled base, past the Python overrides) must refuse with TypeError — they
+    # used to run on uninitialised storage and kill the process.
+    obj = cls.__new__(cls)
+    base = _compiled_base(cls)
+    names = [n for n in vars(base) if not n.startswith("__") and n != "_pybind11_conduit_v1_"]
+    assert "render" in names and "step" in names and "reset" in names
+    for name in names:
+        with pytest.raises(TypeError, match="not initialised"):
+            member = vars(base)[name].__get__(obj, cls)  # properties raise here
+            if name == "step":
+                member(0)
+            elif name in ("set_state", "_restore_pickle_state"):
+                member({})
+            else:
+                member()
