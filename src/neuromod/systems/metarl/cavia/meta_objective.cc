@@ -576,13 +576,49 @@ void MetaObjective::KlHessianVectorProduct(std::span<const float> v, std::span<f
   }
 }
 
+void MetaObjective::SharedInnerSteps(const float* theta) {
+  MlpEngine& engine = lanes_[0].engine;
+  const size_t n = tasks_.size(), u = static_cast<size_t>(union_rows_);
+  const auto ctx = static_cast<size_t>(context_dim_);
+  engine.Forward(theta, tasks_[0].context.data(), union_.obs.data(), union_rows_, trial_act_);
+  trial_d_out_.resize(u * static_cast<size_t>(engine_.layout().out_dim()));
+  head_.LogProbGradient(trial_act_.out.data(), union_.actions.data(), union_.coef.data(),
+                        union_rows_, theta, trial_d_out_.data(), nullptr);
+  trial_grad_rows_.resize(u * ctx);
+  engine.Backward(theta, trial_act_, trial_d_out_.data(), nullptr, nullptr, false,
+                  trial_grad_rows_.data());
+  const auto lr = static_cast<float>(options_.fast_lr);
+  shared_adapted_.resize(n * ctx);
+  std::vector<float> grad(ctx);
+  for (size_t i = 0; i < n; ++i) {
+    std::fill(grad.begin(), grad.end(), 0.0f);
+    const float* c = task_coef_.data() + i * u;
+    for (size_t r = 0; r < u; ++r) {
+      if (c[r] == 0.0f) continue;
+      const float* g = trial_grad_rows_.data() + r * ctx;
+      for (size_t k = 0; k < ctx; ++k) grad[k] += c[r] * g[k];
+    }
+    const float* base = tasks_[i].context.data();
+    float* a = shared_adapted_.data() + i * ctx;
+    for (size_t k = 0; k < ctx; ++k) a[k] = base[k] - lr * grad[k];
+  }
+}
+
 rl::TrpoEvaluation MetaObjective::Evaluate(std::span<const float> theta) {
+  // With merged pre-update rows every task's inner step comes from one pass over them (all tasks
+  // start from the same context), instead of one pass per task over its own rows.
+  if (shared_) SharedInnerSteps(theta.data());
   const auto sums = ForEachTask(nullptr, [&](Lane& lane, size_t i, float*) {
     TaskPass& t = tasks_[i];
     const PackedRows& post = t.post_rows;
-    InnerStep(lane.engine, head_, theta.data(), cavia() ? t.context.data() : nullptr, t.pre_rows,
-              options_.algorithm, options_.fast_lr, lane.pre_scratch, lane.adapted, lane.inner,
-              /*keep_deltas=*/false);
+    if (shared_) {
+      const float* a = shared_adapted_.data() + i * static_cast<size_t>(context_dim_);
+      lane.adapted.assign(a, a + context_dim_);
+    } else {
+      InnerStep(lane.engine, head_, theta.data(), cavia() ? t.context.data() : nullptr, t.pre_rows,
+                options_.algorithm, options_.fast_lr, lane.pre_scratch, lane.adapted, lane.inner,
+                /*keep_deltas=*/false);
+    }
     const float* post_theta = cavia() ? theta.data() : lane.adapted.data();
     lane.engine.Forward(post_theta, cavia() ? lane.adapted.data() : nullptr, post.obs.data(),
                         post.rows, lane.post_scratch);

@@ -148,6 +148,9 @@ class MetaObjective : public rl::TrpoObjective {
   // step, the merged rows' activations at θ_old with unit coefficients.
   bool MergePreRows();
   void PrepareShared();
+  // kShared: every task's adapted context at θ from one pass over the merged rows (their inner
+  // gradients Σ_r c_i[r] ∇_φ log π_r, from per-row context gradients) into shared_adapted_.
+  void SharedInnerSteps(const float* theta);
   // kShared: out += Σ_i (∂φ'_i/∂θ)ᵀ u_i for the tasks' u_i in task_u_.
   void AddSharedInnerTranspose(float* out);
   // Under MPI: every rank's tasks' u_i to every rank (before AddSharedInnerTranspose).
@@ -170,6 +173,9 @@ class MetaObjective : public rl::TrpoObjective {
   std::vector<float> task_coef_, task_u_, task_dphi_, union_d_out_, union_dd_out_, union_rows_ctx_;
   MlpActivations union_act_;
   MlpTangents union_tan_;
+  // kShared, the line search's evaluations: the merged rows at a trial θ (not θ_old).
+  MlpActivations trial_act_;
+  std::vector<float> trial_d_out_, trial_grad_rows_, shared_adapted_;
   std::vector<Lane> lanes_;
   std::unique_ptr<ThreadPool> pool_;  // when options.threads > 1
   std::vector<float> fd_plus_, fd_minus_, fd_theta_;

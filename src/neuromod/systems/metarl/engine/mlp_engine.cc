@@ -125,7 +125,8 @@ void MlpEngine::ForwardGroups(const float* theta, const float* contexts,
 }
 
 void MlpEngine::Backward(const float* theta, MlpActivations& act, const float* d_out,
-                         float* grad_theta, float* grad_context, bool keep_deltas) {
+                         float* grad_theta, float* grad_context, bool keep_deltas,
+                         float* grad_context_rows) {
   const MlpSpec& s = layout_.spec();
   const int64_t rows = act.rows, out_dim = layout_.out_dim();
   const bool soft = s.gate == nn::NMGate::kSoft;
@@ -223,6 +224,16 @@ void MlpEngine::Backward(const float* theta, MlpActivations& act, const float* d
       }
     } else if (need_context) {
       for (int64_t k = 0; k < ctx; ++k) grad_context[k] = 0.0f;
+    }
+    if (l == 0 && grad_context_rows != nullptr) {
+      NEUROMOD_CHECK(ctx > 0, "engine: per-row context gradients without a context");
+      // Row r's ∂c = W_cᵀ δa_r (+ W_g,cᵀ δq_r): the context columns of the layer-1 weights.
+      Mm(false, false, rows, ctx, h.out, da, h.out, theta + h.std_weight + xw, h.in, 0.0f,
+         grad_context_rows, ctx);
+      if (dq != nullptr) {
+        Mm(false, false, rows, ctx, h.nm, dq, h.nm, theta + h.in_nm_weight + xw, h.in, 1.0f,
+           grad_context_rows, ctx);
+      }
     }
     if (need_input) {
       float* next = Grow(delta_y_next_, rows * xw);

@@ -80,9 +80,11 @@ class MlpEngine {
                      MlpActivations& act);
   // d_out = ∂L/∂o [rows, A]. Adds ∂L/∂θ into grad_theta (skipped when null; the head's log-std
   // entry is untouched) and writes ∂L/∂c into grad_context (when not null). With keep_deltas it
-  // keeps d_out and the deltas in `act` for TangentBackward.
+  // keeps d_out and the deltas in `act` for TangentBackward. `grad_context_rows` [rows,
+  // context_dim] (when not null) receives every row's own ∂L/∂c (they sum to grad_context): the
+  // inner gradients of several tasks whose rows share one context, from one pass.
   void Backward(const float* theta, MlpActivations& act, const float* d_out, float* grad_theta,
-                float* grad_context, bool keep_deltas = true);
+                float* grad_context, bool keep_deltas = true, float* grad_context_rows = nullptr);
   // ∂o along (d_theta, d_context), either null for zero. Keeps the layer tangents in `tan`.
   // `d_context_rows` [rows, context_dim] (null: none) adds a per-row context direction on top of
   // d_context (the rows of several tasks that share one context, each with its own direction).

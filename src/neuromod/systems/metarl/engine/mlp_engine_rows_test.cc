@@ -138,6 +138,51 @@ TEST_P(MlpEngineRows, PerRowContextTangentsAgreeWithTheChunkOnes) {
   ExpectClose(mixed.dgrad_theta, theta_sum, "parameter-gradient tangent, summed over rows");
 }
 
+// Backward's per-row context gradients (`grad_context_rows`): each row's is what that row alone
+// gives, and they sum to the chunk's ∂L/∂c.
+TEST_P(MlpEngineRows, PerRowContextGradientsAreEachRowsOwn) {
+  const MlpSpec spec = GetParam() == 0   ? Spec(0, nn::NMGate::kHard)
+                       : GetParam() == 1 ? Spec(2, nn::NMGate::kHard)
+                                         : Spec(2, nn::NMGate::kSoft);
+  const MlpLayout layout(spec);
+  Rng rng(11);
+  const int64_t rows = 5, ctx = spec.context_dim;
+  const std::vector<float> theta = Random(static_cast<size_t>(layout.size()), rng);
+  const std::vector<float> obs = Random(static_cast<size_t>(rows * spec.obs_dim), rng, 1.0);
+  const std::vector<float> actions = {0, 2, 1, 1, 0};
+  const std::vector<float> coef = {0.5f, -1.0f, 2.0f, 0.25f, -0.75f};
+  const std::vector<float> context = Random(static_cast<size_t>(ctx), rng);
+  auto context_gradient = [&](const float* o, const float* a, const float* c, int64_t n,
+                              bool per_row) {
+    MlpEngine engine(layout);
+    PolicyHead head(layout);
+    MlpActivations act;
+    engine.Forward(theta.data(), context.data(), o, n, act);
+    std::vector<float> d_out(static_cast<size_t>(n * layout.out_dim()));
+    head.LogProbGradient(act.out.data(), a, c, n, theta.data(), d_out.data(), nullptr);
+    std::vector<float> g(static_cast<size_t>(per_row ? n * ctx : ctx), -7.0f);
+    engine.Backward(theta.data(), act, d_out.data(), nullptr, per_row ? nullptr : g.data(), false,
+                    per_row ? g.data() : nullptr);
+    return g;
+  };
+  const std::vector<float> chunk =
+      context_gradient(obs.data(), actions.data(), coef.data(), rows, false);
+  const std::vector<float> per_row =
+      context_gradient(obs.data(), actions.data(), coef.data(), rows, true);
+  std::vector<float> summed(static_cast<size_t>(ctx), 0.0f);
+  for (int64_t r = 0; r < rows; ++r) {
+    const std::vector<float> alone = context_gradient(
+        obs.data() + r * spec.obs_dim, actions.data() + r, coef.data() + r, 1, false);
+    ExpectClose(std::vector<float>(per_row.begin() + r * ctx, per_row.begin() + (r + 1) * ctx),
+                alone, "row context gradient");
+    for (int64_t k = 0; k < ctx; ++k) summed[k] += per_row[r * ctx + k];
+  }
+  ExpectClose(summed, chunk, "summed per-row context gradients");
+  double norm = 0.0;
+  for (float x : chunk) norm += std::abs(x);
+  EXPECT_GT(norm, 1e-3);  // the comparison is not between zeros
+}
+
 INSTANTIATE_TEST_SUITE_P(Gates, MlpEngineRows, ::testing::Values(0, 1, 2));
 
 }  // namespace
