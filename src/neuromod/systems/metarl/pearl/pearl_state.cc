@@ -9,8 +9,8 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/nn/checked_load.h"
-#include "neuromod/systems/metarl/pearl_algorithm.h"
-#include "neuromod/systems/metarl/pearl_learner.h"
+#include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
+#include "neuromod/systems/metarl/pearl/pearl_learner.h"
 
 namespace neuromod::metarl {
 namespace {

@@ -1,4 +1,4 @@
-#include "neuromod/systems/metarl/pearl_options.h"
+#include "neuromod/systems/metarl/pearl/pearl_options.h"
 
 #include "neuromod/core/error.h"
 

@@ -15,7 +15,7 @@
 #include "neuromod/metrics/statistics.h"
 #include "neuromod/report/markdown_table.h"
 #include "neuromod/report/plots.h"
-#include "neuromod/systems/metarl/pearl_experiment.h"
+#include "neuromod/systems/metarl/pearl/pearl_experiment.h"
 
 namespace neuromod::metarl {
 namespace {

@@ -14,8 +14,8 @@
 //   checkpoint/    RunCheckpoint: networks, Adam moments, generators, replay and encoder
 //                  buffers, counters and the CSV rows; written every `checkpoint_every`
 //                  iterations and on a stop, so --resume continues bit for bit.
-#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_EXPERIMENT_H_
-#define NEUROMOD_SYSTEMS_METARL_PEARL_EXPERIMENT_H_
+#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_EXPERIMENT_H_
+#define NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_EXPERIMENT_H_
 
 #include <cstdint>
 #include <string>
@@ -23,7 +23,7 @@
 
 #include "neuromod/core/config.h"
 #include "neuromod/experiment/experiment.h"
-#include "neuromod/systems/metarl/pearl_options.h"
+#include "neuromod/systems/metarl/pearl/pearl_options.h"
 
 namespace neuromod::metarl {
 
@@ -62,4 +62,4 @@ experiment::ReportResult ReportPearlExperiment(const std::vector<std::string>& d
 
 }  // namespace neuromod::metarl
 
-#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_EXPERIMENT_H_
+#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_EXPERIMENT_H_

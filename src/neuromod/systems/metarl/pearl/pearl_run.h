@@ -3,15 +3,15 @@
 // last good checkpoint kept; a stop request (Ctrl-C, SIGTERM) checkpoints and returns
 // interrupted; a resumed run ends with train.csv, eval.csv, meta_test.csv and the summary's
 // figures byte-identical to an uninterrupted one.
-#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_RUN_H_
-#define NEUROMOD_SYSTEMS_METARL_PEARL_RUN_H_
+#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_RUN_H_
+#define NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_RUN_H_
 
 #include <atomic>
 #include <cstdint>
 #include <string>
 
 #include "neuromod/experiment/experiment.h"
-#include "neuromod/systems/metarl/pearl_experiment.h"
+#include "neuromod/systems/metarl/pearl/pearl_experiment.h"
 
 namespace neuromod::metarl {
 
@@ -39,4 +39,4 @@ PearlRunOutcome ExecutePearlRun(const PearlRunSpec& spec);
 
 }  // namespace neuromod::metarl
 
-#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_RUN_H_
+#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_RUN_H_

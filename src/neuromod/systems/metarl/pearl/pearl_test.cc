@@ -8,8 +8,8 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
-#include "neuromod/systems/metarl/pearl_algorithm.h"
-#include "neuromod/systems/metarl/pearl_posterior.h"
+#include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
+#include "neuromod/systems/metarl/pearl/pearl_posterior.h"
 
 namespace neuromod::metarl {
 namespace {

@@ -8,8 +8,8 @@
 //   - the information bottleneck: KL(N(μ, σ²) || N(0, I)) summed over latent dimensions and
 //     tasks, = Σ ½(σ² + μ² − 1 − log σ²);
 //   - z = μ + σ ε (reparameterised); the prior is N(0, I).
-#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_POSTERIOR_H_
-#define NEUROMOD_SYSTEMS_METARL_PEARL_POSTERIOR_H_
+#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_POSTERIOR_H_
+#define NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_POSTERIOR_H_
 
 #include <ATen/core/Generator.h>
 #include <torch/types.h>
@@ -36,4 +36,4 @@ torch::Tensor SampleLatent(const GaussianPosterior& posterior, at::Generator& ge
 
 }  // namespace neuromod::metarl
 
-#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_POSTERIOR_H_
+#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_POSTERIOR_H_

@@ -7,7 +7,7 @@
 #include <torch/torch.h>
 
 #include "neuromod/nn/runtime.h"
-#include "neuromod/systems/metarl/pearl_algorithm.h"
+#include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 
 namespace neuromod::metarl {
 namespace {

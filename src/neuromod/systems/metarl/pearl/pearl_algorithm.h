@@ -25,8 +25,8 @@
 // environment receives lb + (a + 1)(ub - lb)/2 clipped (rlkit's NormalizedBoxEnv). The task i
 // environment is built from the registry with `task_index` i (a fresh copy per collection, with
 // a seed derived from the run seed and a counter).
-#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_ALGORITHM_H_
-#define NEUROMOD_SYSTEMS_METARL_PEARL_ALGORITHM_H_
+#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_ALGORITHM_H_
+#define NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_ALGORITHM_H_
 
 #include <array>
 #include <memory>
@@ -38,7 +38,7 @@
 #include "neuromod/core/rng.h"
 #include "neuromod/env/environment.h"
 #include "neuromod/rl/sac/replay_buffer.h"
-#include "neuromod/systems/metarl/pearl_learner.h"
+#include "neuromod/systems/metarl/pearl/pearl_learner.h"
 
 namespace neuromod::metarl {
 
@@ -140,4 +140,4 @@ class PearlAlgorithm {
 
 }  // namespace neuromod::metarl
 
-#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_ALGORITHM_H_
+#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_ALGORITHM_H_

@@ -2,7 +2,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
-#include "neuromod/systems/metarl/pearl_experiment.h"
+#include "neuromod/systems/metarl/pearl/pearl_experiment.h"
 
 namespace neuromod::metarl {
 namespace {

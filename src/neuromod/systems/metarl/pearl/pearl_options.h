@@ -2,8 +2,8 @@
 // `configs/default.py` (katerakelly/oyster 44e20fd, identical in dlpbc/nm-metarl e90252a
 // `nm_oyster/configs/default.py`); the per-environment presets of Table 4.3 and the reference's
 // JSON configs (cheetah-dir.json, cheetah-vel.json, point-robot-v0.json) are `PearlPreset`.
-#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_OPTIONS_H_
-#define NEUROMOD_SYSTEMS_METARL_PEARL_OPTIONS_H_
+#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_OPTIONS_H_
+#define NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_OPTIONS_H_
 
 #include <cstdint>
 #include <string>
@@ -61,4 +61,4 @@ PearlOptions PearlPreset(const std::string& env);
 
 }  // namespace neuromod::metarl
 
-#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_OPTIONS_H_
+#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_OPTIONS_H_

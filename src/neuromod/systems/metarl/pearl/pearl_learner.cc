@@ -1,4 +1,4 @@
-#include "neuromod/systems/metarl/pearl_learner.h"
+#include "neuromod/systems/metarl/pearl/pearl_learner.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>

@@ -15,7 +15,7 @@
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/runtime.h"
 #include "neuromod/rl/sac/replay_buffer.h"
-#include "neuromod/systems/metarl/pearl_learner.h"
+#include "neuromod/systems/metarl/pearl/pearl_learner.h"
 
 namespace neuromod::metarl {
 namespace {

@@ -1,11 +1,11 @@
 // The "pearl" experiment kind and its built-in experiments (pearl_experiment.h).
-#include "neuromod/systems/metarl/pearl_experiment.h"
+#include "neuromod/systems/metarl/pearl/pearl_experiment.h"
 
 #include <atomic>
 
 #include "neuromod/core/error.h"
 #include "neuromod/experiment/run_jobs.h"
-#include "neuromod/systems/metarl/pearl_run.h"
+#include "neuromod/systems/metarl/pearl/pearl_run.h"
 
 namespace neuromod::metarl {
 

@@ -1,4 +1,4 @@
-#include "neuromod/systems/metarl/pearl_algorithm.h"
+#include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 
 #include <torch/torch.h>
 

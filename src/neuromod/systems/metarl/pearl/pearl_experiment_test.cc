@@ -2,7 +2,7 @@
 // configs are ConfigErrors naming the key, a run resumed from a checkpoint ends byte-identical to
 // an uninterrupted one (spn and npn), a NaN stops the run with the last good checkpoint kept,
 // and the report compares the policies.
-#include "neuromod/systems/metarl/pearl_experiment.h"
+#include "neuromod/systems/metarl/pearl/pearl_experiment.h"
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -16,7 +16,7 @@
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
-#include "neuromod/systems/metarl/pearl_run.h"
+#include "neuromod/systems/metarl/pearl/pearl_run.h"
 
 namespace neuromod::metarl {
 namespace {

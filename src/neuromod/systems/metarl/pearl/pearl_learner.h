@@ -13,8 +13,8 @@
 // [300]×3 on (s, a, z); V and V̄ [300]×3 on (s, z) (V̄ starts as a copy of V); the policy a
 // tanh-Gaussian [300]×3 on (s, z). Every initial weight is drawn from one generator seeded from
 // the run seed, networks in that construction order. Adam everywhere, learning rates 3e-4.
-#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_LEARNER_H_
-#define NEUROMOD_SYSTEMS_METARL_PEARL_LEARNER_H_
+#ifndef NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_LEARNER_H_
+#define NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_LEARNER_H_
 
 #include <ATen/core/Generator.h>
 #include <torch/nn/module.h>
@@ -26,8 +26,8 @@
 
 #include "neuromod/rl/sac/rlkit_mlp.h"
 #include "neuromod/rl/sac/tanh_gaussian_policy.h"
-#include "neuromod/systems/metarl/pearl_options.h"
-#include "neuromod/systems/metarl/pearl_posterior.h"
+#include "neuromod/systems/metarl/pearl/pearl_options.h"
+#include "neuromod/systems/metarl/pearl/pearl_posterior.h"
 
 namespace neuromod::metarl {
 
@@ -99,4 +99,4 @@ class PearlLearner {
 
 }  // namespace neuromod::metarl
 
-#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_LEARNER_H_
+#endif  // NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_LEARNER_H_

@@ -1,4 +1,4 @@
-#include "neuromod/systems/metarl/pearl_posterior.h"
+#include "neuromod/systems/metarl/pearl/pearl_posterior.h"
 
 #include <torch/torch.h>
 

@@ -1,4 +1,4 @@
-#include "neuromod/systems/metarl/pearl_run.h"
+#include "neuromod/systems/metarl/pearl/pearl_run.h"
 
 #include <torch/torch.h>
 
@@ -16,7 +16,7 @@
 #include "neuromod/experiment/run_checkpoint.h"
 #include "neuromod/experiment/run_directory.h"
 #include "neuromod/experiment/run_summary.h"
-#include "neuromod/systems/metarl/pearl_algorithm.h"
+#include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 
 namespace neuromod::metarl {
 namespace {
