@@ -19,6 +19,15 @@ torch::Tensor TanhGaussianLogProb(const torch::Tensor& pre_tanh, const torch::Te
   return (normal - correction).sum(1, /*keepdim=*/true);
 }
 
+namespace {
+// u = μ + σ ε, a = tanh u, log π(a) (rlkit's TanhNormal.rsample + log_prob).
+void Reparameterise(TanhGaussianOutput& out, const torch::Tensor& eps) {
+  out.pre_tanh = out.mean + torch::exp(out.log_std) * eps;
+  out.action = torch::tanh(out.pre_tanh);
+  out.log_prob = TanhGaussianLogProb(out.pre_tanh, out.mean, out.log_std);
+}
+}  // namespace
+
 nn::NMLinear MakeNMHiddenLayer(int64_t in, int64_t out, int64_t nm_size, at::Generator& generator,
                                double bias_value) {
   nn::NMLinear layer(nn::NMLinearOptions(in, out, nm_size).gate(nn::NMGate::kSoft), generator);
@@ -71,10 +80,20 @@ TanhGaussianOutput TanhGaussianPolicyImpl::forward(const torch::Tensor& input,
     out.action = torch::tanh(out.mean);
     return out;
   }
-  const torch::Tensor eps = at::normal(0.0, 1.0, out.mean.sizes(), generator, out.mean.options());
-  out.pre_tanh = out.mean + torch::exp(out.log_std) * eps;
-  out.action = torch::tanh(out.pre_tanh);
-  out.log_prob = TanhGaussianLogProb(out.pre_tanh, out.mean, out.log_std);
+  // ε from the (CPU) generator, moved to the network's device (a no-op on the CPU).
+  const torch::Tensor eps =
+      at::normal(0.0, 1.0, out.mean.sizes(), generator, out.mean.options().device(torch::kCPU));
+  Reparameterise(out, eps.to(out.mean.device()));
+  return out;
+}
+
+TanhGaussianOutput TanhGaussianPolicyImpl::ForwardWithNoise(const torch::Tensor& input,
+                                                            const torch::Tensor& eps) {
+  const torch::Tensor h = Trunk(input);
+  TanhGaussianOutput out;
+  out.mean = mean_(h);
+  out.log_std = torch::clamp(log_std_(h), kLogStdMin, kLogStdMax);
+  Reparameterise(out, eps);
   return out;
 }
 

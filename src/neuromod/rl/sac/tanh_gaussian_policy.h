@@ -65,6 +65,8 @@ class TanhGaussianPolicyImpl : public torch::nn::Module {
   // Stochastic (reparameterised, with log π) unless `deterministic`; ε comes from `generator`.
   TanhGaussianOutput forward(const torch::Tensor& input, at::Generator& generator,
                              bool deterministic = false);
+  // Stochastic with a given ε [B, A] (u = μ + σ ε): the golden test's fixed draws.
+  TanhGaussianOutput ForwardWithNoise(const torch::Tensor& input, const torch::Tensor& eps);
   // The trunk's last hidden activations.
   torch::Tensor Trunk(const torch::Tensor& input);
   const TanhGaussianPolicyOptions& options() const { return options_; }

@@ -21,6 +21,7 @@ PearlLearner::PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t
     : options_(options),
       obs_dim_(obs_dim),
       action_dim_(action_dim),
+      device_(options.device == "cuda" ? torch::kCUDA : torch::kCPU),
       generator_(at::make_generator<at::CPUGeneratorImpl>(DeriveSeed(seed, 1))) {
   const int64_t latent = options.latent_size, net = options.net_size;
   const int64_t enc = options.encoder_size;
@@ -40,6 +41,12 @@ PearlLearner::PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t
   target_vf_ = RlkitMlp(RlkitMlpOptions(obs_dim + latent, 1).hidden_sizes(hidden), init);
   rl::sac::HardUpdate(*vf_, *target_vf_);  // vf.copy()
   for (auto& p : target_vf_->parameters()) p.set_requires_grad(false);
+  // Built (and initialised) on the CPU from the init generator, then moved: the same initial
+  // weights on every device. The optimisers are created on the moved parameters.
+  for (torch::nn::Module* net : std::initializer_list<torch::nn::Module*>{
+           encoder_.get(), qf1_.get(), qf2_.get(), vf_.get(), policy_.get(), target_vf_.get()}) {
+    net->to(device_);
+  }
   policy_opt_ = MakeAdam(*policy_, options.policy_lr);
   qf1_opt_ = MakeAdam(*qf1_, options.qf_lr);
   qf2_opt_ = MakeAdam(*qf2_, options.qf_lr);
@@ -49,17 +56,27 @@ PearlLearner::PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t
 
 GaussianPosterior PearlLearner::InferPosterior(const torch::Tensor& context) {
   const int64_t tasks = context.size(0), n = context.size(1);
-  if (n == 0) return UnitPrior(tasks, options_.latent_size);
+  if (n == 0) return UnitPrior(tasks, options_.latent_size, context.options().device(device_));
   const torch::Tensor params =
-      encoder_->forward(context.reshape({tasks * n, context_dim()})).view({tasks, n, -1});
+      encoder_->forward(context.to(device_).reshape({tasks * n, context_dim()}))
+          .view({tasks, n, -1});
   return PosteriorFromEncoderOutput(params, options_.latent_size);
 }
 
-PearlLosses PearlLearner::TrainStep(const PearlBatch& batch) {
+PearlLosses PearlLearner::TrainStep(const PearlBatch& host_batch) {
+  // The batch arrives on the CPU (the replay buffers); no copy when the networks are there too.
+  PearlBatch batch;
+  using Field = torch::Tensor PearlBatch::*;
+  for (Field field : {&PearlBatch::obs, &PearlBatch::actions, &PearlBatch::rewards,
+                      &PearlBatch::next_obs, &PearlBatch::terminals, &PearlBatch::context,
+                      &PearlBatch::z_noise, &PearlBatch::action_noise}) {
+    if ((host_batch.*field).defined()) batch.*field = (host_batch.*field).to(device_);
+  }
   const int64_t t = batch.obs.size(0), b = batch.obs.size(1);
   // 1. Posterior and z, one per task, repeated for its B samples.
   const GaussianPosterior posterior = InferPosterior(batch.context);
-  const torch::Tensor z = SampleLatent(posterior, generator_);
+  const torch::Tensor z = batch.z_noise.defined() ? LatentFromNoise(posterior, batch.z_noise)
+                                                  : SampleLatent(posterior, generator_);
   const torch::Tensor task_z = z.repeat_interleave(b, 0);  // [T·B, latent]
   const torch::Tensor task_z_detached = task_z.detach();
   const torch::Tensor obs = batch.obs.reshape({t * b, obs_dim_});
@@ -69,8 +86,10 @@ PearlLosses PearlLearner::TrainStep(const PearlBatch& batch) {
   const torch::Tensor terminals = batch.terminals.reshape({t * b, 1});
 
   // 2. Forward passes.
+  const torch::Tensor policy_in = torch::cat({obs, task_z_detached}, 1);
   const rl::sac::TanhGaussianOutput pi =
-      policy_->forward(torch::cat({obs, task_z_detached}, 1), generator_);
+      batch.action_noise.defined() ? policy_->ForwardWithNoise(policy_in, batch.action_noise)
+                                   : policy_->forward(policy_in, generator_);
   const torch::Tensor q1_pred = qf1_->forward(torch::cat({obs, actions, task_z}, 1));
   const torch::Tensor q2_pred = qf2_->forward(torch::cat({obs, actions, task_z}, 1));
   const torch::Tensor v_pred = vf_->forward(torch::cat({obs, task_z_detached}, 1));
@@ -125,10 +144,11 @@ void PearlLearner::Act(std::span<const float> obs, const torch::Tensor& z, bool 
                        std::span<float> action) {
   torch::NoGradGuard no_grad;
   const torch::Tensor o =
-      torch::from_blob(const_cast<float*>(obs.data()), {1, obs_dim_}, torch::kFloat);
-  const rl::sac::TanhGaussianOutput out =
-      policy_->forward(torch::cat({o, z.reshape({1, -1})}, 1), generator_, deterministic);
-  const float* a = out.action.data_ptr<float>();
+      torch::from_blob(const_cast<float*>(obs.data()), {1, obs_dim_}, torch::kFloat).to(device_);
+  const rl::sac::TanhGaussianOutput out = policy_->forward(
+      torch::cat({o, z.to(device_).reshape({1, -1})}, 1), generator_, deterministic);
+  const torch::Tensor host = out.action.to(torch::kCPU).contiguous();
+  const float* a = host.data_ptr<float>();
   std::copy(a, a + action_dim_, action.begin());
 }
 

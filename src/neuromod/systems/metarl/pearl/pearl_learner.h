@@ -39,6 +39,11 @@ struct PearlBatch {
   torch::Tensor next_obs;   // [T, B, obs]
   torch::Tensor terminals;  // [T, B, 1]
   torch::Tensor context;    // [T, N, obs + act + 1]
+  // Fixed standard-normal draws for z = μ + σ ε ([T, latent]) and the policy's reparameterised
+  // actions ([T·B, act]); undefined (the default): drawn from the learner's generator. Set only
+  // by the golden test, which feeds the authors' code the same ε.
+  torch::Tensor z_noise;
+  torch::Tensor action_noise;
 };
 
 struct PearlLosses {
@@ -71,6 +76,7 @@ class PearlLearner {
   int64_t action_dim() const { return action_dim_; }
   int64_t context_dim() const { return obs_dim_ + action_dim_ + 1; }
   const PearlOptions& options() const { return options_; }
+  const torch::Device& device() const { return device_; }
 
   rl::sac::RlkitMlp& encoder() { return encoder_; }
   rl::sac::TanhGaussianPolicy& policy() { return policy_; }
@@ -79,6 +85,11 @@ class PearlLearner {
   rl::sac::RlkitMlp& vf() { return vf_; }
   rl::sac::RlkitMlp& target_vf() { return target_vf_; }
   at::Generator& generator() { return generator_; }
+  torch::optim::Adam& policy_optimizer() { return *policy_opt_; }
+  torch::optim::Adam& qf1_optimizer() { return *qf1_opt_; }
+  torch::optim::Adam& qf2_optimizer() { return *qf2_opt_; }
+  torch::optim::Adam& vf_optimizer() { return *vf_opt_; }
+  torch::optim::Adam& context_optimizer() { return *context_opt_; }
 
   // Checkpoint (pearl_state.cc): the six networks, the five Adam states and the generator.
   void Save(const std::string& path) const;
@@ -90,6 +101,7 @@ class PearlLearner {
   PearlOptions options_;
   int64_t obs_dim_;
   int64_t action_dim_;
+  torch::Device device_;  // options.device; the generators stay on the CPU
   at::Generator generator_;
   rl::sac::RlkitMlp encoder_{nullptr};
   rl::sac::RlkitMlp qf1_{nullptr}, qf2_{nullptr}, vf_{nullptr}, target_vf_{nullptr};

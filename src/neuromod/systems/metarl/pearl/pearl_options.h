@@ -51,6 +51,11 @@ struct PearlOptions {
   double policy_std_reg_weight = 1e-3;
   std::string policy = "spn";  // "spn" (TanhGaussian MLP) or "npn" (neuromodulated actor)
   int64_t nm_size = 32;
+  // Where the LibTorch reference path runs the six networks: "cpu", or "cuda" (needs a LibTorch
+  // built with CUDA and a visible device; refused otherwise). Initial weights and every noise
+  // draw come from the same CPU generators on both, so a CUDA run starts from the CPU run's
+  // weights and draws; its float results differ by the device's rounding.
+  std::string device = "cpu";
 };
 
 const Schema<PearlOptions>& PearlSchema();

@@ -18,8 +18,8 @@ GaussianPosterior PosteriorFromEncoderOutput(const torch::Tensor& params, int64_
   return ProductOfGaussians(mu, variance);
 }
 
-GaussianPosterior UnitPrior(int64_t tasks, int64_t latent) {
-  return {torch::zeros({tasks, latent}), torch::ones({tasks, latent})};
+GaussianPosterior UnitPrior(int64_t tasks, int64_t latent, torch::TensorOptions options) {
+  return {torch::zeros({tasks, latent}, options), torch::ones({tasks, latent}, options)};
 }
 
 torch::Tensor KlToUnitPrior(const GaussianPosterior& p) {
@@ -30,7 +30,12 @@ torch::Tensor KlToUnitPrior(const GaussianPosterior& p) {
 }
 
 torch::Tensor SampleLatent(const GaussianPosterior& p, at::Generator& generator) {
-  const torch::Tensor eps = at::normal(0.0, 1.0, p.mean.sizes(), generator, p.mean.options());
+  const torch::Tensor eps =
+      at::normal(0.0, 1.0, p.mean.sizes(), generator, p.mean.options().device(torch::kCPU));
+  return LatentFromNoise(p, eps.to(p.mean.device()));
+}
+
+torch::Tensor LatentFromNoise(const GaussianPosterior& p, const torch::Tensor& eps) {
   return p.mean + torch::sqrt(p.variance) * eps;
 }
 

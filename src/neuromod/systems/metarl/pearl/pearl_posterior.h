@@ -27,12 +27,15 @@ struct GaussianPosterior {
 GaussianPosterior ProductOfGaussians(const torch::Tensor& means, const torch::Tensor& variances);
 // Splits encoder outputs [tasks, transitions, 2·latent] into factors and multiplies them.
 GaussianPosterior PosteriorFromEncoderOutput(const torch::Tensor& params, int64_t latent);
-// The prior N(0, I) for `tasks` tasks.
-GaussianPosterior UnitPrior(int64_t tasks, int64_t latent);
+// The prior N(0, I) for `tasks` tasks (float32 on the CPU unless `options` say otherwise).
+GaussianPosterior UnitPrior(int64_t tasks, int64_t latent, torch::TensorOptions options = {});
 // Σ over tasks and dimensions of KL(N(mean, variance) || N(0, I)).
 torch::Tensor KlToUnitPrior(const GaussianPosterior& posterior);
-// z = mean + sqrt(variance) ε, ε ~ N(0, I) from `generator`; [tasks, latent].
+// z = mean + sqrt(variance) ε, ε ~ N(0, I) from `generator` (a CPU generator: ε is drawn on
+// the CPU and moved to the posterior's device); [tasks, latent].
 torch::Tensor SampleLatent(const GaussianPosterior& posterior, at::Generator& generator);
+// z = mean + sqrt(variance) ε for a given ε [tasks, latent] (the golden test's fixed draws).
+torch::Tensor LatentFromNoise(const GaussianPosterior& posterior, const torch::Tensor& eps);
 
 }  // namespace neuromod::metarl
 

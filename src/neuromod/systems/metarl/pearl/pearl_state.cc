@@ -60,7 +60,7 @@ void PearlLearner::Save(const std::string& path) const {
 void PearlLearner::Load(const std::string& path) {
   try {
     torch::serialize::InputArchive archive;
-    archive.load_from(path);
+    archive.load_from(path, device_);
     ReadSub(archive, "encoder", *encoder_, path);
     ReadSub(archive, "qf1", *qf1_, path);
     ReadSub(archive, "qf2", *qf2_, path);
@@ -74,7 +74,7 @@ void PearlLearner::Load(const std::string& path) {
     ReadSub(archive, "context_opt", *context_opt_, path);
     torch::Tensor state;
     archive.read("generator", state, /*is_buffer=*/true);
-    generator_.set_state(state);
+    generator_.set_state(state.to(torch::kCPU));
   } catch (const c10::Error& e) {
     throw RuntimeFailure(internal::Concat(
         "PEARL checkpoint '", path, "' does not fit these networks: ", e.what_without_backtrace()));
