@@ -1,5 +1,12 @@
 # Every dependency comes from a Debian 12 package (see README "Setup").
 find_package(Torch REQUIRED)            # libtorch-dev (LibTorch 1.13, CPU)
+# TorchConfig.cmake sets TORCH_CUDA_LIBRARIES only for a LibTorch built with CUDA (an upstream
+# CUDA LibTorch through CMAKE_PREFIX_PATH; docs/pearl.md, "GPU"): PEARL's `device: cuda` needs it.
+if(TORCH_CUDA_LIBRARIES)
+  message(STATUS "neuromod: LibTorch ${Torch_VERSION} with CUDA (${Torch_DIR}): PEARL's device: cuda is available")
+else()
+  message(STATUS "neuromod: LibTorch ${Torch_VERSION} without CUDA (${Torch_DIR}): CPU only; PEARL's device: cuda is refused")
+endif()
 find_package(CLI11 REQUIRED)            # libcli11-dev
 find_package(nlohmann_json 3 REQUIRED)  # nlohmann-json3-dev
 find_package(yaml-cpp REQUIRED)         # libyaml-cpp-dev

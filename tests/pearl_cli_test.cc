@@ -84,6 +84,7 @@ TEST(PearlCli, BadInputIsAUsageErrorAndWritesNothing) {
       {"--set pearl.bogus=1", "bogus"},
       {"--iterations 0", "iterations"},
       {"--steps-per-task 100", "--steps-per-task"},
+      {"--device gpu", "pearl.device"},  // the shortcut sets pearl.device (cpu or cuda)
   };
   for (const auto& c : cases) {
     const Result r = Cli("run pearl-point-robot --quiet " + c.args + " --out " + dir.string());

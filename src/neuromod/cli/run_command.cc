@@ -178,7 +178,7 @@ int RunCommand(const Args& args) {
   std::string target, out_dir, methods_text, seeds_text, seed_text, threads_text;
   std::vector<std::string> sets;
   bool quiet = false, resume = false, force = false, eval_only = false, allow_change = false;
-  std::string steps_per_task, iterations, generations, population, algorithm;
+  std::string steps_per_task, iterations, generations, population, algorithm, device;
   app.add_option("experiment", target, "experiment name or YAML file")->required();
   auto* method_opt = app.add_option("--method,--policy", methods_text,
                                     "comma-separated methods (default: the experiment's list)");
@@ -206,12 +206,14 @@ int RunCommand(const Args& args) {
       {"--iterations", &iterations, "meta-RL: outer iterations"},
       {"--algo", &algorithm, "meta-RL: cavia or maml", false},
       {"--generations", &generations, "evolution: generations"},
-      {"--population", &population, "evolution: population size"}};
+      {"--population", &population, "evolution: population size"},
+      {"--device", &device, "PEARL: where the networks run (cpu, or cuda with a CUDA LibTorch)",
+       false}};
   for (const auto& s : shortcut_options) app.add_option(s.flag, *s.text, s.help);
   if (int code = ParseOrExitCode(app, args); code >= 0) return code;
   // An option given with an empty value is a mistake, not a request for its default.
   for (const char* flag : {"--seeds", "--seed", "--out", "--threads", "--steps-per-task",
-                           "--iterations", "--algo", "--generations", "--population"}) {
+                           "--iterations", "--algo", "--generations", "--population", "--device"}) {
     const CLI::Option* option = app.get_option(flag);
     if (option->count() > 0 && option->as<std::string>().empty()) {
       throw UsageError(std::string(flag) + ": the value is empty");
@@ -251,6 +253,8 @@ int RunCommand(const Args& args) {
     }
     if (s.integer) {
       tree[it->key] = ParseIntegerOption(*s.text, s.flag, 1, int64_t{1} << 40);
+    } else if (it->key.find('.') != std::string::npos) {  // a nested key, e.g. pearl.device
+      ApplyOverrides(tree, {it->key + "=" + *s.text});
     } else {
       tree[it->key] = *s.text;
     }

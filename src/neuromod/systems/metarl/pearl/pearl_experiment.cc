@@ -61,7 +61,7 @@ std::vector<experiment::ExperimentKind::CatalogEntry> PearlCatalog() {
 NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
     "pearl",
     "PEARL meta-RL with a standard or neuromodulated actor (Chapter 4, Fig. 4.3)",
-    {{"--iterations", "iterations"}},
+    {{"--iterations", "iterations"}, {"--device", "pearl.device"}},
     ResolvePearlExperiment,
     PearlMethods,
     RunPearlExperiment,

@@ -124,6 +124,14 @@ TEST(PearlExperiment, BadConfigsNameTheKey) {
   t = Builtin("pearl-point-robot");
   t["iterations"] = 0;
   ExpectConfigError(t, "iterations");
+  t = Builtin("pearl-point-robot");
+  t["pearl"] = {{"device", "gpu"}};
+  ExpectConfigError(t, "pearl.device");
+  if (!torch::cuda::is_available()) {  // a CPU LibTorch (this project's Debian build) refuses cuda
+    t = Builtin("pearl-point-robot");
+    t["pearl"] = {{"device", "cuda"}};
+    ExpectConfigError(t, "pearl.device': 'cuda'");
+  }
   if (env::EnvironmentRegistry::Global().Contains("cheetah-dir")) {
     t = Builtin("pearl-cheetah-dir");
     t["pearl"] = {{"env_config", {{"task_set", "pearl"}, {"frame_skip", -1}}}};

@@ -1,5 +1,7 @@
 #include "neuromod/systems/metarl/pearl/pearl_options.h"
 
+#include <torch/cuda.h>
+
 #include "neuromod/core/error.h"
 
 namespace neuromod::metarl {
@@ -76,11 +78,19 @@ const Schema<PearlOptions>& PearlSchema() {
            .Add("policy", &O::policy, "actor: spn (standard) or npn (neuromodulated)",
                 OneOf({"spn", "npn"}))
            .Add("nm_size", &O::nm_size, "neuromodulators per NM layer", InRange<int64_t>(1, 65536))
+           .Add("device", &O::device, "where the networks run: cpu, or cuda (a CUDA LibTorch)",
+                OneOf({"cpu", "cuda"}))
            .Validate([](const O& o, const std::string& prefix) {
              if (o.embedding_batch_size % o.embedding_mini_batch_size != 0) {
                throw ConfigError(Concat("config key '", prefix, "embedding_mini_batch_size': ",
                                         o.embedding_mini_batch_size, " does not divide ",
                                         "embedding_batch_size ", o.embedding_batch_size));
+             }
+             if (o.device == "cuda" && !torch::cuda::is_available()) {
+               throw ConfigError(Concat(
+                   "config key '", prefix, "device': 'cuda', but the LibTorch this build uses ",
+                   "has no CUDA device (built with CUDA: ", at::hasCUDA() ? "yes" : "no",
+                   "; see docs/pearl.md, \"GPU\"); allowed here: cpu"));
              }
              if (!o.use_information_bottleneck) {
                throw ConfigError(Concat("config key '", prefix,
