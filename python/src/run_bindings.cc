@@ -435,20 +435,20 @@ void BindRuns(py::module_& m) {
       .def(py::init<const std::string&, py::handle, py::handle, const std::string&, int>(),
            py::arg("run_dir"), py::arg("config"), py::arg("experiment"), py::arg("agent_dir"),
            py::arg("completed_tasks"))
-      .def("act", &PyAgent::Act, py::arg("obs"), py::kw_only(), py::arg("task") = py::none(),
-           py::arg("greedy") = true)
-      .def("action_probabilities", &PyAgent::ActionProbabilities, py::arg("obs"), py::kw_only(),
-           py::arg("task") = py::none())
-      .def("_save_agent", &PyAgent::SaveAgent, py::arg("dir"))
-      .def_property_readonly("_config", &PyAgent::config_tree)
-      .def_property_readonly("_experiment", &PyAgent::experiment_tree)
-      .def("analysis", &PyAgent::analysis)
-      .def_property_readonly("method", &PyAgent::method)
-      .def_property_readonly("run_dir", &PyAgent::run_dir)
-      .def_property_readonly("completed_tasks", &PyAgent::completed_tasks)
-      .def_property_readonly("task_names", &PyAgent::task_names)
-      .def_property_readonly("_observation_space", &PyAgent::observation_space)
-      .def_property_readonly("_action_space", &PyAgent::action_space);
+      .def("act", Checked(&PyAgent::Act), py::arg("obs"), py::kw_only(),
+           py::arg("task") = py::none(), py::arg("greedy") = true)
+      .def("action_probabilities", Checked(&PyAgent::ActionProbabilities), py::arg("obs"),
+           py::kw_only(), py::arg("task") = py::none())
+      .def("_save_agent", Checked(&PyAgent::SaveAgent), py::arg("dir"))
+      .def_property_readonly("_config", Checked(&PyAgent::config_tree))
+      .def_property_readonly("_experiment", Checked(&PyAgent::experiment_tree))
+      .def("analysis", Checked(&PyAgent::analysis))
+      .def_property_readonly("method", Checked(&PyAgent::method))
+      .def_property_readonly("run_dir", Checked(&PyAgent::run_dir))
+      .def_property_readonly("completed_tasks", Checked(&PyAgent::completed_tasks))
+      .def_property_readonly("task_names", Checked(&PyAgent::task_names))
+      .def_property_readonly("_observation_space", Checked(&PyAgent::observation_space))
+      .def_property_readonly("_action_space", Checked(&PyAgent::action_space));
 }
 
 }  // namespace neuromod::python

@@ -57,7 +57,7 @@ def _compiled_base(cls):
     return next(b for b in cls.__mro__ if b.__module__ == "neuromod._neuromod")
 
 
-@pytest.mark.parametrize("cls", [neuromod.Env, neuromod.VectorEnv])
+@pytest.mark.parametrize("cls", [neuromod.Env, neuromod.VectorEnv, neuromod.Agent])
 def test_members_of_an_uninitialised_instance_raise_instead_of_crashing(cls):
     # `cls.__new__(cls)` skips __init__, so the C++ object does not exist; every compiled member
     # (taken from the compiled base, past the Python overrides) must refuse with TypeError — they
@@ -65,12 +65,14 @@ def test_members_of_an_uninitialised_instance_raise_instead_of_crashing(cls):
     obj = cls.__new__(cls)
     base = _compiled_base(cls)
     names = [n for n in vars(base) if not n.startswith("__") and n != "_pybind11_conduit_v1_"]
-    assert "render" in names and "step" in names and "reset" in names
+    assert {"render", "step", "reset"} <= set(names) or {"act", "method"} <= set(names)
     for name in names:
         with pytest.raises(TypeError, match="not initialised"):
             member = vars(base)[name].__get__(obj, cls)  # properties raise here
-            if name == "step":
+            if name in ("step", "act", "action_probabilities"):
                 member(0)
+            elif name == "_save_agent":
+                member("unused")
             elif name in ("set_state", "_restore_pickle_state"):
                 member({})
             else:
