@@ -1,8 +1,12 @@
-// Registers the Chapter 5 baseline methods: ppo, ste (single-task expert), ewc-mh, ewc-sh.
+// Registers the Chapter 5 baseline methods: ppo, ste (single-task expert), ewc-mh, ewc-sh. On a
+// Box action space each builds the Gaussian agent of agents/gaussian_agent.h (its `continuous:`
+// config section); on a Discrete one the categorical agents.
 #include <torch/torch.h>
 
 #include "neuromod/agents/ewc_agent.h"
+#include "neuromod/agents/gaussian_agent.h"
 #include "neuromod/agents/ppo_agent.h"
+#include "neuromod/rl/gaussian/gaussian_actor_critic.h"
 
 namespace neuromod::agents {
 
@@ -36,26 +40,54 @@ EwcMethodOptions EwcMethodOptionsDefaults() {
   return o;
 }
 
+// The method's defaults. The `continuous:` section is optional (its defaults apply when it is
+// absent), so that the resolved configs of discrete curricula — and the resume checks of their
+// run directories — are unchanged by it.
+template <class Options>
+Json Defaults(const Schema<Options>& schema) {
+  const Options defaults;
+  return schema.ToJson(defaults);
+}
+
+std::shared_ptr<rl::GaussianActorCriticImpl> PlainGaussianNet(const rl::GaussianOptions& g,
+                                                              int heads, int64_t in, int64_t out,
+                                                              at::Generator gen) {
+  return std::make_shared<rl::GaussianMlpActorCriticImpl>(
+      rl::MakeGaussianNetOptions(g, in, out, heads), std::move(gen));
+}
+
 lifelong::MethodType PlainMethod(const std::string& name, const std::string& summary,
                                  bool single_task_expert = false) {
   lifelong::MethodType type{
-      name, summary,
-      [] {
-        const PpoMethodOptions defaults;
-        return PpoMethodSchema().ToJson(defaults);
-      },
+      name, summary, [] { return Defaults(PpoMethodSchema()); },
       [](const Json& config, const lifelong::AgentContext& context) {
-        return std::unique_ptr<lifelong::Agent>(new PlainPpoAgent(
-            PpoMethodSchema().Parse(config, PpoMethodOptionsDefaults()).ppo, context));
+        const rl::PpoOptions ppo =
+            PpoMethodSchema()
+                .Parse(WithoutContinuousSection(config), PpoMethodOptionsDefaults())
+                .ppo;
+        if (!context.action_space.is_discrete()) {
+          GaussianAgentSetup setup;
+          setup.ppo = ppo;
+          setup.gaussian = ParseContinuousSection(config, "");
+          const rl::GaussianOptions g = setup.gaussian;
+          return std::unique_ptr<lifelong::Agent>(
+              new GaussianPpoAgent(setup, context, [g](int64_t in, int64_t out, at::Generator gen) {
+                return PlainGaussianNet(g, 1, in, out, std::move(gen));
+              }));
+        }
+        return std::unique_ptr<lifelong::Agent>(new PlainPpoAgent(ppo, context));
       }};
   type.single_task_expert = single_task_expert;
   type.reports_forward_transfer = !single_task_expert;  // the experts are FT's reference
   type.validate = [](const Json& config, const std::string& prefix) {
-    PpoMethodSchema().Parse(config, PpoMethodOptionsDefaults(), prefix);
+    PpoMethodSchema().Parse(WithoutContinuousSection(config), PpoMethodOptionsDefaults(), prefix);
+    ParseContinuousSection(config, prefix);
   };
   type.rollout_length = [](const Json& config) {
     return static_cast<int64_t>(
-        PpoMethodSchema().Parse(config, PpoMethodOptionsDefaults()).ppo.rollout_length);
+        PpoMethodSchema()
+            .Parse(WithoutContinuousSection(config), PpoMethodOptionsDefaults())
+            .ppo.rollout_length);
   };
   return type;
 }
@@ -63,21 +95,35 @@ lifelong::MethodType PlainMethod(const std::string& name, const std::string& sum
 lifelong::MethodType EwcMethod(const std::string& name, bool multi_head,
                                const std::string& summary) {
   lifelong::MethodType type{
-      name, summary,
-      [] {
-        const EwcMethodOptions defaults;
-        return EwcMethodSchema().ToJson(defaults);
-      },
+      name, summary, [] { return Defaults(EwcMethodSchema()); },
       [multi_head](const Json& config, const lifelong::AgentContext& context) {
-        return std::unique_ptr<lifelong::Agent>(new EwcAgent(
-            EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults()), multi_head, context));
+        const EwcMethodOptions options =
+            EwcMethodSchema().Parse(WithoutContinuousSection(config), EwcMethodOptionsDefaults());
+        if (!context.action_space.is_discrete()) {
+          GaussianAgentSetup setup;
+          setup.ppo = options.ppo;
+          setup.gaussian = ParseContinuousSection(config, "");
+          setup.ewc = true;
+          setup.ewc_lambda = options.ewc_lambda;
+          setup.ewc_alpha = options.ewc_alpha;
+          const rl::GaussianOptions g = setup.gaussian;
+          const int heads = multi_head ? std::max(context.num_tasks, 1) : 1;
+          return std::unique_ptr<lifelong::Agent>(new GaussianPpoAgent(
+              setup, context, [g, heads](int64_t in, int64_t out, at::Generator gen) {
+                return PlainGaussianNet(g, heads, in, out, std::move(gen));
+              }));
+        }
+        return std::unique_ptr<lifelong::Agent>(new EwcAgent(options, multi_head, context));
       }};
   type.validate = [](const Json& config, const std::string& prefix) {
-    EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults(), prefix);
+    EwcMethodSchema().Parse(WithoutContinuousSection(config), EwcMethodOptionsDefaults(), prefix);
+    ParseContinuousSection(config, prefix);
   };
   type.rollout_length = [](const Json& config) {
     return static_cast<int64_t>(
-        EwcMethodSchema().Parse(config, EwcMethodOptionsDefaults()).ppo.rollout_length);
+        EwcMethodSchema()
+            .Parse(WithoutContinuousSection(config), EwcMethodOptionsDefaults())
+            .ppo.rollout_length);
   };
   return type;
 }

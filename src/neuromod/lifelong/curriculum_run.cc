@@ -234,11 +234,16 @@ class CurriculumRun {
     const int n = envs.num_envs();
     std::vector<double> returns(static_cast<size_t>(n), 0.0);
     std::vector<uint8_t> done(static_cast<size_t>(n), 0);
-    std::vector<int64_t> actions(static_cast<size_t>(n), 0);
+    // Discrete: one index per copy; Box: numel() floats per copy (continuous methods).
+    const env::Space& action_space = envs.single_action_space();
+    std::vector<int64_t> actions(action_space.is_discrete() ? static_cast<size_t>(n) : 0, 0);
+    std::vector<float> box(
+        action_space.is_discrete() ? 0 : static_cast<size_t>(n * action_space.numel()), 0.0f);
+    const env::ActionBatch batch{actions, box};
     int remaining = n;
     for (int t = 0; t < o_.eval_max_episode_steps && remaining > 0; ++t) {
-      agent_->ActGreedy(envs.observations(), n, actions);
-      envs.Step(actions);
+      agent_->Act(envs.observations(), n, env::ActMode::kGreedy, batch);
+      envs.Step(batch);
       for (size_t i = 0; i < static_cast<size_t>(n); ++i) {
         if (done[i]) continue;
         returns[i] += envs.rewards()[i];

@@ -161,6 +161,49 @@ TEST(MaskedLinear, CombinedScoresGradientAndConsolidation) {
   EXPECT_TRUE(torch::equal(layer->EffectiveScores(), layer->scores()[2]));
 }
 
+// The continuous mask of a Mask LC layer (thesis Eq. 5.3; reference `GetSubnetContinuous` over
+// the softmax combination of `_forward_mask_linear_comb`) against the same maths written in plain
+// LibTorch autograd: S_eff = Σ softmax(β)_j S_j (earlier S detached), M = S_eff·1[S_eff ≥ 0] with
+// the straight-through gradient written as S_eff + (M − S_eff).detach(), y = x (W ⊙ M)ᵀ.
+TEST(MaskedLinear, ContinuousCombinedMaskGradientMatchesAutograd) {
+  for (auto c : {MaskCombination::kLinear, MaskCombination::kBalancedLinear}) {
+    auto layer = Layer(5, 4, 3, c, 21, MaskType::kContinuous);
+    layer->SetTask(0, true);
+    layer->EndTask();
+    layer->SetTask(1, true);
+    layer->EndTask();
+    layer->SetTask(2, true);
+    {  // Move β off its initial value so the softmax is not uniform.
+      torch::NoGradGuard no_grad;
+      layer->beta()[2][0].add_(0.3f);
+      layer->beta()[2][2].sub_(0.2f);
+    }
+    const auto x =
+        torch::tensor({{1.0f, -2.0f, 0.5f, 0.25f, 3.0f}, {0.5f, 1.0f, -1.0f, 2.0f, 0.0f}});
+    const auto upstream = torch::tensor({{1.0f, 2.0f, -0.5f, 1.5f}, {-1.0f, 3.0f, 0.25f, 0.0f}});
+    (layer->forward(x) * upstream).sum().backward();
+    // The reference computation on copies.
+    auto beta = layer->beta().detach().clone().requires_grad_();
+    auto own = layer->scores()[2].detach().clone().requires_grad_();
+    const auto coeff = torch::softmax(beta[2].narrow(0, 0, 3), 0);
+    const auto combined = coeff[0] * layer->scores()[0].detach() +
+                          coeff[1] * layer->scores()[1].detach() + coeff[2] * own;
+    const auto mask = combined * (combined >= 0).to(torch::kFloat);
+    const auto straight_through = combined + (mask - combined).detach();
+    const auto y = torch::mm(x, (layer->weight() * straight_through).t());
+    (y * upstream).sum().backward();
+    EXPECT_TRUE(torch::allclose(layer->forward(x), y.detach(), 1e-6, 1e-6));
+    EXPECT_TRUE(torch::allclose(layer->scores()[2].grad(), own.grad(), 1e-5, 1e-6));
+    EXPECT_TRUE(torch::allclose(layer->beta().grad(), beta.grad(), 1e-5, 1e-6));
+    EXPECT_GT(own.grad().abs().sum().item<double>(), 0.0);
+    // Negative combined scores are zero in the forward pass but still get the gradient
+    // (straight-through, not the derivative of max(S, 0)).
+    const auto negative = combined.detach() < 0;
+    ASSERT_GT(negative.sum().item<int64_t>(), 0);
+    EXPECT_GT(own.grad().masked_select(negative).abs().sum().item<double>(), 0.0);
+  }
+}
+
 TEST(MaskedLinear, NoGradCacheFollowsScoreUpdates) {
   auto layer = Layer(3, 2, 2, MaskCombination::kRandom, 5);
   torch::NoGradGuard ng;

@@ -1,7 +1,13 @@
-// Registers the Chapter 5 modulating-mask methods: mask-ri, mask-lc, mask-blc.
+// Registers the Chapter 5 modulating-mask methods: mask-ri, mask-lc, mask-blc, and the two named
+// Mask RI variants of the Continual World comparison (thesis §5.5.3, Table 5.4): mask-ri-d
+// (binary masks, reference branch `maskri_d_for_cw10`) and mask-ri-c (continuous masks, branch
+// `maskri_c_for_cw10`). On a Box action space each builds the Gaussian agent
+// (agents/gaussian_agent.h) over MaskGaussianActorCritic; on a Discrete one MaskAgent.
 #include <torch/torch.h>
 
+#include "neuromod/agents/gaussian_agent.h"
 #include "neuromod/systems/masks/mask_agent.h"
+#include "neuromod/systems/masks/mask_gaussian_network.h"
 
 namespace neuromod::systems::masks {
 
@@ -24,27 +30,66 @@ MaskMethodOptions MaskMethodOptionsDefaults() {
   return o;
 }
 
+std::unique_ptr<lifelong::Agent> MakeGaussianMaskAgent(const MaskMethodOptions& options,
+                                                       const Json& config, nn::MaskCombination c,
+                                                       const lifelong::AgentContext& context) {
+  agents::GaussianAgentSetup setup;
+  setup.ppo = options.ppo;
+  setup.gaussian = agents::ParseContinuousSection(config, "");
+  setup.unseen_uses_task0 = true;
+  const rl::GaussianOptions g = setup.gaussian;
+  const nn::MaskedLayerOptions mask = nn::MaskedLayerOptions()
+                                          .num_tasks(std::max(context.num_tasks, 1))
+                                          .mask_type(nn::ParseMaskType(options.mask_type))
+                                          .combination(c)
+                                          .strict_threshold(options.strict_threshold);
+  // The network the factory builds, for the analysis (the agent owns it).
+  auto built = std::make_shared<MaskGaussianActorCriticImpl*>(nullptr);
+  setup.analysis = [built](const std::vector<uint8_t>& seen) {
+    return MaskGaussianAnalysis(**built, seen);
+  };
+  return std::make_unique<agents::GaussianPpoAgent>(
+      setup, context, [g, mask, built](int64_t in, int64_t out, at::Generator gen) {
+        auto net = std::make_shared<MaskGaussianActorCriticImpl>(
+            rl::MakeGaussianNetOptions(g, in, out), mask, std::move(gen));
+        *built = net.get();
+        return net;
+      });
+}
+
 lifelong::MethodType MaskMethod(const std::string& name, nn::MaskCombination c,
-                                const std::string& summary) {
+                                const std::string& summary,
+                                const std::string& default_mask_type = "binary") {
   lifelong::MethodType type{
       name, summary,
-      [] {
-        const MaskMethodOptions defaults;
-        return MaskMethodSchema().ToJson(defaults);
+      [default_mask_type] {
+        MaskMethodOptions defaults;
+        defaults.mask_type = default_mask_type;
+        return MaskMethodSchema().ToJson(defaults);  // `continuous:` is optional
       },
-      [c](const Json& config, const lifelong::AgentContext& context) {
-        return std::unique_ptr<lifelong::Agent>(new MaskAgent(
-            MaskMethodSchema().Parse(config, MaskMethodOptionsDefaults()), c, context));
+      [c, default_mask_type](const Json& config, const lifelong::AgentContext& context) {
+        MaskMethodOptions defaults = MaskMethodOptionsDefaults();
+        defaults.mask_type = default_mask_type;
+        const MaskMethodOptions options =
+            MaskMethodSchema().Parse(agents::WithoutContinuousSection(config), defaults);
+        if (!context.action_space.is_discrete()) {
+          return MakeGaussianMaskAgent(options, config, c, context);
+        }
+        return std::unique_ptr<lifelong::Agent>(new MaskAgent(options, c, context));
       }};
   // Mask RI learns each task from its own random scores: the thesis reports no forward
   // transfer for it (Tables 5.1–5.3).
   type.reports_forward_transfer = c != nn::MaskCombination::kRandom;
   type.validate = [](const Json& config, const std::string& prefix) {
-    MaskMethodSchema().Parse(config, MaskMethodOptionsDefaults(), prefix);
+    MaskMethodSchema().Parse(agents::WithoutContinuousSection(config), MaskMethodOptionsDefaults(),
+                             prefix);
+    agents::ParseContinuousSection(config, prefix);
   };
   type.rollout_length = [](const Json& config) {
     return static_cast<int64_t>(
-        MaskMethodSchema().Parse(config, MaskMethodOptionsDefaults()).ppo.rollout_length);
+        MaskMethodSchema()
+            .Parse(agents::WithoutContinuousSection(config), MaskMethodOptionsDefaults())
+            .ppo.rollout_length);
   };
   return type;
 }
@@ -57,5 +102,11 @@ NEUROMOD_REGISTER_METHOD(MaskMethod("mask-lc", nn::MaskCombination::kLinear,
                                     "modulating masks, linear combination of previous masks"))
 NEUROMOD_REGISTER_METHOD(MaskMethod("mask-blc", nn::MaskCombination::kBalancedLinear,
                                     "modulating masks, balanced linear combination"))
+NEUROMOD_REGISTER_METHOD(MaskMethod("mask-ri-d", nn::MaskCombination::kRandom,
+                                    "Mask RI_D: random init per task, binary masks (CW10)",
+                                    "binary"))
+NEUROMOD_REGISTER_METHOD(MaskMethod("mask-ri-c", nn::MaskCombination::kRandom,
+                                    "Mask RI_C: random init per task, continuous masks (CW10)",
+                                    "continuous"))
 
 }  // namespace neuromod::systems::masks
