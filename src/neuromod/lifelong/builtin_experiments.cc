@@ -18,4 +18,12 @@ NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
     "mg10", "Chapter 5 MG10 curriculum: Minigrid crossing worlds, two layouts each (Table 5.3)",
     "experiments/mg10.yaml"}));
 
+// The continuous-action curriculum (thesis §5.5.3's question on real physics; needs a MuJoCo
+// build): Half-Cheetah directions and target velocities under the CW10 settings.
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "cheetah-curriculum",
+    "Chapter 5 continuous curriculum: 5 Half-Cheetah direction/velocity tasks, CW10 settings "
+    "(Table 5.14)",
+    "experiments/cheetah-curriculum.yaml"}));
+
 }  // namespace neuromod::lifelong
