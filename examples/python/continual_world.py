@@ -1,28 +1,30 @@
-"""Continual World (CW10) style curricula with neuromod's C++ learners on Meta-World tasks.
+"""Continual World's CW10 with neuromod's C++ learners on Meta-World v2 tasks (thesis §5.5.3).
 
-The thesis (§5.6, future work) points at robotic manipulation curricula; Continual World's CW10
-is ten Meta-World tasks learned in sequence. Meta-World is not a neuromod dependency: with it
-installed (`pip install metaworld`), this script trains mask-blc (or any curriculum method) on
-CW10 through `neuromod.lifelong.run`, PPO and the masks running in C++ and Meta-World stepping
-in Python.
+The thesis's CW10 run (§5.5.3, Table 5.4; tasks §5.9.4) is ten Meta-World v2 tasks learned in
+sequence by Gaussian PPO with modulating masks. Meta-World is not a neuromod dependency: with it
+installed (`pip install metaworld`), this script runs a CW10 method through
+`neuromod.lifelong.run` with the thesis's settings (`neuromod.lifelong.CW10_AGENT`,
+`CW10_CURRICULUM`: Table 5.14), PPO and the masks running in C++ and Meta-World stepping in
+Python:
 
-    PYTHONPATH=build/python python3 examples/python/continual_world.py \
-        --method mask-blc --steps-per-task 512000 --out runs/cw10
+    PYTHONPATH=build/python python3 examples/python/continual_world.py \\
+        --method mask-lc --out runs/cw10
 
-Two adaptations a user needs, both below:
-- Meta-World's actions are Box(-1, 1, (4,)); neuromod's curriculum methods act in Discrete
-  spaces (Ch. 5's PPO has categorical heads), so `DiscretisedActions` maps each of
-  `levels ** 4` discrete actions to a point of a grid over the box (levels = 3: 81 actions).
-- Meta-World episodes have no terminal state; `TimeLimit` truncates them at 500 steps (CW10's
-  limit) and reports success in `info["success"]`.
-Observations (39 floats) are read as float32 with observation_scale 1.0 (lifelong.run's default
-for float observations).
+Methods: mask-ri-d (binary masks), mask-ri-c, mask-lc, mask-blc (continuous masks), ewc-mh, ppo
+and ste (the single-task experts forward transfer is measured against). The full budget is
+10.24M steps per task (`--steps-per-task` shortens it; a multiple of 5120).
+
+The environment as the reference builds it (dlpbc/mask-lrl 584f785 `deep_rl/component/task.py`
+`ContinualWorld`): one fixed goal per task ("deterministic" randomisation), a 500-step time
+limit, Box(-1, 1, (4,)) actions clipped to the box (neuromod's learner clips), 39 observations.
+neuromod's evaluation reports the mean episode return per task; the thesis reports the success
+rate (`info["success"]` at any step of an episode), which `SuccessAsReward` below turns into
+the evaluation signal if wanted (it then also becomes the training reward).
 """
 
 from __future__ import annotations
 
 import argparse
-import itertools
 import sys
 
 import numpy as np
@@ -30,42 +32,23 @@ import numpy as np
 import neuromod
 import neuromod.lifelong
 
-# Continual World's CW10 sequence (Wołczyk et al. 2021), in order.
-CW10 = ["hammer-v1", "push-wall-v1", "faucet-close-v1", "push-back-v1", "stick-pull-v1",
-        "handle-press-side-v1", "push-v1", "shelf-place-v1", "window-close-v1", "peg-unplug-side-v1"]
-
-
-class DiscretisedActions:
-    """A Gymnasium-style wrapper giving a Box-action environment `levels ** dims` discrete
-    actions: action k is the k-th point (row-major) of a grid of `levels` values per dimension."""
-
-    def __init__(self, env, levels: int = 3):
-        self.env = env
-        low = np.broadcast_to(np.asarray(env.action_space.low, np.float32), env.action_space.shape)
-        high = np.broadcast_to(np.asarray(env.action_space.high, np.float32), env.action_space.shape)
-        axes = [np.linspace(lo, hi, levels, dtype=np.float32) for lo, hi in zip(low.ravel(), high.ravel())]
-        self.table = np.array(list(itertools.product(*axes)), dtype=np.float32)
-        self.observation_space = neuromod.Box(-np.inf, np.inf, env.observation_space.shape, np.float32)
-        self.action_space = neuromod.Discrete(len(self.table))
-
-    def reset(self, seed=None):
-        out = self.env.reset(seed=seed) if seed is not None else self.env.reset()
-        return out if isinstance(out, tuple) else (out, {})
-
-    def step(self, action):
-        return self.env.step(self.table[int(action)].reshape(self.env.action_space.shape))
+CW10 = list(neuromod.lifelong.CW10_TASKS)
 
 
 class TimeLimit:
-    """Truncates episodes after `max_steps` steps (Meta-World never terminates by itself)."""
+    """Truncates episodes after `max_steps` steps (Meta-World never terminates by itself) and
+    gives the Gymnasium 5-tuple for the old Gym 4-tuple API."""
 
     def __init__(self, env, max_steps: int = 500):
         self.env, self.max_steps, self.t = env, max_steps, 0
-        self.observation_space, self.action_space = env.observation_space, env.action_space
+        self.action_space = env.action_space
+        self.observation_space = neuromod.Box(-np.inf, np.inf, env.observation_space.shape,
+                                              np.float32)
 
     def reset(self, seed=None):
         self.t = 0
-        return self.env.reset(seed=seed)
+        out = self.env.reset(seed=seed) if seed is not None else self.env.reset()
+        return out if isinstance(out, tuple) else (out, {})
 
     def step(self, action):
         out = self.env.step(action)
@@ -78,8 +61,27 @@ class TimeLimit:
         return obs, reward, terminated, truncated or self.t >= self.max_steps, info
 
 
-def metaworld_task(name: str, seed: int = 0):
-    """A factory for one Meta-World task as Continual World builds it (one fixed goal)."""
+class SuccessAsReward:
+    """Rewards 1 on the first step of an episode where `info["success"]` is set, else 0: the
+    episode return is then the thesis's success metric."""
+
+    def __init__(self, env):
+        self.env, self.done_once = env, False
+        self.observation_space, self.action_space = env.observation_space, env.action_space
+
+    def reset(self, seed=None):
+        self.done_once = False
+        return self.env.reset(seed=seed)
+
+    def step(self, action):
+        obs, _, terminated, truncated, info = self.env.step(action)
+        reward = 1.0 if info.get("success") and not self.done_once else 0.0
+        self.done_once = self.done_once or bool(info.get("success"))
+        return obs, reward, terminated, truncated, info
+
+
+def metaworld_task(name: str, seed: int = 0, success_reward: bool = False):
+    """A factory for one Meta-World v2 task as Continual World builds it (one fixed goal)."""
 
     def factory():
         import metaworld  # noqa: PLC0415 - optional, only for this example
@@ -87,25 +89,31 @@ def metaworld_task(name: str, seed: int = 0):
         ml1 = metaworld.ML1(name, seed=seed)
         env = ml1.train_classes[name]()
         env.set_task(ml1.train_tasks[0])
-        return TimeLimit(DiscretisedActions(env), max_steps=500)
+        env = TimeLimit(env, max_steps=500)
+        return SuccessAsReward(env) if success_reward else env
 
     return factory
 
 
-def curriculum(task_factories, names, method: str, steps_per_task: int, out: str,
-               seeds: int = 1, eval_episodes: int = 10):
-    """Runs the curriculum; returns neuromod.lifelong.run's result."""
-    return neuromod.lifelong.run(task_factories, method=method, steps_per_task=steps_per_task,
-                                 out=out, seeds=seeds, task_names=names, eval_interval=10,
-                                 eval_episodes=eval_episodes, eval_max_episode_steps=500)
+def curriculum(task_factories, names, method, out: str, seeds: int = 1, **overrides):
+    """Runs the curriculum with the CW10 settings (`overrides` replace curriculum keywords, e.g.
+    steps_per_task); returns neuromod.lifelong.run's result."""
+    settings = {**neuromod.lifelong.CW10_CURRICULUM, **overrides}
+    return neuromod.lifelong.run(task_factories, method=method, out=out, seeds=seeds,
+                                 task_names=names, agent=neuromod.lifelong.CW10_AGENT,
+                                 method_overrides=neuromod.lifelong.CW10_METHOD_OVERRIDES,
+                                 **settings)
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--method", default="mask-blc")
-    parser.add_argument("--steps-per-task", type=int, default=512000)
+    parser.add_argument("--method", nargs="+", default=["mask-lc"])
+    parser.add_argument("--steps-per-task", type=int,
+                        default=neuromod.lifelong.CW10_CURRICULUM["steps_per_task"])
     parser.add_argument("--seeds", type=int, default=1)
     parser.add_argument("--tasks", type=int, default=10, help="first N tasks of CW10")
+    parser.add_argument("--success-reward", action="store_true",
+                        help="train and evaluate on the success signal (the thesis's metric)")
     parser.add_argument("--out", default="runs/cw10")
     args = parser.parse_args(argv)
     try:
@@ -115,8 +123,9 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 2
     names = CW10[: args.tasks]
-    result = curriculum([metaworld_task(n) for n in names], names, args.method,
-                        args.steps_per_task, args.out, args.seeds)
+    result = curriculum([metaworld_task(n, success_reward=args.success_reward) for n in names],
+                        names, args.method, args.out, args.seeds,
+                        steps_per_task=args.steps_per_task)
     print(result["report"]["markdown"])
     return 0
 

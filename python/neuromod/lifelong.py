@@ -13,7 +13,10 @@ directory, report and agents are those of `neuromod run`: `neuromod.report(out)`
 `neuromod.lifelong.load_agent(out/method/seedK, tasks=...)`.
 
 Observation spaces must be Box (float observations are read as float32, uint8 stays uint8);
-action spaces Discrete (every method) or Box. All tasks must share both spaces.
+action spaces Discrete (categorical PPO) or Box (Gaussian PPO, thesis §5.5.3: every method —
+ppo, ste, ewc-mh, mask-ri-d, mask-ri-c, mask-lc, mask-blc — takes its `continuous:` settings;
+`CW10_AGENT` and `CW10_CURRICULUM` are the Continual World settings of thesis Table 5.14). All
+tasks must share both spaces.
 """
 
 from __future__ import annotations
@@ -29,7 +32,37 @@ import numpy as np
 from . import _neuromod
 from . import runs as _runs
 
-__all__ = ["run", "load_agent", "describe_space"]
+__all__ = ["run", "load_agent", "describe_space", "CW10_AGENT", "CW10_CURRICULUM", "CW10_TASKS",
+           "CW10_METHOD_OVERRIDES"]
+
+# Continual World's CW10 sequence as the thesis ran it (§5.9.4: the Meta-World v2 tasks; reference
+# dlpbc/mask-lrl 584f785 env_configs/continualworld_10.json).
+CW10_TASKS = ["hammer-v2", "push-wall-v2", "faucet-close-v2", "push-back-v2", "stick-pull-v2",
+              "handle-press-side-v2", "push-v2", "shelf-place-v2", "window-close-v2",
+              "peg-unplug-side-v2"]
+
+# The CW10 learner (thesis Table 5.14, Table 5.17, §5.9.3; reference train_continualworld.py):
+# the method config every CW10 method shares (`agent=`), for a Box action space.
+CW10_AGENT = {
+    "ppo": {"learning_rate": 5e-4, "gamma": 0.99, "use_gae": True, "gae_tau": 0.97,
+            "entropy_weight": 5e-3, "ppo_ratio_clip": 0.2, "gradient_clip": 5.0,
+            "rollout_length": 5120, "num_mini_batches": 160, "optimization_epochs": 16,
+            "reference_batcher": True, "observation_scale": 1.0},
+    "continuous": {"hidden_sizes": [128, 128], "activation": "tanh", "log_std": "head",
+                   "log_std_min": -0.6931, "log_std_max": 0.4055,
+                   "normalize_observations": True, "normalize_rewards": True,
+                   "eval_actions": "sample", "reference_adam_drift": True},
+}
+# Per-method settings: continuous masks for LC/BLC (mask-ri-c/-d carry theirs), EWC's λ and α.
+CW10_METHOD_OVERRIDES = {
+    "mask-lc": {"mask_type": "continuous"},
+    "mask-blc": {"mask_type": "continuous"},
+    "ewc-mh": {"ewc_lambda": 1e4, "ewc_alpha": 0.75},
+}
+# The curriculum settings (`run` keywords): 10.24M steps (2000 iterations) per task, one worker,
+# evaluation every 200 iterations with 10 episodes of at most 500 steps.
+CW10_CURRICULUM = {"steps_per_task": 10_240_000, "num_workers": 1, "eval_interval": 200,
+                   "eval_episodes": 10, "eval_max_episode_steps": 500}
 
 
 def _bound(value: float):
@@ -168,11 +201,6 @@ def run(tasks: Sequence[Callable[[], Any]], method: str | Iterable[str] = "mask-
         raise ValueError(f"labels has {len(labels)} entries for {len(tasks)} tasks")
     methods = [method] if isinstance(method, str) else list(method)
     probe = _TaskAdapter(tasks[0], names[0])
-    if probe.describe()["action_space"]["type"] != "discrete":
-        raise ValueError(
-            f"task '{names[0]}' has a Box action space; neuromod's curriculum methods (ppo, ewc, "
-            "masks) act in Discrete action spaces: discretise the actions in a wrapper (see "
-            "examples/python/continual_world.py)")
     if observation_scale is None:
         observation_scale = 1 / 255 if probe.describe()["observation_space"]["dtype"] == "uint8" else 1.0
     del probe

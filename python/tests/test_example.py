@@ -1,6 +1,7 @@
-"""The Continual World example's wrappers and curriculum, on a small stand-in for a Meta-World
-task (Box(-1, 1, (4,)) actions, 39 float64 observations, the old Gym 4-tuple step, no terminal
-state) written here, since Meta-World is not installed."""
+"""The Continual World example's wrappers and curriculum (Box actions, Gaussian PPO with the CW10
+settings), on a small stand-in for a Meta-World task (Box(-1, 1, (4,)) actions, 39 float64
+observations, the old Gym 4-tuple step, no terminal state) written here, since Meta-World is not
+installed."""
 
 import pathlib
 import sys
@@ -38,31 +39,37 @@ class FakeReach:
         return self._obs(), -distance, False, {"success": distance < 0.05}
 
 
-def test_discretised_actions_cover_the_box_grid():
-    env = continual_world.DiscretisedActions(FakeReach([0.5, 0, 0]), levels=3)
-    assert env.action_space.n == 81
-    assert np.array_equal(env.table[0], [-1, -1, -1, -1])
-    assert np.array_equal(env.table[80], [1, 1, 1, 1])
-    assert np.array_equal(env.table[40], [0, 0, 0, 0])  # the middle of the grid
-    assert np.array_equal(env.table[1], [-1, -1, -1, 0])  # row-major: last dimension fastest
+def test_cw10_is_the_thesis_v2_task_list():
+    assert continual_world.CW10 == [
+        "hammer-v2", "push-wall-v2", "faucet-close-v2", "push-back-v2", "stick-pull-v2",
+        "handle-press-side-v2", "push-v2", "shelf-place-v2", "window-close-v2",
+        "peg-unplug-side-v2"]
 
 
 def test_time_limit_truncates_the_old_gym_api():
-    env = continual_world.TimeLimit(continual_world.DiscretisedActions(FakeReach([0, 0, 0])), 3)
+    env = continual_world.TimeLimit(FakeReach([0, 0, 0]), 3)
     env.reset(seed=0)
-    flags = [env.step(40)[2:4] for _ in range(3)]
+    flags = [env.step(np.zeros(4, np.float32))[2:4] for _ in range(3)]
     assert flags == [(False, False), (False, False), (False, True)]
 
 
-def test_cw_style_curriculum_runs(tmp_path):
-    tasks = [lambda t=t: continual_world.TimeLimit(
-        continual_world.DiscretisedActions(FakeReach(t)), max_steps=50)
-        for t in ([0.5, 0, 0], [0, 0.5, 0])]
-    result = continual_world.curriculum(tasks, ["reach-x", "reach-y"], "mask-blc", 512,
-                                        str(tmp_path / "cw"), eval_episodes=2)
+def test_success_as_reward_pays_once_per_episode():
+    env = continual_world.SuccessAsReward(continual_world.TimeLimit(FakeReach([0, 0, 0]), 5))
+    env.reset()
+    rewards = [env.step(np.zeros(4, np.float32))[1] for _ in range(3)]  # at the target already
+    assert rewards == [1.0, 0.0, 0.0]
+
+
+def test_cw_style_curriculum_runs_on_box_actions(tmp_path):
+    tasks = [lambda t=t: continual_world.TimeLimit(FakeReach(t), max_steps=50)
+             for t in ([0.5, 0, 0], [0, 0.5, 0])]
+    # The CW10 settings with a short budget: one 5120-step iteration per task.
+    result = continual_world.curriculum(tasks, ["reach-x", "reach-y"], "mask-lc",
+                                        str(tmp_path / "cw"), steps_per_task=5120,
+                                        eval_interval=1, eval_episodes=2)
     assert [r["status"] for r in result["runs"]] == ["completed"]
-    assert result["report"]["tables"][0]["rows"][0]["Method"] == "mask-blc"
-    assert (tmp_path / "cw" / "mask-blc" / "seed0" / "eval.csv").read_text().startswith(
+    assert result["report"]["tables"][0]["rows"][0]["Method"] == "mask-lc"
+    assert (tmp_path / "cw" / "mask-lc" / "seed0" / "eval.csv").read_text().startswith(
         "iteration,env_steps,task,reach-x,reach-y")
 
 

@@ -88,16 +88,70 @@ def test_bad_tasks_raise_before_running(tmp_path):
     with pytest.raises(ValueError, match="at least one"):
         neuromod.lifelong.run([], out=tmp_path / "b", **OPTIONS)
 
-    class BoxActions(Chain):
-        def __init__(self):
-            super().__init__(0)
-            self.action_space = neuromod.Box(-1.0, 1.0, (2,), np.float32)
-
-    with pytest.raises(ValueError, match="Discrete action spaces"):
-        neuromod.lifelong.run([BoxActions], out=tmp_path / "c", **OPTIONS)
     with pytest.raises(ValueError, match="not a multiple"):
         neuromod.lifelong.run(TASKS, method="ppo", out=tmp_path / "d",
                               **{**OPTIONS, "steps_per_task": 1000})
     assert not (tmp_path / "d").exists()
     with pytest.raises(ValueError, match="not a registered Python task"):
         neuromod.make("python", overrides={"factory": "nothing"})
+
+
+class Reach:
+    """A Box-action task written in Python: one-step episodes from the observation (target, 1);
+    the action a in [-1, 1] earns -(a - target)^2."""
+
+    def __init__(self, target):
+        self.target = target
+        self.observation_space = neuromod.Box(-10.0, 10.0, (2,), np.float32)
+        self.action_space = neuromod.Box(-1.0, 1.0, (1,), np.float32)
+
+    def reset(self, seed=None):
+        return np.array([self.target, 1.0], np.float32), {}
+
+    def step(self, a):
+        a = np.asarray(a, np.float32).reshape(1)
+        assert -1.0 <= a[0] <= 1.0, "actions reach the environment clipped to the Box"
+        reward = -float((a[0] - self.target) ** 2)
+        return np.array([self.target, 1.0], np.float32), reward, True, False, {}
+
+
+def test_box_action_tasks_run_every_continuous_method(tmp_path):
+    agent = {"ppo": {"learning_rate": 1e-2, "rollout_length": 32, "num_mini_batches": 4,
+                     "entropy_weight": 0.0, "ppo_ratio_clip": 0.2, "observation_scale": 1.0},
+             # The reference's observation statistics run over the whole curriculum, so a
+             # learned task's inputs shift while the next trains; off here to test the masks.
+             "continuous": {"hidden_sizes": [16, 16], "eval_actions": "mean",
+                            "normalize_observations": False}}
+    methods = ["mask-ri-c", "mask-ri-d", "mask-lc", "ewc-mh", "ppo", "ste"]
+    result = neuromod.lifelong.run([lambda: Reach(0.6), lambda: Reach(-0.6)], method=methods,
+                                   out=tmp_path / "reach", steps_per_task=32 * 2 * 100, seeds=1,
+                                   num_workers=2, eval_interval=20, eval_episodes=4, agent=agent,
+                                   method_overrides={"mask-lc": {"mask_type": "continuous"}})
+    assert result["report"]["markdown"]
+    for m in methods:
+        status = json.loads((tmp_path / "reach" / m / "seed0/status.json").read_text())
+        assert status["status"] == "completed", (m, status)
+    # Mask RI_C learns both targets and keeps the first: the last evaluation row's returns
+    # (one-step episodes, −(mean − target)²) are near 0 for both tasks.
+    rows = (tmp_path / "reach/mask-ri-c/seed0/eval.csv").read_text().strip().splitlines()
+    header = rows[0].split(",")
+    last = dict(zip(header, rows[-1].split(",")))
+    for task in ("task0", "task1"):
+        assert float(last[task]) > -0.15, (task, last)
+
+
+def test_cw10_settings_are_the_thesis_table_and_the_cheetah_preset():
+    agent = neuromod.lifelong.CW10_AGENT
+    assert agent["ppo"]["learning_rate"] == 5e-4 and agent["ppo"]["gae_tau"] == 0.97
+    assert agent["ppo"]["entropy_weight"] == 5e-3 and agent["ppo"]["rollout_length"] == 5120
+    assert agent["ppo"]["num_mini_batches"] == 160 and agent["ppo"]["optimization_epochs"] == 16
+    assert agent["continuous"]["hidden_sizes"] == [128, 128]
+    assert neuromod.lifelong.CW10_CURRICULUM["steps_per_task"] == 2000 * 5120
+    assert len(neuromod.lifelong.CW10_TASKS) == 10
+    assert all(t.endswith("-v2") for t in neuromod.lifelong.CW10_TASKS)
+    yaml = pytest.importorskip("yaml")
+    import pathlib
+    root = pathlib.Path(__file__).resolve().parents[2]
+    preset = yaml.safe_load((root / "configs/experiments/cheetah-curriculum.yaml").read_text())
+    assert preset["agent"] == agent
+    assert preset["method_overrides"] == neuromod.lifelong.CW10_METHOD_OVERRIDES
