@@ -69,6 +69,10 @@ TEST(PearlCli, OneIterationRunWritesTheContractOutputsAndReports) {
   const Result report = Cli("report " + dir.string() + " --no-plots");
   ASSERT_EQ(report.status, 0) << report.err;
   EXPECT_NE(report.out.find("Against spn"), std::string::npos) << report.out;
+  // A reference policy asked for by name that has no run is refused, not silently dropped.
+  const Result unknown = Cli("report " + dir.string() + " --no-plots --against nosuch");
+  EXPECT_EQ(unknown.status, 2) << unknown.out;
+  EXPECT_NE(unknown.err.find("--against 'nosuch'"), std::string::npos) << unknown.err;
   fs::remove_all(dir);
 }
 

@@ -167,6 +167,12 @@ experiment::ReportResult ReportPearlExperiment(const std::vector<std::string>& d
                      dirs[0]);
   }
   std::string against = request.against.empty() ? "spn" : request.against;
+  if (!request.against.empty() && !runs.contains(against)) {  // asked for by name: never dropped
+    std::string names;
+    for (const auto& name : order) names += (names.empty() ? "" : ", ") + name;
+    throw UsageError("--against '" + against +
+                     "': no finished run of that policy (policies: " + names + ")");
+  }
   const std::vector<report::TableColumn> columns = {{"Final test return", 1},
                                                     {"Meta-test return (last trajectory)", 1}};
   std::vector<report::ResultRow> rows;
