@@ -126,7 +126,7 @@ struct Trained {
   std::vector<float> first_params;
 };
 
-Trained TrainOnTarget(float target, int iterations, uint64_t seed, double lr = 1e-2) {
+Trained TrainOnTarget(float target, int iterations, uint64_t seed, double lr = 3e-3) {
   PpoOptions o;
   o.learning_rate = lr;
   o.rollout_length = 32;
@@ -154,12 +154,14 @@ Trained TrainOnTarget(float target, int iterations, uint64_t seed, double lr = 1
 }
 
 TEST(GaussianPpo, LearnsTheTargetOfATinyContinuousTask) {
-  // The mean starts near 0 (heads at 1e-3 scale); the best action is 0.6. A sign error in the
+  // The mean starts near 0 (heads at 1e-3 scale). The environment sees clipped actions, so the
+  // best mean with σ at its floor 0.5 maximises E[−(clip(μ + 0.5ε, −1, 1) − target)²]: ≈ 1.0 for
+  // target 0.6 and ≈ −0.76 for −0.5 (numerical, 4e5 samples). A sign error in the
   // log-probability, the surrogate or the update sends the mean the other way (or nowhere).
-  const Trained t = TrainOnTarget(0.6f, 80, 3);
-  EXPECT_NEAR(t.mean_action, 0.6, 0.15);
-  const Trained neg = TrainOnTarget(-0.5f, 80, 3);
-  EXPECT_NEAR(neg.mean_action, -0.5, 0.15);
+  const Trained t = TrainOnTarget(0.6f, 150, 3);
+  EXPECT_GT(t.mean_action, 0.8);
+  const Trained neg = TrainOnTarget(-0.5f, 150, 3);
+  EXPECT_NEAR(neg.mean_action, -0.76, 0.12);
 }
 
 TEST(GaussianPpo, SameSeedSameBits) {

@@ -74,7 +74,9 @@ TEST(MaskGaussian, RegistryBuildsTheMaskedGaussianNetworkForBoxActions) {
         std::string(method) == "mask-ri-d" ? nn::MaskType::kBinary : nn::MaskType::kContinuous;
     const bool lc = std::string(method) == "mask-lc" || std::string(method) == "mask-blc";
     // mask-lc/-blc default to binary like the discrete curricula; CW10 sets continuous.
-    if (!lc) EXPECT_EQ(net->layers()[0].second->options().mask_type(), expected) << method;
+    if (!lc) {
+      EXPECT_EQ(net->layers()[0].second->options().mask_type(), expected) << method;
+    }
   }
 }
 
