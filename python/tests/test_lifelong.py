@@ -128,16 +128,15 @@ def test_box_action_tasks_run_every_continuous_method(tmp_path):
                                    num_workers=2, eval_interval=20, eval_episodes=4, agent=agent,
                                    method_overrides={"mask-lc": {"mask_type": "continuous"}})
     assert result["report"]["markdown"]
-    for m in methods:
-        status = json.loads((tmp_path / "reach" / m / "seed0/status.json").read_text())
-        assert status["status"] == "completed", (m, status)
+    assert [r["status"] for r in result["runs"]] == ["completed"] * len(methods)
     # Mask RI_C learns both targets and keeps the first: the last evaluation row's returns
-    # (one-step episodes, −(mean − target)²) are near 0 for both tasks.
+    # (one-step episodes, −(clip(mean) − target)²) beat the untrained −0.36 for both tasks (the
+    # best mean under the Box clipping is ≈ ±1, i.e. −0.16).
     rows = (tmp_path / "reach/mask-ri-c/seed0/eval.csv").read_text().strip().splitlines()
     header = rows[0].split(",")
     last = dict(zip(header, rows[-1].split(",")))
     for task in ("task0", "task1"):
-        assert float(last[task]) > -0.15, (task, last)
+        assert float(last[task]) > -0.25, (task, last)
 
 
 def test_cw10_settings_are_the_thesis_table_and_the_cheetah_preset():

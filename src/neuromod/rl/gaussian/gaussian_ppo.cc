@@ -417,6 +417,13 @@ void GaussianPpo::Save(torch::serialize::OutputArchive& archive) const {
     std::memcpy(carried.data_ptr(), carried_obs_.data(), carried_obs_.size());
   archive.write("carried_obs", carried, true);
   archive.write("carried_label", torch::tensor({static_cast<int64_t>(carried_label_)}), true);
+  // Which parameters hold a (zero) gradient: under reference_adam_drift Adam keeps stepping
+  // exactly those, so a resumed run must have the same ones.
+  torch::Tensor has_grad = torch::zeros({static_cast<int64_t>(params_.size())}, torch::kLong);
+  for (size_t i = 0; i < params_.size(); ++i) {
+    has_grad[static_cast<int64_t>(i)] = params_[i].grad().defined() ? 1 : 0;
+  }
+  archive.write("has_grad", has_grad, true);
   archive.write("carried_rows",
                 states_.defined() ? states_[states_.size(0) - 1].clone() : torch::empty({0}), true);
 }
@@ -436,6 +443,15 @@ void GaussianPpo::Load(torch::serialize::InputArchive& archive, const std::strin
   }
   carried_label_ =
       static_cast<int>(nn::ReadTensorChecked(archive, "carried_label", true, what).item<int64_t>());
+  const std::vector<int64_t> n_params = {static_cast<int64_t>(params_.size())};
+  const torch::Tensor has_grad = nn::ReadTensorChecked(archive, "has_grad", true, what, &n_params);
+  for (size_t i = 0; i < params_.size(); ++i) {
+    if (has_grad[static_cast<int64_t>(i)].item<int64_t>() != 0) {
+      params_[i].mutable_grad() = torch::zeros_like(params_[i]);
+    } else {
+      params_[i].mutable_grad().reset();
+    }
+  }
   torch::Tensor rows;
   if (archive.try_read("carried_rows", rows, true) && rows.dim() == 2 && rows.numel() > 0) {
     const int64_t steps = options_.rollout_length;

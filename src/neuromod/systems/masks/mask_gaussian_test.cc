@@ -84,10 +84,12 @@ TEST(MaskGaussian, ContinuousMasksLearnATaskAndKeepItAfterTheNext) {
   Json config = Config("mask-ri-c", /*drift=*/false);
   auto agent = Make("mask-ri-c", config);
   Train(*agent, 0, 0.6f, 80);
+  // The environment sees clipped actions: with σ at its floor 0.5 the best mean for a target of
+  // ±0.6 is ≈ ±1.0 (E[−(clip(μ + 0.5ε) − target)²], rl/gaussian/gaussian_ppo_test.cc).
   const double learned = MeanAction(*agent, 0, 0.6f);
-  EXPECT_NEAR(learned, 0.6, 0.2);
+  EXPECT_GT(learned, 0.8);
   Train(*agent, 1, -0.6f, 80);
-  EXPECT_NEAR(MeanAction(*agent, 1, -0.6f), -0.6, 0.2);
+  EXPECT_LT(MeanAction(*agent, 1, -0.6f), -0.8);
   // Task 0's scores get no gradient while task 1 trains and (without the reference's Adam
   // drift) do not move: its policy is bit for bit the one it learned.
   EXPECT_EQ(MeanAction(*agent, 0, 0.6f), learned);
