@@ -588,19 +588,17 @@ void MetaObjective::SharedInnerSteps(const float* theta) {
   engine.Backward(theta, trial_act_, trial_d_out_.data(), nullptr, nullptr, false,
                   trial_grad_rows_.data());
   const auto lr = static_cast<float>(options_.fast_lr);
-  shared_adapted_.resize(n * ctx);
-  std::vector<float> grad(ctx);
+  shared_adapted_.assign(n * ctx, 0.0f);
   for (size_t i = 0; i < n; ++i) {
-    std::fill(grad.begin(), grad.end(), 0.0f);
+    float* a = shared_adapted_.data() + i * ctx;  // first ∇_φ L_in of task i, then φ'_i
     const float* c = task_coef_.data() + i * u;
     for (size_t r = 0; r < u; ++r) {
       if (c[r] == 0.0f) continue;
       const float* g = trial_grad_rows_.data() + r * ctx;
-      for (size_t k = 0; k < ctx; ++k) grad[k] += c[r] * g[k];
+      for (size_t k = 0; k < ctx; ++k) a[k] += c[r] * g[k];
     }
     const float* base = tasks_[i].context.data();
-    float* a = shared_adapted_.data() + i * ctx;
-    for (size_t k = 0; k < ctx; ++k) a[k] = base[k] - lr * grad[k];
+    for (size_t k = 0; k < ctx; ++k) a[k] = base[k] - lr * a[k];
   }
 }
 
