@@ -17,7 +17,6 @@
 #include <vector>
 
 #include "neuromod/core/config.h"
-#include "neuromod/core/files.h"
 #include "neuromod/core/rng.h"
 #include "neuromod/rl/conjugate_gradient.h"
 #include "neuromod/rl/trpo.h"
@@ -25,25 +24,17 @@
 #include "neuromod/systems/metarl/cavia/task_pass.h"
 #include "neuromod/systems/metarl/engine/mlp_layout.h"
 #include "neuromod/systems/metarl/engine/policy_head.h"
+#include "testing/golden_fixtures.h"
 
 namespace neuromod::metarl {
 namespace {
 
 constexpr double kTolerance = 1e-4;
 
-const Json& Golden() {
-  static const Json* golden = new Json(
-      Json::parse(ReadFile(std::string(NEUROMOD_SOURCE_DIR) +
-                           "/src/neuromod/systems/metarl/cavia/testdata/cavia_golden.json")));
-  return *golden;
-}
+constexpr const char* kFixture = "src/neuromod/systems/metarl/cavia/testdata/cavia_golden.json";
 
-const Json& Case(const std::string& name) {
-  for (const Json& c : Golden().at("cases")) {
-    if (c.at("name") == name) return c;
-  }
-  throw std::runtime_error("no case " + name + " in cavia_golden.json");
-}
+const Json& Golden() { return testing::GoldenFixture(kFixture); }
+const Json& Case(const std::string& name) { return testing::GoldenCase(kFixture, name); }
 
 MlpSpec Spec(const Json& j) {
   MlpSpec spec;
@@ -140,7 +131,7 @@ double ScalarError(double got, double want) {
   return std::abs(got - want) / std::max(std::abs(want), 1e-30);
 }
 
-class CaviaGolden : public testing::TestWithParam<std::string> {
+class CaviaGolden : public ::testing::TestWithParam<std::string> {
  protected:
   // Measured relative errors, printed for the record and checked against kTolerance.
   void Check(const std::string& what, double error) {
@@ -286,9 +277,9 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, CaviaGolden,
-                         testing::Values("ct-spn", "ct-npn-hard", "ct-npn-soft", "nav-spn",
-                                         "nav-npn-hard"),
-                         [](const testing::TestParamInfo<std::string>& info) {
+                         ::testing::Values("ct-spn", "ct-npn-hard", "ct-npn-soft", "nav-spn",
+                                           "nav-npn-hard"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string name = info.param;
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;

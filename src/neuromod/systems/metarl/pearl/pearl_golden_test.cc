@@ -20,29 +20,20 @@
 #include <vector>
 
 #include "neuromod/core/config.h"
-#include "neuromod/core/files.h"
 #include "neuromod/rl/sac/sac_losses.h"
 #include "neuromod/systems/metarl/pearl/pearl_learner.h"
 #include "neuromod/systems/metarl/pearl/pearl_posterior.h"
+#include "testing/golden_fixtures.h"
 
 namespace neuromod::metarl {
 namespace {
 
 constexpr double kTolerance = 1e-4;
 
-const Json& Golden() {
-  static const Json* golden = new Json(
-      Json::parse(ReadFile(std::string(NEUROMOD_SOURCE_DIR) +
-                           "/src/neuromod/systems/metarl/pearl/testdata/pearl_golden.json")));
-  return *golden;
-}
+constexpr const char* kFixture = "src/neuromod/systems/metarl/pearl/testdata/pearl_golden.json";
 
-const Json& Case(const std::string& name) {
-  for (const Json& c : Golden().at("cases")) {
-    if (c.at("name") == name) return c;
-  }
-  throw std::runtime_error("no case " + name + " in pearl_golden.json");
-}
+const Json& Golden() { return testing::GoldenFixture(kFixture); }
+const Json& Case(const std::string& name) { return testing::GoldenCase(kFixture, name); }
 
 int64_t Dim(const std::string& key) { return Golden().at("dims").at(key).get<int64_t>(); }
 
@@ -130,11 +121,11 @@ struct GoldenCase {
   torch::Dtype dtype;
 };
 
-std::string CaseName(const testing::TestParamInfo<GoldenCase>& info) {
+std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
   return info.param.policy + (info.param.dtype == torch::kDouble ? "_float64" : "_float32");
 }
 
-class PearlGolden : public testing::TestWithParam<GoldenCase> {};
+class PearlGolden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(PearlGolden, OneGradientStepMatchesTheAuthorsCode) {
   const auto [policy, dtype] = GetParam();
@@ -231,10 +222,10 @@ TEST_P(PearlGolden, OneGradientStepMatchesTheAuthorsCode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, PearlGolden,
-                         testing::Values(GoldenCase{"spn", torch::kDouble},
-                                         GoldenCase{"npn", torch::kDouble},
-                                         GoldenCase{"spn", torch::kFloat},
-                                         GoldenCase{"npn", torch::kFloat}),
+                         ::testing::Values(GoldenCase{"spn", torch::kDouble},
+                                           GoldenCase{"npn", torch::kDouble},
+                                           GoldenCase{"spn", torch::kFloat},
+                                           GoldenCase{"npn", torch::kFloat}),
                          CaseName);
 
 }  // namespace
