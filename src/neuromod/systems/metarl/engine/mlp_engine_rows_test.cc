@@ -79,12 +79,17 @@ Pass RunPass(const MlpLayout& layout, const std::vector<float>& theta,
   return p;
 }
 
+// The suite's parameter: 0 SPN, 1 NPN with a hard gate, 2 NPN with a soft gate.
+MlpSpec SpecOfParam(int param) {
+  return param == 0   ? Spec(0, nn::NMGate::kHard)
+         : param == 1 ? Spec(2, nn::NMGate::kHard)
+                      : Spec(2, nn::NMGate::kSoft);
+}
+
 class MlpEngineRows : public ::testing::TestWithParam<int> {};
 
 TEST_P(MlpEngineRows, PerRowContextTangentsAgreeWithTheChunkOnes) {
-  const MlpSpec spec = GetParam() == 0   ? Spec(0, nn::NMGate::kHard)
-                       : GetParam() == 1 ? Spec(2, nn::NMGate::kHard)
-                                         : Spec(2, nn::NMGate::kSoft);
+  const MlpSpec spec = SpecOfParam(GetParam());
   const MlpLayout layout(spec);
   Rng rng(7);
   const int64_t rows = 5, ctx = spec.context_dim;
@@ -141,9 +146,7 @@ TEST_P(MlpEngineRows, PerRowContextTangentsAgreeWithTheChunkOnes) {
 // Backward's per-row context gradients (`grad_context_rows`): each row's is what that row alone
 // gives, and they sum to the chunk's ∂L/∂c.
 TEST_P(MlpEngineRows, PerRowContextGradientsAreEachRowsOwn) {
-  const MlpSpec spec = GetParam() == 0   ? Spec(0, nn::NMGate::kHard)
-                       : GetParam() == 1 ? Spec(2, nn::NMGate::kHard)
-                                         : Spec(2, nn::NMGate::kSoft);
+  const MlpSpec spec = SpecOfParam(GetParam());
   const MlpLayout layout(spec);
   Rng rng(11);
   const int64_t rows = 5, ctx = spec.context_dim;
