@@ -10,6 +10,26 @@
 
 namespace neuromod::metarl {
 
+namespace {
+
+// out[i] = Σ_r coef[i·u + r]·rows[r] for every task i ([tasks × u] coefficients on the merged
+// rows, [u × ctx] per-row context vectors, [tasks × ctx] out): a merged-row quantity per task.
+void TaskSumsOfRows(const std::vector<float>& coef, size_t tasks, size_t u, size_t ctx,
+                    const float* rows, float* out) {
+  for (size_t i = 0; i < tasks; ++i) {
+    const float* c = coef.data() + i * u;
+    float* d = out + i * ctx;
+    std::fill(d, d + ctx, 0.0f);
+    for (size_t r = 0; r < u; ++r) {
+      if (c[r] == 0.0f) continue;
+      const float* g = rows + r * ctx;
+      for (size_t k = 0; k < ctx; ++k) d[k] += c[r] * g[k];
+    }
+  }
+}
+
+}  // namespace
+
 MetaAlgorithm ParseMetaAlgorithm(const std::string& name) {
   if (name == "cavia") return MetaAlgorithm::kCavia;
   if (name == "maml") return MetaAlgorithm::kMaml;
@@ -446,17 +466,8 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
     union_rows_ctx_.assign(u * ctx, 0.0f);
     engine.TangentBackward(theta, union_act_, union_tan_, union_dd_out_.data(), v.data(), nullptr,
                            nullptr, nullptr, nullptr, union_rows_ctx_.data());
-    for (size_t i = 0; i < tasks_.size(); ++i) {
-      const float* c = task_coef_.data() + i * u;
-      float* d = task_dphi_.data() + i * ctx;
-      std::fill(d, d + ctx, 0.0f);
-      for (size_t r = 0; r < u; ++r) {
-        if (c[r] == 0.0f) continue;
-        const float* g = union_rows_ctx_.data() + r * ctx;
-        for (size_t k = 0; k < ctx; ++k) d[k] += c[r] * g[k];
-      }
-      for (size_t k = 0; k < ctx; ++k) d[k] *= -alpha;
-    }
+    TaskSumsOfRows(task_coef_, tasks_.size(), u, ctx, union_rows_ctx_.data(), task_dphi_.data());
+    for (float& d : task_dphi_) d *= -alpha;
   }
   ForEachTask(out.data(), [&](Lane& lane, size_t i, float* acc) {
     TaskPass& t = tasks_[i];
@@ -588,15 +599,10 @@ void MetaObjective::SharedInnerSteps(const float* theta) {
   engine.Backward(theta, trial_act_, trial_d_out_.data(), nullptr, nullptr, false,
                   trial_grad_rows_.data());
   const auto lr = static_cast<float>(options_.fast_lr);
-  shared_adapted_.assign(n * ctx, 0.0f);
+  shared_adapted_.resize(n * ctx);  // first every task's ∇_φ L_in, then its φ'_i
+  TaskSumsOfRows(task_coef_, n, u, ctx, trial_grad_rows_.data(), shared_adapted_.data());
   for (size_t i = 0; i < n; ++i) {
-    float* a = shared_adapted_.data() + i * ctx;  // first ∇_φ L_in of task i, then φ'_i
-    const float* c = task_coef_.data() + i * u;
-    for (size_t r = 0; r < u; ++r) {
-      if (c[r] == 0.0f) continue;
-      const float* g = trial_grad_rows_.data() + r * ctx;
-      for (size_t k = 0; k < ctx; ++k) a[k] += c[r] * g[k];
-    }
+    float* a = shared_adapted_.data() + i * ctx;
     const float* base = tasks_[i].context.data();
     for (size_t k = 0; k < ctx; ++k) a[k] = base[k] - lr * a[k];
   }
