@@ -145,6 +145,8 @@ void MetaObjective::Reset(std::span<const float> theta) {
                 (options.mixed_term == MixedTerm::kExplicit ||
                  (options.mixed_term == MixedTerm::kAuto && cheaper && bytes <= 256e6));
   }
+  kl_rows_.resize(tasks.size());
+  for (KlRows& k : kl_rows_) k.ready = false;
   const size_t lanes = std::min<size_t>(kTaskLanes, std::max<size_t>(tasks.size(), 1));
   while (lanes_.size() < lanes) lanes_.emplace_back(engine_.layout());
   while (lanes_.size() > lanes) lanes_.pop_back();
@@ -401,6 +403,61 @@ void MetaObjective::AddInnerTranspose(Lane& lane, const float* jacobian, const f
                               out, nullptr);
 }
 
+std::pair<const PackedRows*, MlpActivations*> MetaObjective::KlProductRows(Lane& lane, size_t i) {
+  TaskPass& t = tasks_[i];
+  KlRows& k = kl_rows_[i];
+  if (!k.ready) {
+    k.ready = true;
+    k.merged = false;
+    const PackedRows& post = t.post_rows;
+    if (options_.kl_rows != RowDedup::kOff && post.rows > 1) {
+      // First-occurrence order; κ summed in double in the rows' order.
+      const int64_t od = engine_.layout().spec().obs_dim;
+      std::unordered_multimap<uint64_t, int64_t> seen;
+      std::vector<double> kappa;
+      k.rows.obs.clear();
+      int64_t u = 0;
+      for (int64_t r = 0; r < post.rows; ++r) {
+        const float* o = post.obs.data() + r * od;
+        const uint64_t h = HashFloats(kRowHashSeed, o, od);
+        int64_t found = -1;
+        for (auto [it, last] = seen.equal_range(h); it != last; ++it) {
+          if (SameFloats(o, k.rows.obs.data() + it->second * od, od)) {
+            found = it->second;
+            break;
+          }
+        }
+        if (found < 0) {
+          found = u++;
+          k.rows.obs.insert(k.rows.obs.end(), o, o + od);
+          kappa.push_back(0.0);
+          seen.emplace(h, found);
+        }
+        kappa[static_cast<size_t>(found)] += post.kappa[static_cast<size_t>(r)];
+      }
+      const bool worth =
+          options_.kl_rows == RowDedup::kOn ? u < post.rows : 10 * u <= 9 * post.rows;
+      if (worth) {
+        k.merged = true;
+        k.rows.rows = u;
+        k.rows.steps = post.steps;
+        k.rows.kappa.assign(kappa.begin(), kappa.end());
+        lane.engine.Forward(PostTheta(i), PostContext(i), k.rows.obs.data(), u, k.act);
+      }
+    }
+  }
+  if (k.merged) return {&k.rows, &k.act};
+  return {&t.post_rows, &t.post_act};
+}
+
+int64_t MetaObjective::kl_product_rows() const {
+  int64_t n = 0;
+  for (size_t i = 0; i < kl_rows_.size() && i < tasks_.size(); ++i) {
+    n += kl_rows_[i].ready && kl_rows_[i].merged ? kl_rows_[i].rows.rows : tasks_[i].post_rows.rows;
+  }
+  return n;
+}
+
 const float* MetaObjective::Jacobian(size_t task) const {
   return explicit_ ? jacobians_[task].data() : nullptr;
 }
@@ -472,7 +529,9 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
   ForEachTask(out.data(), [&](Lane& lane, size_t i, float* acc) {
     TaskPass& t = tasks_[i];
     const PackedRows& pre = t.pre_rows;
-    const PackedRows& post = t.post_rows;
+    const auto [kl_rows, kl_act] = KlProductRows(lane, i);
+    const PackedRows& post = *kl_rows;
+    MlpActivations& post_act = *kl_act;
     lane.dd_out.resize(static_cast<size_t>(pre.rows * out_dim));
     lane.d_out.resize(static_cast<size_t>(post.rows * out_dim));
     // The adapted point's tangent: dφ' = −α D_v ∇_φ L_in (CAVIA), dθ' = v − α D_v ∇_θ L_in (MAML).
@@ -496,11 +555,11 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
                                     nullptr, nullptr, lane.dphi.data());
         for (float& d : lane.dphi) d *= -alpha;
       }
-      lane.engine.TangentForward(theta, t.post_act, v.data(), lane.dphi.data(), lane.tan);
-      head_.KlFisherProduct(t.post_act.out.data(), lane.tan.out.data(), post.kappa.data(),
-                            post.rows, theta, v.data(), lane.d_out.data(), acc);
+      lane.engine.TangentForward(theta, post_act, v.data(), lane.dphi.data(), lane.tan);
+      head_.KlFisherProduct(post_act.out.data(), lane.tan.out.data(), post.kappa.data(), post.rows,
+                            theta, v.data(), lane.d_out.data(), acc);
       lane.u.assign(static_cast<size_t>(context_dim_), 0.0f);
-      lane.engine.Backward(theta, t.post_act, lane.d_out.data(), acc, lane.u.data(), false);
+      lane.engine.Backward(theta, post_act, lane.d_out.data(), acc, lane.u.data(), false);
       if (shared_) {
         std::copy(lane.u.begin(), lane.u.end(),
                   task_u_.begin() + static_cast<int64_t>(i) * context_dim_);
@@ -518,12 +577,11 @@ void MetaObjective::ExactProduct(std::span<const float> v, std::span<float> out)
                                 lane.pvec.data(), nullptr);
     for (size_t k = 0; k < p; ++k) lane.pvec[k] = v[k] - alpha * lane.pvec[k];
     const float* adapted = PostTheta(i);
-    lane.engine.TangentForward(adapted, t.post_act, lane.pvec.data(), nullptr, lane.tan);
+    lane.engine.TangentForward(adapted, post_act, lane.pvec.data(), nullptr, lane.tan);
     lane.adapted.assign(p, 0.0f);
-    head_.KlFisherProduct(t.post_act.out.data(), lane.tan.out.data(), post.kappa.data(), post.rows,
+    head_.KlFisherProduct(post_act.out.data(), lane.tan.out.data(), post.kappa.data(), post.rows,
                           adapted, lane.pvec.data(), lane.d_out.data(), lane.adapted.data());
-    lane.engine.Backward(adapted, t.post_act, lane.d_out.data(), lane.adapted.data(), nullptr,
-                         false);
+    lane.engine.Backward(adapted, post_act, lane.d_out.data(), lane.adapted.data(), nullptr, false);
     for (size_t k = 0; k < p; ++k) acc[k] += lane.adapted[k];
     AddInnerTranspose(lane, nullptr, theta, t.pre_act, pre, lane.adapted.data(), acc);
   });

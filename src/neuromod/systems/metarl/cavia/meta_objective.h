@@ -66,6 +66,11 @@ struct MetaObjectiveOptions {
   MixedTerm mixed_term = MixedTerm::kAuto;
   int cg_iterations = 10;  // for kAuto's cost comparison
   int threads = 1;         // compute threads over the task lanes (results do not depend on it)
+  // The KL's Fisher products depend on a post-update row's observation only (the old policy's
+  // output distribution there and J v), not on its action: `kAuto`/`kOn` merge each task's
+  // post-update rows by observation (κ summed) for the products when that removes at least a
+  // tenth (kAuto) or any (kOn) of them; `kOff` keeps the (observation, action) rows.
+  RowDedup kl_rows = RowDedup::kAuto;
   // MPI ranks (mpirun): each rank computes a contiguous block of the lanes, the lanes' sums are
   // gathered to every rank and added in lane order — the same bits as one process. Every rank
   // holds every task's data (sampling and inner steps are repeated on each rank). Null: one
@@ -109,6 +114,8 @@ class MetaObjective : public rl::TrpoObjective {
   bool explicit_jacobians() const { return explicit_; }
   bool shared_pre_rows() const { return shared_; }
   int64_t shared_rows() const { return union_rows_; }
+  // Rows the Fisher products used at the last step, summed over tasks (after PrepareKlRows).
+  int64_t kl_product_rows() const;
 
  private:
   // Scratch and accumulator of one lane of tasks.
@@ -123,7 +130,18 @@ class MetaObjective : public rl::TrpoObjective {
     double loss = 0.0, kl = 0.0;
   };
 
+  // A task's post-update rows merged by observation for the Fisher products (κ summed, no
+  // actions), with their activations at the adapted point of θ_old; `merged` false: the task's
+  // own post rows and post_act are used.
+  struct KlRows {
+    bool ready = false, merged = false;
+    PackedRows rows;
+    MlpActivations act;
+  };
+
   bool cavia() const { return options_.algorithm == MetaAlgorithm::kCavia; }
+  // Task i's rows and θ_old activations for the Fisher products (merged on first use per step).
+  std::pair<const PackedRows*, MlpActivations*> KlProductRows(Lane& lane, size_t i);
   // The adapted point of task i at θ_old.
   const float* PostTheta(size_t i) const;
   const float* PostContext(size_t i) const;
@@ -176,6 +194,7 @@ class MetaObjective : public rl::TrpoObjective {
   // kShared, the line search's evaluations: the merged rows at a trial θ (not θ_old).
   MlpActivations trial_act_;
   std::vector<float> trial_d_out_, trial_grad_rows_, shared_adapted_;
+  std::vector<KlRows> kl_rows_;  // per task
   std::vector<Lane> lanes_;
   std::unique_ptr<ThreadPool> pool_;  // when options.threads > 1
   std::vector<float> fd_plus_, fd_minus_, fd_theta_;

@@ -133,6 +133,7 @@ void MetaTrainer::MetaUpdate(IterationStats& stats) {
   if (objective_ == nullptr) {
     MetaObjectiveOptions o = options_.objective;
     o.cg_iterations = options_.trpo.cg_iterations;
+    o.kl_rows = options_.dedup;
     objective_ = std::make_unique<MetaObjective>(engine_, head_, theta_, tasks_, o);
   } else {
     objective_->Reset(theta_);

@@ -3,7 +3,8 @@
 // and soft gates; CAVIA and MAML), the aggregated rows give the dense rows' inner losses and
 // adapted points, surrogate loss and meta-gradient, KL Hessian-vector products (explicit,
 // operator and shared mixed terms), line-search evaluations and the accepted TRPO step, to 1e-5
-// relative.
+// relative — and so do the Fisher products over the post-update rows merged by observation alone
+// (MetaObjectiveOptions::kl_rows).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -127,8 +128,13 @@ TEST_P(RowDedupTest, AggregatedRowsGiveTheDenseQuantities) {
     SCOPED_TRACE(MixedTermName(mixed));
     MetaObjectiveOptions o = options.objective;
     o.mixed_term = mixed;
-    MetaObjective a(trainer.engine(), trainer.head(), theta, dense, o);
-    MetaObjective m(trainer.engine(), trainer.head(), theta, merged, o);
+    // The dense side keeps every (observation, action) row for the Fisher products too; the
+    // merged side merges the post-update rows by observation for them (kl_rows).
+    MetaObjectiveOptions dense_options = o, merged_options = o;
+    dense_options.kl_rows = RowDedup::kOff;
+    merged_options.kl_rows = RowDedup::kOn;
+    MetaObjective a(trainer.engine(), trainer.head(), theta, dense, dense_options);
+    MetaObjective m(trainer.engine(), trainer.head(), theta, merged, merged_options);
     const size_t p = theta.size();
     std::vector<float> ga(p), gm(p);
     ExpectNear(m.LossAndGradient(gm), a.LossAndGradient(ga), "surrogate loss");
@@ -139,6 +145,14 @@ TEST_P(RowDedupTest, AggregatedRowsGiveTheDenseQuantities) {
     a.KlHessianVectorProduct(v, ha);
     m.KlHessianVectorProduct(v, hm);
     ExpectClose(hm, ha, "KL Hessian-vector product");
+    int64_t post_rows = 0, post_dense = 0;
+    for (size_t i = 0; i < merged.size(); ++i) {
+      post_rows += merged[i].post_rows.rows;
+      post_dense += dense[i].post_rows.rows;
+    }
+    EXPECT_EQ(a.kl_product_rows(), post_dense);
+    // A near-uniform random policy takes several actions in most observations.
+    EXPECT_LT(m.kl_product_rows(), post_rows) << "of " << post_rows;
     const double norm = std::sqrt(rl::Dot(ga, ga));
     std::vector<float> moved(theta);
     for (size_t k = 0; k < p; ++k) moved[k] -= static_cast<float>(0.05 * ga[k] / norm);
