@@ -145,11 +145,14 @@ TEST(CliHardening, ResumeRefusesAChangedConfiguration) {
           out.string());
   EXPECT_EQ(steps.status, 2);
   EXPECT_NE(steps.err.find("steps_per_task"), std::string::npos) << steps.err;
+  // How often checkpoints are written is not part of the comparison (results do not depend on it).
+  EXPECT_EQ(steps.err.find("checkpoint_interval"), std::string::npos) << steps.err;
   const Result set = Cli(ShortCt8("mask-ri", out, "--resume --set agent.ppo.entropy_weight=0.2"));
   EXPECT_EQ(set.status, 2);
   EXPECT_NE(set.err.find("entropy_weight"), std::string::npos) << set.err;
   EXPECT_EQ(ReadText(out / "experiment.yaml"), before);  // not rewritten
   EXPECT_EQ(Cli(ShortCt8("mask-ri", out, "--resume")).status, 0);
+  EXPECT_EQ(Cli(ShortCt8("mask-ri", out, "--resume --set checkpoint_interval=3")).status, 0);
   // The run finished with the old value: a change would leave its summary describing another
   // configuration than experiment.yaml, so it is refused; an unfinished run continues with it.
   const std::string change = "--resume --allow-config-change --set agent.ppo.entropy_weight=0.2";

@@ -78,8 +78,10 @@ const char* StatusName(experiment::RunStatus s) {
 }
 
 // What the resolved config of a resumed run is compared on: everything but the bookkeeping the
-// CLI adds (the method list may grow: new methods are new runs).
-const std::vector<std::string> kNotCompared = {"methods", "resolved_methods", "_config_root"};
+// CLI adds (the method list may grow: new methods are new runs) and how often checkpoints are
+// written (a resumed run gives the same bits from any checkpoint, so the interval may change).
+const std::vector<std::string> kNotCompared = {"methods", "resolved_methods", "_config_root",
+                                               "checkpoint_interval"};
 
 // `<method>/seed<k>` of every run under `out_dir` that finished (its summary is written).
 std::vector<std::string> FinishedRuns(const std::string& out_dir) {
