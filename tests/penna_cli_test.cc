@@ -17,6 +17,9 @@
 #include <future>
 #include <map>
 #include <semaphore>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "neuromod/evolution/communicator.h"
 #include "testing/cli.h"
@@ -301,9 +304,43 @@ TEST_F(PennaCli, ShortRunWritesTheContractsRunDirectoryAndReports) {
   EXPECT_NE(report.out.find("96.50"), std::string::npos) << report.out;  // optimal, both seeds
   EXPECT_NE(report.out.find("Network analysis"), std::string::npos) << report.out;
   EXPECT_TRUE(fs::exists(out / "report.md"));
-  for (const char* p : {"fitness_per_generation.png", "fitness_vs_episodes.png",
-                        "neuron_activation_per_step.png", "evolved_network.png"}) {
+  for (const char* p :
+       {"fitness_per_generation.png", "fitness_vs_episodes.png", "neuron_activation_per_step.png",
+        "evolved_network.png", "reward_per_episode_trials.png"}) {
     EXPECT_GT(fs::file_size(out / "plots" / p), 1000u) << p;
+  }
+  // The goal-switching record is the re-evaluation's: its rewards average to the fitness the
+  // analysis reports, over its 32 trials × 100 episodes.
+  EXPECT_NE(report.out.find("Goal switching"), std::string::npos) << report.out;
+  EXPECT_NE(report.out.find("| task | segments | goal found |"), std::string::npos);
+  {
+    std::istringstream in(ReadText(out / "plots" / "behaviour.csv"));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "trial,episode,goal,reward,final_state");
+    double total = 0.0;
+    int rows = 0;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream fields(line);
+      for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+      ASSERT_EQ(f.size(), 5u) << line;
+      EXPECT_NE(f[4], "home") << line;  // the state the episode ended from, not the return home
+      total += std::stod(f[3]);
+      ++rows;
+    }
+    EXPECT_EQ(rows, 32 * 100);
+    const auto at = report.out.find("trials: fitness ");
+    ASSERT_NE(at, std::string::npos) << report.out;
+    EXPECT_NEAR(std::stod(report.out.substr(at + 16)), total / 32, 1e-3);  // printed to 6 digits
+  }
+  // One input row per observation id (CT-graph depth 2: 5 images × 3 leaf variants).
+  {
+    std::istringstream in(ReadText(out / "plots" / "network_inputs.csv"));
+    std::string line;
+    int rows = -1;
+    while (std::getline(in, line)) ++rows;
+    EXPECT_EQ(rows, 15);
   }
   // A finished run resumes to itself.
   EXPECT_EQ(chain[2].status, 0) << chain[2].err;
