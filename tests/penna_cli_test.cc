@@ -12,6 +12,7 @@
 // the resume checks.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdlib>
 #include <functional>
 #include <future>
@@ -333,6 +334,31 @@ TEST_F(PennaCli, ShortRunWritesTheContractsRunDirectoryAndReports) {
     const auto at = report.out.find("trials: fitness ");
     ASSERT_NE(at, std::string::npos) << report.out;
     EXPECT_NEAR(std::stod(report.out.substr(at + 16)), total / 32, 1e-3);  // printed to 6 digits
+  }
+  // tools/penna_genome_stats.py reads the checkpoint's genome file (evolution/genome_io.h): its
+  // count of standard and modulatory neurons in the last generation's best genome is
+  // best_genome.json's.
+  {
+    const fs::path run = out / "penna" / "seed0";
+    const std::string cmd = "python3 " + std::string(NEUROMOD_SOURCE_DIR) +
+                            "/tools/penna_genome_stats.py " + run.string() + " --every 1 2>&1";
+    std::string text;
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::array<char, 4096> buffer{};
+    for (size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) {
+      text.append(buffer.data(), n);
+    }
+    ASSERT_EQ(::pclose(pipe), 0) << text;
+    const Json genome = Json::parse(ReadText(run / "best_genome.json"))["genome"];
+    const auto& types = genome["types"];
+    int standard = 0, modulatory = 0;
+    for (size_t i = genome["num_inputs"].get<size_t>() + 1; i < types.size(); ++i) {
+      (types[i] == "modulatory" ? modulatory : standard) += 1;
+    }
+    const std::string row =
+        "| 3 | " + std::to_string(standard) + " | " + std::to_string(modulatory) + " | ";
+    EXPECT_NE(text.find(row), std::string::npos) << row << "\n" << text;
   }
   // One input row per observation id (CT-graph depth 2: 5 images × 3 leaf variants).
   {

@@ -320,7 +320,7 @@ NetworkAnalysis AnalyseBestNetwork(const std::string& run_dir, const std::string
     WriteFileAtomic(plots_dir + "/behaviour.csv", csv.str());
   }
   report::SmallMultiples trials_grid;
-  trials_grid.title = "best genome: reward per episode in the first trials (dashed: goal switches)";
+  trials_grid.title = "reward per episode, first trials (dashed: switches)";
   trials_grid.columns = 2;
   for (size_t t = 0; t < std::min<size_t>(4, schedule.size()); ++t) {
     report::LinePlot panel;
