@@ -3,10 +3,12 @@
 // exits (status 2 with the offending key or value named).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "testing/cli.h"
 
@@ -63,6 +65,37 @@ TEST(MetaRlCli, ShortMetaTrainingRunWritesTheContractsFilesAndReport) {
   EXPECT_NE(report.out.find("update 4"), std::string::npos) << report.out;
   EXPECT_NE(report.out.find("Significance against spn"), std::string::npos) << report.out;
   EXPECT_NE(report.out.find("| npn | 0 | 4 | 1 | gate |"), std::string::npos) << report.out;
+  // The learning curves' summary: each seed's mean over its training meta-tests after the
+  // last update (meta_test.csv), averaged over the seeds.
+  {
+    const auto at = report.out.find("Meta-test during training after 4 updates");
+    ASSERT_NE(at, std::string::npos) << report.out;
+    double sum = 0.0;
+    for (const char* seed : {"seed0", "seed1"}) {
+      std::istringstream csv(ReadText(out / "npn" / seed / "meta_test.csv"));
+      std::string line;
+      std::getline(csv, line);  // iteration,checkpoint,update,mean_return,success_rate,...
+      double total = 0.0;
+      int n = 0;
+      while (std::getline(csv, line)) {
+        std::vector<std::string> f;
+        std::stringstream cells(line);
+        for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+        if (f.size() < 5 || f[1] != "training" || f[2] != "4") continue;
+        total += std::stod(f[3]);
+        ++n;
+      }
+      ASSERT_EQ(n, 2) << seed;  // a meta-test after each of the 2 iterations
+      sum += total / n;
+    }
+    char expected[64];
+    std::snprintf(expected, sizeof(expected), "| npn | %.3f", sum / 2);
+    const auto row = report.out.find("| npn |", at);
+    ASSERT_NE(row, std::string::npos);
+    EXPECT_EQ(report.out.substr(row, std::string(expected).size()), expected) << report.out;
+    EXPECT_NE(report.out.find("Significance of the means over training against spn", at),
+              std::string::npos);
+  }
   EXPECT_TRUE(fs::exists(out / "report.md"));
   for (const char* png :
        {"meta_test_return.png", "meta_test_success.png", "meta_training_return.png",

@@ -4,7 +4,7 @@ analysis:
   tasks: 10
   trajectories: 10
 batch: 60
-checkpoint_interval: 10
+checkpoint_interval: 1
 dedup: "auto"
 env: "ctgraph"
 env_config:
@@ -45,7 +45,7 @@ hvp: "exact"
 iterations: 1501
 kind: "metarl"
 meta_batch: 20
-methods: ["npn", "spn"]
+methods: ["npn", "spn", "spn-wide", "spn-deep"]
 mixed_term: "auto"
 policy:
   context_size: 20

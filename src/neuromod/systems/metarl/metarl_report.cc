@@ -209,6 +209,70 @@ std::string Significance(const Loaded& l, size_t updates, bool success,
   return report::SignificanceTable(columns, rows);
 }
 
+// Each seed's mean over its meta-tests during training (after the last inner update): the
+// area under the learning curve of Figs. 4.2, 4.6 and 4.13 over its length.
+std::vector<double> TrainingMeans(const PolicyRuns& p, bool success) {
+  std::vector<double> out;
+  for (const auto& r : p.runs) {
+    const auto& v = success ? r.test_success : r.test_returns;
+    if (v.empty()) continue;
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    out.push_back(sum / static_cast<double>(v.size()));
+  }
+  return out;
+}
+
+// The table of TrainingMeans per policy and, when there is a policy to compare against, its
+// significance; empty when no run has a training meta-test.
+std::string TrainingSummary(const Loaded& l, size_t updates, const MetaRlReportOptions& options) {
+  const std::vector<report::TableColumn> columns = {{"return", 3}, {"success rate", 2}};
+  std::vector<report::ResultRow> rows;
+  const PolicyRuns* against = nullptr;
+  bool any = false;
+  for (const auto& p : l.policies) {
+    if (p.policy == l.against) against = &p;
+    report::ResultRow row;
+    row.method = p.policy;
+    for (bool success : {false, true}) {
+      const auto means = TrainingMeans(p, success);
+      any = any || !means.empty();
+      row.cells.push_back(metrics::MeanCI95(means));
+    }
+    size_t tests = 0;
+    for (const auto& r : p.runs) tests = std::max(tests, r.test_iterations.size());
+    row.extra = {std::to_string(TrainingMeans(p, false).size()), std::to_string(tests)};
+    rows.push_back(std::move(row));
+  }
+  if (!any) return "";
+  std::ostringstream md;
+  md << "\nMeta-test during training after " << updates - 1
+     << " updates, each seed's mean over its meta-tests (the learning curve's area over its "
+        "length; mean ± 95% t interval over seeds):\n\n"
+     << report::ResultsTable(columns, rows, {"seeds", "meta-tests per seed"});
+  if (against != nullptr && l.policies.size() > 1) {
+    Rng rng(options.bootstrap_seed);
+    metrics::BootstrapOptions bootstrap;
+    bootstrap.resamples = options.bootstrap_resamples;
+    std::vector<report::SignificanceRow> sig;
+    for (const auto& p : l.policies) {
+      if (&p == against) continue;
+      report::SignificanceRow row;
+      row.method = p.policy;
+      for (bool success : {false, true}) {
+        row.cells.push_back(report::CompareSamples(TrainingMeans(*against, success),
+                                                   TrainingMeans(p, success), rng, bootstrap));
+      }
+      sig.push_back(std::move(row));
+    }
+    md << "\nSignificance of the means over training against " << l.against
+       << " (µ1 = " << l.against
+       << "; Welch p-value and bootstrap 95% CI of µ1 − µ2 over seeds):\n\n"
+       << report::SignificanceTable(columns, sig);
+  }
+  return md.str();
+}
+
 // The first seed's CKA analysis of a policy (analysis.json), or null.
 Json FirstAnalysis(const PolicyRuns& p) {
   for (const auto& r : p.runs) {
@@ -413,6 +477,7 @@ MetaRlReport BuildMetaRlReport(const std::vector<std::string>& dirs,
        << sig_return << "\nSuccess rate:\n\n"
        << Significance(l, updates, true, options);
   }
+  md << TrainingSummary(l, updates, options);
   md << CkaSummary(l);
   if (l.reference.is_object()) {
     md << "\nThesis: " << l.reference.value("source", std::string("")) << "\n";
