@@ -1,4 +1,4 @@
-// The meta-RL experiments through the CLI (CONTRACT.md): a short meta-training run of two
+// The meta-RL experiments through the CLI (docs/cli.md): a short meta-training run of two
 // policies, its run directory and report, thread-count independence, --resume, and the bad-input
 // exits (status 2 with the offending key or value named).
 #include <gtest/gtest.h>

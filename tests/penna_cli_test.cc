@@ -1,4 +1,4 @@
-// PENN-A through the command line (thesis Ch. 3; CONTRACT.md `neuromod run` / `report`): a
+// PENN-A through the command line (thesis Ch. 3; docs/cli.md `neuromod run` / `report`): a
 // short penna-ct-d2 run writes the contract's run directory and reports on it; a run stopped
 // after some generations and resumed ends bit-identically to the uninterrupted one; bad input
 // exits 2 before anything is written; a diverging autoencoder fails with exit 1 and says what

@@ -1,4 +1,4 @@
-// Kill and resume through the `neuromod` binary (CONTRACT.md: Ctrl-C/SIGTERM checkpoint, exit
+// Kill and resume through the `neuromod` binary (docs/cli.md: Ctrl-C/SIGTERM checkpoint, exit
 // 130/143, `--resume` continues): a short `pearl-point-robot` and a short `metarl-cheetah-dir`
 // run are stopped once their first checkpoint exists, resumed, and every output must equal that
 // of an uninterrupted run, timing columns aside. The cheetah case is skipped without MuJoCo.

@@ -32,7 +32,7 @@ autoencoder: {kind: fc, learning_rate: 0.001, momentum: 0.9, epochs: 20, batches
 buffer_factor: 10             # observation buffer: population x episodes x 10
 checkpoint_interval: 1
 target_fraction: 0.9          # the issue's target: best >= 0.9 x optimal fitness
-# The thesis gives this result as a curve (Fig. 3.4), not as numbers; its statement:
+# The thesis gives this result as a curve (Fig. 3.6), not as numbers; its statement:
 reference:
   source: "thesis §3.5.1, Fig. 3.6 (CT-graph depth 3)"
   result: "PENN-A performs optimally in the depth-3 CT-graph too (only PENN-A is run)"

@@ -1,4 +1,4 @@
-// `neuromod env <name>`: inspect, step, render and dump one environment (CONTRACT.md).
+// `neuromod env <name>`: inspect, step, render and dump one environment (docs/cli.md).
 #include <iostream>
 #include <memory>
 #include <sstream>

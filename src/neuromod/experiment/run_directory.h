@@ -1,4 +1,4 @@
-// Run directories (CONTRACT.md: DIR/experiment.yaml, DIR/<method>/seed<k>/...) and the rules that
+// Run directories (docs/cli.md: DIR/experiment.yaml, DIR/<method>/seed<k>/...) and the rules that
 // keep their contents safe: an existing non-empty directory is refused unless the user asks to
 // resume it or to replace it; a resumed run must have the configuration it was started with.
 //

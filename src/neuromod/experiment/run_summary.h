@@ -1,4 +1,4 @@
-// The figures every finished run reports (CONTRACT.md summary.json: experiment, method, seed,
+// The figures every finished run reports (docs/cli.md summary.json: experiment, method, seed,
 // wall_seconds, env_steps), as a typed struct that each experiment kind's summary embeds
 // (lifelong::CurriculumSummary, the meta-RL and evolution summaries), with the method's metadata
 // and the time split. Read back with every field checked, naming the file.

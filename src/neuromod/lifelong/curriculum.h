@@ -65,7 +65,7 @@ Json MethodConfig(const CurriculumOptions& options, const std::string& method);
 // it fully resolved (tasks' env configs and every method's config written out).
 Json ResolveCurriculum(const Json& config);
 
-// Runs every method × seed of the request into request.out_dir (see CONTRACT.md for the layout),
+// Runs every method × seed of the request into request.out_dir (see docs/cli.md for the layout),
 // `request.threads` runs side by side, then attaches forward transfer to the summaries.
 experiment::RunResults RunCurriculum(const Json& resolved, const experiment::RunRequest& request);
 

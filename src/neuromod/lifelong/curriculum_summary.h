@@ -1,4 +1,4 @@
-// A curriculum run's summary.json as a typed struct (CONTRACT.md: total_eval, forward_transfer
+// A curriculum run's summary.json as a typed struct (docs/cli.md: total_eval, forward_transfer
 // {mean, per_task}, final_eval, plus the common RunSummary fields), written by the protocol and
 // by the forward-transfer pass, read by the report — one definition of the file's keys.
 #ifndef NEUROMOD_LIFELONG_CURRICULUM_SUMMARY_H_

@@ -1,4 +1,4 @@
-// One run of a meta-RL experiment — one policy, one seed — into DIR/<policy>/seed<k>/ (CONTRACT.md
+// One run of a meta-RL experiment — one policy, one seed — into DIR/<policy>/seed<k>/ (docs/cli.md
 // run directory): config.yaml, train.csv (per iteration), meta_test.csv (every test_every
 // iterations during training, then the final and best policies), summary.json (RunSummary plus
 // the final meta-test as the contract's `meta_test` list and the parameter count), analysis.json

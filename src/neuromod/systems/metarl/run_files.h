@@ -1,4 +1,4 @@
-// What a meta-RL run writes (CONTRACT.md's run directory): `train.csv` (one row per iteration:
+// What a meta-RL run writes (docs/cli.md's run directory): `train.csv` (one row per iteration:
 // pre/post-update return, inner and surrogate losses, KL, accepted line-search step, timings),
 // `meta_test.csv` (one row per meta-test and update step), `summary.json` (the final meta-test as
 // the contract's `meta_test` list, parameter count, best iteration, ...), `analysis.json` (the CKA

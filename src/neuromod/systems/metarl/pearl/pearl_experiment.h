@@ -1,6 +1,6 @@
 // The "pearl" experiment kind (thesis §4.6.1, Figs. 4.3a–c; Table 4.3): PEARL meta-trained with
 // the standard (`spn`) or the neuromodulated (`npn`) actor on point-robot, cheetah-dir or
-// cheetah-vel, every policy × seed one run directory DIR/<policy>/seed<k>/ (CONTRACT.md):
+// cheetah-vel, every policy × seed one run directory DIR/<policy>/seed<k>/ (docs/cli.md):
 //   config.yaml    the run's PEARL options in full;
 //   train.csv      per iteration: env steps so far and the last gradient step's losses and
 //                  posterior statistics;
