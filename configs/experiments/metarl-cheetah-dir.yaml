@@ -34,7 +34,7 @@ test_batch: 40
 test_updates: 4
 policy: {context_size: 50, hidden_size: 200, num_layers: 2, nm_size: 32, gate: soft}
 analysis: {tasks: 10, trajectories: 10}
-checkpoint_interval: 1  # every iteration (an iteration ≥ 0.7 s; a checkpoint ≈ 35 ms)
+checkpoint_interval: 1  # every iteration (iterations ≥ 0.5 s; a checkpoint ≈ 50–70 ms, fsynced)
 reference:
   source: "thesis Fig. 4.2b-c and Fig. 4.18 (CAVIA, 3 seeds; figure only, no numbers given)"
   claims:

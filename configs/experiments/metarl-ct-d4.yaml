@@ -23,7 +23,7 @@ test_batch: 100
 test_updates: 4
 policy: {context_size: 20, hidden_size: 600, num_layers: 2, nm_size: 32, gate: hard}
 analysis: {tasks: 10, trajectories: 10}
-checkpoint_interval: 1  # every iteration (an iteration ≥ 0.7 s; a checkpoint ≈ 35 ms)
+checkpoint_interval: 1  # every iteration (iterations ≥ 0.5 s; a checkpoint ≈ 50–70 ms, fsynced)
 reference:
   source: "thesis Figs. 4.6c and 4.13 (CAVIA, 3 seeds, success rate; figures only, no numbers given)"
   claims:

@@ -22,7 +22,7 @@ test_batch: 40
 test_updates: 4
 policy: {context_size: 5, hidden_size: 100, num_layers: 2, nm_size: 4, gate: hard}
 analysis: {tasks: 10, trajectories: 10}
-checkpoint_interval: 1  # every iteration (an iteration ≥ 0.7 s; a checkpoint ≈ 35 ms)
+checkpoint_interval: 1  # every iteration (iterations ≥ 0.5 s; a checkpoint ≈ 50–70 ms, fsynced)
 # The thesis shows this experiment as a figure only (no numbers in the text); `neuromod report`
 # prints these claims beside the measured table.
 reference:
