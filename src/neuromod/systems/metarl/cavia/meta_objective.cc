@@ -178,20 +178,14 @@ bool MetaObjective::MergePreRows() {
       const float* o = rows.obs.data() + r * od;
       const float* a = rows.actions.data() + r * av;
       const uint64_t h = HashFloats(HashFloats(kRowHashSeed, o, od), a, av);
-      int64_t found = -1;
-      for (auto [it, last] = seen.equal_range(h); it != last; ++it) {
-        const int64_t q = it->second;
-        if (SameFloats(o, union_.obs.data() + q * od, od) &&
-            SameFloats(a, union_.actions.data() + q * av, av)) {
-          found = q;
-          break;
-        }
-      }
-      if (found < 0) {
-        found = u++;
+      const int64_t found = FindOrAddRow(seen, h, u, [&](int64_t q) {
+        return SameFloats(o, union_.obs.data() + q * od, od) &&
+               SameFloats(a, union_.actions.data() + q * av, av);
+      });
+      if (found == u) {
+        ++u;
         union_.obs.insert(union_.obs.end(), o, o + od);
         union_.actions.insert(union_.actions.end(), a, a + av);
-        seen.emplace(h, found);
       }
       entries[i].emplace_back(found, rows.coef[static_cast<size_t>(r)]);
     }
@@ -420,18 +414,12 @@ std::pair<const PackedRows*, MlpActivations*> MetaObjective::KlProductRows(Lane&
       for (int64_t r = 0; r < post.rows; ++r) {
         const float* o = post.obs.data() + r * od;
         const uint64_t h = HashFloats(kRowHashSeed, o, od);
-        int64_t found = -1;
-        for (auto [it, last] = seen.equal_range(h); it != last; ++it) {
-          if (SameFloats(o, k.rows.obs.data() + it->second * od, od)) {
-            found = it->second;
-            break;
-          }
-        }
-        if (found < 0) {
-          found = u++;
+        const int64_t found = FindOrAddRow(
+            seen, h, u, [&](int64_t q) { return SameFloats(o, k.rows.obs.data() + q * od, od); });
+        if (found == u) {
+          ++u;
           k.rows.obs.insert(k.rows.obs.end(), o, o + od);
           kappa.push_back(0.0);
-          seen.emplace(h, found);
         }
         kappa[static_cast<size_t>(found)] += post.kappa[static_cast<size_t>(r)];
       }

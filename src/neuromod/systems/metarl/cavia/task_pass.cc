@@ -95,20 +95,13 @@ void PackRows(const TaskRollouts& r, const std::vector<float>& advantages, doubl
       const float* o = out.obs.data() + q * static_cast<size_t>(od);
       const float* a = out.actions.data() + q * static_cast<size_t>(av);
       const uint64_t h = HashFloats(HashFloats(kRowHashSeed, o, od), a, av);
-      int64_t g = -1;
-      for (auto [it, last] = seen.equal_range(h); it != last; ++it) {
-        const size_t rep = first[static_cast<size_t>(it->second)];
-        if (SameFloats(o, out.obs.data() + rep * static_cast<size_t>(od), od) &&
-            SameFloats(a, out.actions.data() + rep * static_cast<size_t>(av), av)) {
-          g = it->second;
-          break;
-        }
-      }
-      if (g < 0) {
-        g = static_cast<int64_t>(first.size());
-        first.push_back(q);
-        seen.emplace(h, g);
-      }
+      const auto next = static_cast<int64_t>(first.size());
+      const int64_t g = FindOrAddRow(seen, h, next, [&](int64_t c) {
+        const size_t rep = first[static_cast<size_t>(c)];
+        return SameFloats(o, out.obs.data() + rep * static_cast<size_t>(od), od) &&
+               SameFloats(a, out.actions.data() + rep * static_cast<size_t>(av), av);
+      });
+      if (g == next) first.push_back(q);
       group[q] = g;
     }
   }

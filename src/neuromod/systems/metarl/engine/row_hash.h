@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <unordered_map>
 
 namespace neuromod::metarl {
 
@@ -23,6 +24,20 @@ inline uint64_t HashFloats(uint64_t h, const float* p, int64_t n) {
 
 inline bool SameFloats(const float* a, const float* b, int64_t n) {
   return std::memcmp(a, b, static_cast<size_t>(n) * sizeof(float)) == 0;
+}
+
+// The group of a row among the groups seen so far: `seen` maps a key's hash to the groups with
+// that hash, `same(g)` compares the row with group g's representative. A row that matches none
+// starts group `next`, recorded under `hash` (the caller stores its representative). Returns the
+// row's group.
+template <typename Same>
+int64_t FindOrAddRow(std::unordered_multimap<uint64_t, int64_t>& seen, uint64_t hash, int64_t next,
+                     Same&& same) {
+  for (auto [it, last] = seen.equal_range(hash); it != last; ++it) {
+    if (same(it->second)) return it->second;
+  }
+  seen.emplace(hash, next);
+  return next;
 }
 
 }  // namespace neuromod::metarl
