@@ -182,31 +182,48 @@ std::string MetricTable(const Loaded& l, size_t updates, bool success) {
   return report::ResultsTable(columns, rows, {"seeds", "parameters"});
 }
 
-std::string Significance(const Loaded& l, size_t updates, bool success,
-                         const MetaRlReportOptions& options) {
-  const PolicyRuns* against = nullptr;
+// The policy the significance tables compare against, or null when it is absent or alone.
+const PolicyRuns* Against(const Loaded& l) {
+  if (l.policies.size() < 2) return nullptr;
   for (const auto& p : l.policies) {
-    if (p.policy == l.against) against = &p;
+    if (p.policy == l.against) return &p;
   }
-  if (against == nullptr || l.policies.size() < 2) return "";
-  std::vector<report::TableColumn> columns;
-  for (size_t k = 0; k < updates; ++k)
-    columns.push_back({"u" + std::to_string(k), success ? 2 : 3});
+  return nullptr;
+}
+
+// Welch/bootstrap rows of every policy but `against`, one cell per column from
+// `samples(policy, column)` (one value per seed); one bootstrap generator, policies then columns.
+template <typename Samples>
+std::string SignificanceAgainst(const Loaded& l, const PolicyRuns& against,
+                                const std::vector<report::TableColumn>& columns,
+                                const MetaRlReportOptions& options, Samples&& samples) {
   Rng rng(options.bootstrap_seed);
   metrics::BootstrapOptions bootstrap;
   bootstrap.resamples = options.bootstrap_resamples;
   std::vector<report::SignificanceRow> rows;
   for (const auto& p : l.policies) {
-    if (&p == against) continue;
+    if (&p == &against) continue;
     report::SignificanceRow row;
     row.method = p.policy;
-    for (size_t k = 0; k < updates; ++k) {
-      row.cells.push_back(report::CompareSamples(AtUpdate(*against, k, success),
-                                                 AtUpdate(p, k, success), rng, bootstrap));
+    for (size_t k = 0; k < columns.size(); ++k) {
+      row.cells.push_back(
+          report::CompareSamples(samples(against, k), samples(p, k), rng, bootstrap));
     }
     rows.push_back(std::move(row));
   }
   return report::SignificanceTable(columns, rows);
+}
+
+std::string Significance(const Loaded& l, size_t updates, bool success,
+                         const MetaRlReportOptions& options) {
+  const PolicyRuns* against = Against(l);
+  if (against == nullptr) return "";
+  std::vector<report::TableColumn> columns;
+  for (size_t k = 0; k < updates; ++k)
+    columns.push_back({"u" + std::to_string(k), success ? 2 : 3});
+  return SignificanceAgainst(l, *against, columns, options, [&](const PolicyRuns& p, size_t k) {
+    return AtUpdate(p, k, success);
+  });
 }
 
 // Each seed's mean over its meta-tests during training (after the last inner update): the
@@ -228,10 +245,8 @@ std::vector<double> TrainingMeans(const PolicyRuns& p, bool success) {
 std::string TrainingSummary(const Loaded& l, size_t updates, const MetaRlReportOptions& options) {
   const std::vector<report::TableColumn> columns = {{"return", 3}, {"success rate", 2}};
   std::vector<report::ResultRow> rows;
-  const PolicyRuns* against = nullptr;
   bool any = false;
   for (const auto& p : l.policies) {
-    if (p.policy == l.against) against = &p;
     report::ResultRow row;
     row.method = p.policy;
     for (bool success : {false, true}) {
@@ -250,25 +265,13 @@ std::string TrainingSummary(const Loaded& l, size_t updates, const MetaRlReportO
      << " updates, each seed's mean over its meta-tests (the learning curve's area over its "
         "length; mean ± 95% t interval over seeds):\n\n"
      << report::ResultsTable(columns, rows, {"seeds", "meta-tests per seed"});
-  if (against != nullptr && l.policies.size() > 1) {
-    Rng rng(options.bootstrap_seed);
-    metrics::BootstrapOptions bootstrap;
-    bootstrap.resamples = options.bootstrap_resamples;
-    std::vector<report::SignificanceRow> sig;
-    for (const auto& p : l.policies) {
-      if (&p == against) continue;
-      report::SignificanceRow row;
-      row.method = p.policy;
-      for (bool success : {false, true}) {
-        row.cells.push_back(report::CompareSamples(TrainingMeans(*against, success),
-                                                   TrainingMeans(p, success), rng, bootstrap));
-      }
-      sig.push_back(std::move(row));
-    }
+  if (const PolicyRuns* against = Against(l)) {
     md << "\nSignificance of the means over training against " << l.against
        << " (µ1 = " << l.against
        << "; Welch p-value and bootstrap 95% CI of µ1 − µ2 over seeds):\n\n"
-       << report::SignificanceTable(columns, sig);
+       << SignificanceAgainst(l, *against, columns, options, [](const PolicyRuns& p, size_t k) {
+            return TrainingMeans(p, k == 1);  // column 0 return, 1 success rate
+          });
   }
   return md.str();
 }
