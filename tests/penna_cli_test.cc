@@ -12,7 +12,6 @@
 // the resume checks.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdlib>
 #include <functional>
 #include <future>
@@ -340,16 +339,11 @@ TEST_F(PennaCli, ShortRunWritesTheContractsRunDirectoryAndReports) {
   // best_genome.json's.
   {
     const fs::path run = out / "penna" / "seed0";
-    const std::string cmd = "python3 " + std::string(NEUROMOD_SOURCE_DIR) +
-                            "/tools/penna_genome_stats.py " + run.string() + " --every 1 2>&1";
-    std::string text;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::array<char, 4096> buffer{};
-    for (size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) {
-      text.append(buffer.data(), n);
-    }
-    ASSERT_EQ(::pclose(pipe), 0) << text;
+    const Result stats = neuromod::testing::RunCommand(
+        "python3 " + std::string(NEUROMOD_SOURCE_DIR) + "/tools/penna_genome_stats.py " +
+        run.string() + " --every 1");
+    ASSERT_EQ(stats.status, 0) << stats.out << stats.err;
+    const std::string& text = stats.out;
     const Json genome = Json::parse(ReadText(run / "best_genome.json"))["genome"];
     const auto& types = genome["types"];
     int standard = 0, modulatory = 0;

@@ -29,15 +29,14 @@ struct Result {
   std::string err;
 };
 
-// Runs the CLI with `args` (a shell-quoted string), capturing stdout and stderr.
-inline Result Cli(const std::string& args) {
-  static std::atomic<int> counter{0};  // Cli may be called from several threads
+// Runs the shell command `cmd`, capturing stdout and stderr.
+inline Result RunCommand(const std::string& cmd) {
+  static std::atomic<int> counter{0};  // may be called from several threads
   const fs::path err_path =
       fs::temp_directory_path() / ("neuromod_cli_test_" + std::to_string(::getpid()) + "_" +
                                    std::to_string(counter++) + ".err");
-  const std::string cmd = std::string(NEUROMOD_CLI_PATH) + " " + args + " 2>" + err_path.string();
   Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
+  FILE* pipe = ::popen((cmd + " 2>" + err_path.string()).c_str(), "r");
   std::array<char, 4096> buffer{};
   size_t n;
   while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
@@ -50,6 +49,11 @@ inline Result Cli(const std::string& args) {
   r.err = ss.str();
   fs::remove(err_path);
   return r;
+}
+
+// Runs the CLI with `args` (a shell-quoted string), capturing stdout and stderr.
+inline Result Cli(const std::string& args) {
+  return RunCommand(std::string(NEUROMOD_CLI_PATH) + " " + args);
 }
 
 // Starts the CLI with `args` (one string per argument, stdout and stderr discarded), sends it
@@ -73,8 +77,8 @@ inline int InterruptWhenExists(const std::vector<std::string>& args, const fs::p
     ::execv(program.c_str(), argv.data());
     ::_exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(timeout_seconds);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
   while (!fs::exists(wait_for) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
