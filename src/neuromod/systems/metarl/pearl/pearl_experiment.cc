@@ -76,6 +76,10 @@ NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
     "pearl-point-robot", "Chapter 4 PEARL on the 2D point robot, spn vs npn (Fig. 4.3a, Table 4.3)",
     "experiments/pearl-point-robot.yaml"}));
 NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
+    "pearl-point-robot-small",
+    "Chapter 4 PEARL on the 2D point robot at 64-unit widths, 100 iterations (fits 2 h of CPU)",
+    "experiments/pearl-point-robot-small.yaml"}));
+NEUROMOD_REGISTER_EXPERIMENT((experiment::ExperimentType{
     "pearl-cheetah-dir",
     "Chapter 4 PEARL on Half-Cheetah direction, spn vs npn (Fig. 4.3b, Table 4.3)",
     "experiments/pearl-cheetah-dir.yaml"}));
