@@ -10,6 +10,11 @@ function(neuromod_target_options target)
   # (GCC bug 105329); they are not about our code.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${target} PRIVATE -Wno-restrict)
+    # GCC documents that -fsanitize=address can cause spurious -Wmaybe-uninitialized; GCC 12
+    # reports them inside libstdc++'s std::regex (the config reader's), not in our code.
+    if(NEUROMOD_SANITIZE)
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
   if(NEUROMOD_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
