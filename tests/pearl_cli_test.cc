@@ -3,8 +3,13 @@
 // report (table, significance, plots) and bad input (exit 2, nothing written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "testing/cli.h"
 
@@ -25,6 +30,41 @@ const std::string kTiny =
     " --set pearl.num_steps_prior=20 --set pearl.num_extra_rl_steps_posterior=20"
     " --set pearl.num_train_steps_per_itr=2 --set pearl.num_steps_per_eval=40"
     " --set pearl.max_path_length=20 --set meta_test_trajectories=3";
+
+// posterior.csv of a tiny point-robot run (2 test tasks, latent 5, 20-step trajectories): the
+// goal of each task is one of the task set's, the oracle's return is that of stepping straight
+// to it (recomputed here: each coordinate moves by at most 0.1 per step, reward −distance after
+// the move), and the posterior's variances are positive.
+void ExpectPosteriorCsv(const fs::path& path) {
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line,
+            "task,goal_x,goal_y,oracle_return,mu_0,mu_1,mu_2,mu_3,mu_4,var_0,var_1,var_2,var_3,"
+            "var_4");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+    ASSERT_EQ(v.size(), 14u) << line;
+    const double gx = v[1], gy = v[2];
+    EXPECT_LE(std::abs(gx), 0.5);
+    EXPECT_LE(std::abs(gy), 0.5);
+    double x = 0.0, y = 0.0, oracle = 0.0;
+    for (int t = 0; t < 20; ++t) {
+      x += std::clamp(gx - x, -0.1, 0.1);
+      y += std::clamp(gy - y, -0.1, 0.1);
+      oracle -= std::hypot(x - gx, y - gy);
+    }
+    EXPECT_NEAR(v[3], oracle, 1e-5) << line;
+    EXPECT_LT(v[3], 0.0);
+    for (int d = 0; d < 5; ++d) EXPECT_GT(v[9 + d], 0.0) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2);
+}
 
 TEST(PearlCli, OneIterationRunWritesTheContractOutputsAndReports) {
   const fs::path dir = TempDir("pearl");
@@ -49,6 +89,7 @@ TEST(PearlCli, OneIterationRunWritesTheContractOutputsAndReports) {
       EXPECT_EQ(s["meta_test"].size(), 3u);
       // 3 training tasks × 20 initial steps, then 20 prior + 20 extra steps for one task.
       EXPECT_EQ(s["env_steps"], 3 * 20 + 20 + 20);
+      ExpectPosteriorCsv(run / "posterior.csv");
       for (const char* file :
            {"config.yaml", "train.csv", "eval.csv", "meta_test.csv", "timing.csv",
             "checkpoint/state.json", "checkpoint/learner.pt", "checkpoint/buffers.bin"}) {
@@ -59,6 +100,7 @@ TEST(PearlCli, OneIterationRunWritesTheContractOutputsAndReports) {
   EXPECT_TRUE(fs::exists(dir / "report.md"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "pearl_test_return.png"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "pearl_meta_test.png"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "pearl_posterior.png"));
   // A finished directory: refused without --resume; --resume leaves the results as they are.
   std::ifstream before_in(dir / "npn" / "seed1" / "meta_test.csv");
   const std::string before((std::istreambuf_iterator<char>(before_in)), {});
@@ -69,6 +111,11 @@ TEST(PearlCli, OneIterationRunWritesTheContractOutputsAndReports) {
   const Result report = Cli("report " + dir.string() + " --no-plots");
   ASSERT_EQ(report.status, 0) << report.err;
   EXPECT_NE(report.out.find("Against spn"), std::string::npos) << report.out;
+  EXPECT_NE(report.out.find("Goal inference"), std::string::npos) << report.out;
+  EXPECT_NE(report.out.find("| Method | Prior z (trajectory 0) | Posterior z (last trajectory) | "
+                            "Oracle | Goal from μ (LOO R²) | Seeds |"),
+            std::string::npos)
+      << report.out;
   // A reference policy asked for by name that has no run is refused, not silently dropped.
   const Result unknown = Cli("report " + dir.string() + " --no-plots --against nosuch");
   EXPECT_EQ(unknown.status, 2) << unknown.out;

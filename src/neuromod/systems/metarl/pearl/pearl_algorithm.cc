@@ -12,6 +12,12 @@
 
 namespace neuromod::metarl {
 namespace {
+
+// A [1, n] float tensor's values.
+std::vector<double> TensorValues(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kCPU, torch::kDouble).contiguous();
+  return {c.data_ptr<double>(), c.data_ptr<double>() + c.numel()};
+}
 using internal::Concat;
 using Clock = std::chrono::steady_clock;
 
@@ -327,8 +333,42 @@ PearlMetaTestResult PearlAlgorithm::MetaTest(std::span<const int64_t> tasks, int
     }
     result.tasks.push_back(task);
     result.returns.push_back(std::move(returns));
+    const GaussianPosterior q = learner_.InferPosterior(ContextTensor(context));
+    result.posterior_mean.push_back(TensorValues(q.mean));
+    result.posterior_variance.push_back(TensorValues(q.variance));
+    const Json described = env->Describe();
+    std::vector<double> parameters;
+    if (described.contains("goal")) {
+      result.task_parameter_names = {"goal_x", "goal_y"};
+      for (const auto& g : described["goal"]) parameters.push_back(g.get<double>());
+      result.oracle_return.push_back(GreedyGoalReturn(task, described["goal"]));
+    } else if (described.contains("task_value")) {
+      result.task_parameter_names = {"task_value"};
+      parameters.push_back(described["task_value"].get<double>());
+    }
+    result.task_parameters.push_back(std::move(parameters));
   }
   return result;
+}
+
+double PearlAlgorithm::GreedyGoalReturn(int64_t task, const Json& goal) {
+  // Each step moves every coordinate by min(|goal - position|, limit) towards the goal (the
+  // environment clips the velocity per axis): no policy is closer on any axis after any step,
+  // so none earns more of the -distance reward. A fresh environment; the run's streams are not
+  // touched.
+  auto env = MakeTaskEnv(task);
+  std::vector<float> obs(static_cast<size_t>(obs_dim_)), action(static_cast<size_t>(action_dim_));
+  env->Reset(0, env::AsBytes(obs));
+  double total = 0.0;
+  for (int64_t t = 0; t < options_.max_path_length; ++t) {
+    for (size_t i = 0; i < action.size(); ++i) {
+      action[i] = static_cast<float>(goal.at(i).get<double>() - obs[i]);
+    }
+    const env::StepResult r = env->Step(env::Action::Continuous(action), env::AsBytes(obs));
+    total += r.reward;
+    if (r.terminated || r.truncated) break;
+  }
+  return total;
 }
 
 }  // namespace neuromod::metarl

@@ -20,7 +20,8 @@
 //   - meta-test (`MetaTest`, sim_policy.py): per test task, `num_trajs` trajectories with
 //     accumulated context; after trajectory n the posterior is re-inferred when
 //     n >= num_exp_traj_eval (so trajectories 0..num_exp_traj_eval use the prior z);
-//     stochastic actions (sim_policy's default); returns per trajectory.
+//     stochastic actions (sim_policy's default); returns per trajectory, the posterior from the
+//     whole context, the task's parameters and, for the point robot, an oracle's return.
 // Actions: the policy's tanh output a in [-1, 1] is what the buffers and the context store; the
 // environment receives lb + (a + 1)(ub - lb)/2 clipped (rlkit's NormalizedBoxEnv). The task i
 // environment is built from the registry with `task_index` i (a fresh copy per collection, with
@@ -59,6 +60,16 @@ struct PearlMetaTestResult {
   std::vector<int64_t> tasks;
   std::vector<std::vector<double>> returns;  // [task][trajectory]
   std::vector<double> mean_per_trajectory;   // averaged over tasks
+  // What the encoder inferred: q(z|c) from all of the task's meta-test context, [task][latent].
+  std::vector<std::vector<double>> posterior_mean;
+  std::vector<std::vector<double>> posterior_variance;
+  // The task's parameters from the environment's Describe() ("goal" x, y of the point robot;
+  // "task_value" of the Half-Cheetah), [task][parameter], named by `task_parameter_names`.
+  std::vector<std::string> task_parameter_names;
+  std::vector<std::vector<double>> task_parameters;
+  // The return of a controller that knows the task, where one is known (the point robot: the
+  // greedy per-axis step towards the goal, optimal for its -distance reward); else empty.
+  std::vector<double> oracle_return;
 };
 
 class PearlAlgorithm {
@@ -117,6 +128,8 @@ class PearlAlgorithm {
                std::vector<float>* context);
   void AddPath(int64_t task, const Path& path, bool add_to_encoder_buffer);
   torch::Tensor ContextTensor(const std::vector<float>& context) const;
+  // The meta-test's oracle for goal-reaching tasks (see PearlMetaTestResult::oracle_return).
+  double GreedyGoalReturn(int64_t task, const Json& goal);
 
   PearlOptions options_;
   uint64_t seed_;

@@ -143,7 +143,7 @@ TEST(PearlExperiment, BadConfigsNameTheKey) {
 }
 
 struct Files {
-  std::string train, eval, meta_test;
+  std::string train, eval, meta_test, posterior;
   Json summary;
 };
 
@@ -170,7 +170,7 @@ Files RunTo(const fs::path& dir, const PearlExperimentOptions& x, const std::str
   }
   EXPECT_EQ(outcome.status, experiment::RunStatus::kCompleted) << outcome.message;
   Files f{Slurp(dir / "train.csv"), Slurp(dir / "eval.csv"), Slurp(dir / "meta_test.csv"),
-          Json::parse(Slurp(dir / "summary.json"))};
+          Slurp(dir / "posterior.csv"), Json::parse(Slurp(dir / "summary.json"))};
   return f;
 }
 
@@ -184,6 +184,7 @@ TEST(PearlRun, ResumedRunIsByteIdenticalToAnUninterruptedOne) {
     EXPECT_EQ(straight.train, resumed.train) << policy;
     EXPECT_EQ(straight.eval, resumed.eval) << policy;
     EXPECT_EQ(straight.meta_test, resumed.meta_test) << policy;
+    EXPECT_EQ(straight.posterior, resumed.posterior) << policy;
     EXPECT_EQ(straight.summary["final_test_return"], resumed.summary["final_test_return"]);
     EXPECT_EQ(straight.summary["meta_test"], resumed.summary["meta_test"]);
     EXPECT_EQ(straight.summary["env_steps"], resumed.summary["env_steps"]);

@@ -2,8 +2,13 @@
 // actor on the final test-task return and the meta-test's last trajectory, mean ± 95% t-interval
 // over seeds, Welch t-test and bootstrap interval against the reference policy; plots of the
 // test-task return over training and of the meta-test return per trajectory, with CI bands.
+// Where the runs wrote posterior.csv with goals (the point robot), also goal inference: the
+// meta-test return with the prior z, with the posterior, and the oracle's; how well a linear map
+// reads the goal off the posterior mean (leave-one-out R²); and μ against the goal's angle.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -12,6 +17,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
 #include "neuromod/core/strings.h"
+#include "neuromod/metrics/regression.h"
 #include "neuromod/metrics/statistics.h"
 #include "neuromod/report/markdown_table.h"
 #include "neuromod/report/plots.h"
@@ -29,7 +35,69 @@ struct PolicyRuns {
   std::vector<std::vector<double>> test_curves;  // per seed: eval.csv test_return
   std::vector<double> curve_steps;               // env steps of the first seed's eval rows
   std::vector<std::vector<double>> meta_curves;  // per seed: mean return per trajectory
+  // posterior.csv (runs with goal-reaching tasks), per seed: the oracle's mean return and the
+  // leave-one-out R² of the goal read linearly off μ (mean over the goal's coordinates).
+  std::vector<double> oracle_return;
+  std::vector<double> goal_r2;
+  // The first such seed's tasks: goal angle in degrees and μ per latent dimension, by angle.
+  std::vector<double> angle;
+  std::vector<std::vector<double>> mu;  // [dimension][task]
+  double plotted_r2 = 0.0;              // that seed's LOO R² (NaN: undefined)
 };
+
+// posterior.csv: task, goal_x, goal_y, oracle_return, mu_0.., var_0.. (pearl_run.cc). Adds the
+// seed's figures to `p`; a run without the file or without goals adds nothing.
+void ReadPosteriorCsv(const fs::path& path, PolicyRuns& p) {
+  if (!fs::exists(path)) return;
+  std::istringstream in(ReadFile(path.string()));
+  std::string line;
+  std::getline(in, line);
+  const auto header = Split(line, ',');
+  auto column = [&](const std::string& name) -> std::optional<size_t> {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) return std::nullopt;
+    return static_cast<size_t>(it - header.begin());
+  };
+  const auto gx = column("goal_x"), gy = column("goal_y"), oracle = column("oracle_return");
+  if (!gx || !gy || !oracle) return;
+  std::vector<size_t> mu_columns;
+  for (size_t d = 0; column(Concat("mu_", d)); ++d) mu_columns.push_back(*column(Concat("mu_", d)));
+  std::vector<std::vector<double>> features;
+  std::vector<double> goal_x, goal_y, oracle_returns;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto fields = Split(line, ',');
+    if (fields.size() != header.size()) {
+      throw RuntimeFailure(Concat("report: '", path.string(), "': malformed row '", line, "'"));
+    }
+    goal_x.push_back(std::stod(fields[*gx]));
+    goal_y.push_back(std::stod(fields[*gy]));
+    oracle_returns.push_back(std::stod(fields[*oracle]));
+    std::vector<double> mu;
+    for (size_t c : mu_columns) mu.push_back(std::stod(fields[c]));
+    features.push_back(std::move(mu));
+  }
+  if (features.empty()) return;
+  p.oracle_return.push_back(metrics::Mean(oracle_returns));
+  const double r2 =
+      0.5 * (metrics::LeaveOneOutR2(features, goal_x) + metrics::LeaveOneOutR2(features, goal_y));
+  if (std::isfinite(r2)) p.goal_r2.push_back(r2);  // undefined with too few test tasks
+  if (!p.angle.empty()) return;
+  p.plotted_r2 = r2;
+  std::vector<size_t> by_angle(features.size());
+  std::vector<double> angle(features.size());
+  for (size_t k = 0; k < features.size(); ++k) {
+    by_angle[k] = k;
+    angle[k] = std::atan2(goal_y[k], goal_x[k]) * 180.0 / M_PI;
+  }
+  std::sort(by_angle.begin(), by_angle.end(),
+            [&](size_t a, size_t b) { return angle[a] < angle[b]; });
+  p.mu.assign(mu_columns.size(), {});
+  for (size_t k : by_angle) {
+    p.angle.push_back(angle[k]);
+    for (size_t d = 0; d < mu_columns.size(); ++d) p.mu[d].push_back(features[k][d]);
+  }
+}
 
 Json ReadJson(const fs::path& path) {
   try {
@@ -93,6 +161,7 @@ void LoadRuns(const std::string& dir, std::map<std::string, PolicyRuns>& runs,
       ReadEvalCsv(seed_dir / "eval.csv", steps, returns);
       if (p.curve_steps.empty()) p.curve_steps = steps;
       p.test_curves.push_back(std::move(returns));
+      ReadPosteriorCsv(seed_dir / "posterior.csv", p);
     }
   }
 }
@@ -136,7 +205,36 @@ std::vector<std::string> WritePlots(const std::map<std::string, PolicyRuns>& run
   const std::string meta_path = plot_dir + "/pearl_meta_test.png";
   report::RenderLinePlot(test, test_path);
   report::RenderLinePlot(meta, meta_path);
-  return {test_path, meta_path};
+  std::vector<std::string> written = {test_path, meta_path};
+  report::SmallMultiples posterior;
+  posterior.title = "PEARL: posterior mean vs goal angle (first seed of each policy)";
+  posterior.columns = 2;
+  for (const auto& name : order) {
+    const PolicyRuns& p = runs.at(name);
+    if (p.angle.empty()) continue;
+    report::LinePlot panel;
+    std::ostringstream title;
+    title << name << ": goal read off mu, LOO R^2 ";
+    if (std::isfinite(p.plotted_r2)) {
+      title << std::fixed << std::setprecision(2) << p.plotted_r2;
+    } else {
+      title << "undefined";
+    }
+    panel.title = title.str();
+    panel.x_label = "goal angle atan2(y, x), degrees";
+    panel.y_label = "mu of q(z|c)";
+    panel.legend = report::LegendPosition::kNone;
+    for (size_t d = 0; d < p.mu.size(); ++d) {
+      panel.series.push_back({Concat("mu_", d), p.angle, p.mu[d], {}, {}, {}});
+    }
+    posterior.panels.push_back(std::move(panel));
+  }
+  if (!posterior.panels.empty()) {
+    const std::string path = plot_dir + "/pearl_posterior.png";
+    report::RenderSmallMultiples(posterior, path, /*panel_width=*/520, /*panel_height=*/340);
+    written.push_back(path);
+  }
+  return written;
 }
 
 }  // namespace
@@ -205,6 +303,33 @@ experiment::ReportResult ReportPearlExperiment(const std::vector<std::string>& d
        << report::SignificanceTable(columns, sig);
   } else if (!runs.contains(against)) {
     md << "\nNo " << against << " run: no significance tests.\n";
+  }
+  bool goals = false;
+  for (const auto& name : order) goals = goals || !runs[name].oracle_return.empty();
+  if (goals) {
+    const std::vector<report::TableColumn> inference = {{"Prior z (trajectory 0)", 1},
+                                                        {"Posterior z (last trajectory)", 1},
+                                                        {"Oracle", 1},
+                                                        {"Goal from μ (LOO R²)", 2}};
+    std::vector<report::ResultRow> inference_rows;
+    for (const auto& name : order) {
+      const PolicyRuns& p = runs[name];
+      if (p.oracle_return.empty()) continue;
+      std::vector<double> prior, posterior;
+      for (const auto& c : p.meta_curves) prior.push_back(c.front()), posterior.push_back(c.back());
+      inference_rows.push_back({name,
+                                {report::IntervalCell(prior), report::IntervalCell(posterior),
+                                 report::IntervalCell(p.oracle_return),
+                                 report::IntervalCell(p.goal_r2)},
+                                {std::to_string(p.oracle_return.size())}});
+    }
+    md << "\nGoal inference (meta-test; mean over the test tasks, then mean ± 95% t-interval "
+          "over seeds): the return of the first trajectory, acted on z from the prior before "
+          "any context, and of the last, acted on the posterior; the oracle steps straight to "
+          "the goal (optimal for the −distance reward); LOO R²: leave-one-out R² of the goal's "
+          "x and y (averaged) fitted linearly from the posterior mean μ over all of a task's "
+          "context — 1 is a perfect linear read-out, ≈ 0 none.\n\n"
+       << report::ResultsTable(inference, inference_rows, {"Seeds"});
   }
   experiment::ReportResult result;
   if (request.plots) {

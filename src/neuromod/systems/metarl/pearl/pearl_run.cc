@@ -247,6 +247,29 @@ class PearlRun {
     last_checkpoint_ = iteration;
   }
 
+  // One row per test task: its parameters, the oracle's return (where known), and the mean and
+  // variance of q(z|c) inferred from all of its meta-test context.
+  static std::string PosteriorCsv(const PearlMetaTestResult& meta) {
+    std::ostringstream csv;
+    csv << "task";
+    for (const auto& name : meta.task_parameter_names) csv << ',' << name;
+    const bool oracle = !meta.oracle_return.empty();
+    if (oracle) csv << ",oracle_return";
+    const size_t latent = meta.posterior_mean.empty() ? 0 : meta.posterior_mean[0].size();
+    for (size_t d = 0; d < latent; ++d) csv << ",mu_" << d;
+    for (size_t d = 0; d < latent; ++d) csv << ",var_" << d;
+    csv << '\n';
+    for (size_t k = 0; k < meta.tasks.size(); ++k) {
+      csv << meta.tasks[k];
+      for (double v : meta.task_parameters[k]) csv << ',' << Number(v);
+      if (oracle) csv << ',' << Number(meta.oracle_return[k]);
+      for (double v : meta.posterior_mean[k]) csv << ',' << Number(v);
+      for (double v : meta.posterior_variance[k]) csv << ',' << Number(v);
+      csv << '\n';
+    }
+    return csv.str();
+  }
+
   PearlRunOutcome Finish() {
     const auto t0 = Clock::now();
     const PearlMetaTestResult meta =
@@ -263,6 +286,7 @@ class PearlRun {
       }
     }
     WriteFileAtomic(spec_.dir + "/meta_test.csv", csv.str());
+    WriteFileAtomic(spec_.dir + "/posterior.csv", PosteriorCsv(meta));
 
     experiment::RunSummary s;
     s.experiment = x_.experiment;
