@@ -56,7 +56,6 @@ std::string LifelongCurve(const CurriculumReport& report, const std::string& dir
   plot.title = "Lifelong evaluation on all tasks (mean and 95% CI over seeds)";
   plot.x_label = "environment steps";
   plot.y_label = "sum of per-task mean return";
-  plot.y_min = 0;
   for (const auto& m : report.methods) {
     if (m.single_task_expert || m.eval.empty()) continue;
     std::vector<std::vector<double>> curves;
@@ -73,6 +72,7 @@ std::string LifelongCurve(const CurriculumReport& report, const std::string& dir
     plot.series.push_back(Band(m.method, x, curves));
   }
   if (plot.series.empty()) return "";
+  FloorAtZeroUnlessNegative(plot);
   const auto& rows = report.methods[0].eval[0];
   for (size_t i = 1; i < rows.size(); ++i) {
     if (rows[i].task != rows[i - 1].task) {
@@ -92,14 +92,12 @@ std::vector<std::string> TrainingCurves(const CurriculumReport& report, const st
   pooled.title = "Training performance on each task (mean and 95% CI over tasks x seeds)";
   pooled.x_label = "evaluation point within the task's training window";
   pooled.y_label = "mean greedy return";
-  pooled.y_min = 0;
   SmallMultiples per_task;
   per_task.title = "Per-task training curves (mean and 95% CI over seeds)";
   const size_t num_tasks = report.task_names.size();
   per_task.panels.resize(num_tasks);
   for (size_t t = 0; t < num_tasks; ++t) {
     per_task.panels[t].title = report.task_names[t];
-    per_task.panels[t].y_min = 0;
   }
   for (const auto& m : report.methods) {
     if (m.eval.empty()) continue;
@@ -122,6 +120,8 @@ std::vector<std::string> TrainingCurves(const CurriculumReport& report, const st
   }
   std::vector<std::string> out;
   if (pooled.series.empty()) return out;
+  FloorAtZeroUnlessNegative(pooled);
+  for (auto& panel : per_task.panels) FloorAtZeroUnlessNegative(panel);
   out.push_back(dir + "/training_curves.png");
   RenderLinePlot(pooled, out.back());
   out.push_back(dir + "/per_task_training_curves.png");

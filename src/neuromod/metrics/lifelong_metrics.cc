@@ -103,6 +103,11 @@ double ForwardTransfer(double auc, double auc_expert) {
   return (auc - auc_expert) / headroom;
 }
 
+namespace {
+// An AUC the normalisation 1 − AUC^b applies to: returns / max_return in [0, 1].
+bool Normalised(double auc) { return auc >= -1e-9 && auc <= 1.0 + 1e-9; }
+}  // namespace
+
 ForwardTransferResult ComputeForwardTransfer(
     const EvalMatrix& eval, int points_per_task,
     const std::vector<std::optional<std::vector<double>>>& expert_curves, double max_return) {
@@ -134,6 +139,10 @@ ForwardTransferResult ComputeForwardTransfer(
     for (double v : *expert) auc_b += v / max_return;
     auc_b /= static_cast<double>(expert->size());
     result.auc_expert.push_back(auc_b);
+    if (!Normalised(auc) || !Normalised(auc_b)) {
+      result.per_task.push_back(std::nullopt);
+      continue;
+    }
     const double ft = ForwardTransfer(auc, auc_b);
     result.per_task.push_back(ft);
     sum += ft;
@@ -175,7 +184,7 @@ ForwardTransferResult ComputeTrainingForwardTransfer(
     const std::optional<double> auc_b =
         expert_curves[task] ? FiniteMean(*expert_curves[task], max_return) : std::nullopt;
     result.auc_expert.push_back(auc_b);
-    if (!auc || !auc_b) {
+    if (!auc || !auc_b || !Normalised(*auc) || !Normalised(*auc_b)) {
       result.per_task.push_back(std::nullopt);
       continue;
     }

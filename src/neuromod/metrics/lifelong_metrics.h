@@ -80,6 +80,11 @@ struct ForwardTransferResult {
   std::vector<std::optional<double>> auc_expert;
 };
 
+// FT is defined for returns in [0, max_return] (the thesis's success rates and CT-graph/MiniGrid
+// returns): where a task's AUC_i or AUC_i^b lies outside [0, 1] after the division (unbounded
+// returns such as Half-Cheetah's, negative with the control cost), 1 − AUC^b is no headroom and
+// FT_i is nullopt, as are the means over no task.
+//
 // Forward transfer of every task. `expert_curves[i]` is the single-task expert's evaluation curve
 // on task i (its own evaluation points, normally P of them; their mean is AUC_i^b), or nullopt.
 // expert_curves.size() must equal the number of columns.

@@ -131,6 +131,26 @@ TEST(LifelongMetricsTest, ForwardTransferNormalisesByMaxReturn) {
   EXPECT_DOUBLE_EQ(*ft.mean, 1.0 / 6.0);
 }
 
+TEST(LifelongMetricsTest, ForwardTransferIsUndefinedOnUnnormalisedReturns) {
+  // Half-Cheetah-like returns: task 0 negative (−40 against the expert's −30), task 1 above
+  // max_return (80 against 60): 1 − AUC^b is no headroom, so neither task has an FT; task 2,
+  // within [0, 1], keeps (0.6 − 0.2) / 0.8 = 0.5, and the mean is over it alone.
+  const std::vector<std::vector<double>> curves = {{-40.0, -40.0}, {80.0}, {0.6}};
+  const std::vector<std::optional<std::vector<double>>> experts = {
+      std::vector<double>{-30.0}, std::vector<double>{60.0}, std::vector<double>{0.2}};
+  const ForwardTransferResult ft = ComputeTrainingForwardTransfer(curves, experts);
+  EXPECT_FALSE(ft.per_task[0].has_value());
+  EXPECT_FALSE(ft.per_task[1].has_value());
+  EXPECT_NEAR(*ft.per_task[2], 0.5, 1e-12);
+  EXPECT_NEAR(*ft.mean, 0.5, 1e-12);
+  EXPECT_NEAR(ft.auc[0], -40.0, 1e-12);  // the window means are still reported
+  // Only an expert outside [0, 1] is enough; the evaluation-matrix form behaves the same.
+  EXPECT_FALSE(
+      ComputeTrainingForwardTransfer({{0.5}}, {std::vector<double>{-0.1}}).mean.has_value());
+  const EvalMatrix negative = {{-1.0}, {-2.0}};
+  EXPECT_FALSE(ComputeForwardTransfer(negative, 2, {std::vector<double>{-1.5}}).mean.has_value());
+}
+
 TEST(LifelongMetricsTest, ForwardTransferWithoutExperts) {
   const ForwardTransferResult ft =
       ComputeForwardTransfer(Example(), 2, {std::nullopt, std::nullopt, std::nullopt});

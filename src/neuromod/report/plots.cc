@@ -392,6 +392,20 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
   return ticks;
 }
 
+void FloorAtZeroUnlessNegative(LinePlot& plot) {
+  for (const auto& s : plot.series) {
+    for (const auto* values : {&s.y, &s.lo}) {
+      for (double v : *values) {
+        if (v < 0) {
+          plot.y_min.reset();
+          return;
+        }
+      }
+    }
+  }
+  plot.y_min = 0;
+}
+
 PlotArea RenderLinePlot(const LinePlot& plot, const std::string& path, int width, int height) {
   Canvas canvas(width, height);
   const PlotArea area =

@@ -78,6 +78,10 @@ struct PlotArea {
 PlotArea RenderLinePlot(const LinePlot& plot, const std::string& path, int width = 900,
                         int height = 560);
 
+// Sets y_min to 0 (the thesis's return plots start there) when no y value or band is negative,
+// and clears it otherwise, so negative returns (e.g. Half-Cheetah's control cost) are not cut off.
+void FloorAtZeroUnlessNegative(LinePlot& plot);
+
 // A grid of line plots (e.g. one per task) under one title, with one legend shared by all
 // panels (taken from the first panel's series labels) above the grid.
 struct SmallMultiples {

@@ -153,6 +153,25 @@ LinePlot LifelongPlot() {
   return plot;
 }
 
+TEST(PlotsTest, ReturnsStartAtZeroUnlessSomeAreNegative) {
+  LinePlot plot;
+  plot.series = {{"a", {0, 1}, {2.0, 3.0}, {1.5, 2.5}, {2.5, 3.5}, std::nullopt}};
+  FloorAtZeroUnlessNegative(plot);
+  ASSERT_TRUE(plot.y_min.has_value());
+  EXPECT_EQ(*plot.y_min, 0.0);
+  // A band reaching below zero (or a negative mean) lets the axis follow the data down.
+  plot.series[0].lo = {-0.5, 2.5};
+  FloorAtZeroUnlessNegative(plot);
+  EXPECT_FALSE(plot.y_min.has_value());
+  plot.series = {{"a", {0, 1}, {2.0, 3.0}, {}, {}, std::nullopt},
+                 {"b", {0, 1}, {-40.0, -20.0}, {}, {}, std::nullopt}};
+  plot.y_min = 0.0;
+  FloorAtZeroUnlessNegative(plot);
+  EXPECT_FALSE(plot.y_min.has_value());
+  const PlotArea area = RenderLinePlot(plot, OutPath("negative_returns.png"), 640, 400);
+  EXPECT_LE(area.y_min, -40.0);  // nothing is cut off
+}
+
 TEST(PlotsTest, LinePlotDrawsBandLineAndLegend) {
   LinePlot plot;
   plot.title = "Band test";
