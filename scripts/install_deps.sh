@@ -13,6 +13,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin   # optional: PENN-A populations over MPI ranks (mpirun)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python package (docs/python.md)
+  python3-scipy           # analysis tools (tools/penna_tmaze_controller.py's linear programmes)
   libmujoco-dev           # MuJoCo 2.2.2 C API: the Half-Cheetah environments (optional in CMake)
 )
 missing=()

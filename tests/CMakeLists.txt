@@ -37,6 +37,17 @@ foreach(src IN LISTS _test_sources)
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   endif()
 endforeach()
+# Tests that run the Python analysis tools use Debian's interpreter, which has the numpy and
+# scipy of scripts/install_deps.sh (a python3 earlier on PATH may lack them).
+if(TARGET penna_tmaze_controller_test)
+  if(EXISTS /usr/bin/python3)
+    set(_neuromod_tools_python /usr/bin/python3)
+  else()
+    find_program(_neuromod_tools_python python3 REQUIRED)
+  endif()
+  target_compile_definitions(penna_tmaze_controller_test PRIVATE
+                             NEUROMOD_TOOLS_PYTHON="${_neuromod_tools_python}")
+endif()
 # Tests that hash reference datasets (SHA-256 from OpenSSL libcrypto).
 if(TARGET ctgraph_images_test)
   target_link_libraries(ctgraph_images_test PRIVATE OpenSSL::Crypto)
