@@ -97,20 +97,25 @@ struct Gemms {
   void Forward(int64_t m, int64_t in, int64_t out) {
     nn::blas::Gemm(false, true, m, out, in, 1.0f, a.data(), in, b.data(), in, 0.0f, c.data(), out);
   }
-  void Backward(int64_t m, int64_t in, int64_t out, bool input_grad) {
-    nn::blas::Gemm(true, false, out, in, m, 1.0f, c.data(), out, a.data(), in, 0.0f, b.data(), in);
+  void Backward(int64_t m, int64_t in, int64_t out, bool input_grad, bool weight_grad = true) {
+    if (weight_grad) {
+      nn::blas::Gemm(true, false, out, in, m, 1.0f, c.data(), out, a.data(), in, 0.0f, b.data(),
+                     in);
+    }
     if (input_grad) {
       nn::blas::Gemm(false, false, m, in, out, 1.0f, c.data(), out, b.data(), in, 0.0f, a.data(),
                      in);
     }
   }
-  // An MLP's layers; `first_input_grad` when the gradient must reach its input (Q on ã).
+  // An MLP's layers; `first_input_grad` when the gradient must reach its input (Q on ã);
+  // `weight_grads` false when only the input needs the gradient (the critics in the policy
+  // loss: TrainStep asks autograd for the actor's gradients alone).
   void Mlp(int64_t m, const std::vector<std::pair<int64_t, int64_t>>& layers, bool backward,
-           bool first_input_grad) {
+           bool first_input_grad, bool weight_grads = true) {
     for (const auto& [in, out] : layers) Forward(m, in, out);
     if (!backward) return;
     for (size_t i = layers.size(); i-- > 0;) {
-      Backward(m, layers[i].first, layers[i].second, i > 0 || first_input_grad);
+      Backward(m, layers[i].first, layers[i].second, i > 0 || first_input_grad, weight_grads);
     }
   }
 };
@@ -131,7 +136,7 @@ void BM_PearlMatmulFloor(benchmark::State& state) {
     g.Mlp(m, policy, true, false);
     for (int k = 0; k < 2; ++k) {
       g.Mlp(m, q, true, true);  // Q(s, a, z): critic loss, gradient to z (the encoder)
-      g.Mlp(m, q, true, true);  // Q(s, ã, z̄): V target and policy loss, gradient to ã
+      g.Mlp(m, q, true, true, false);  // Q(s, ã, z̄): V target, policy loss; gradient to ã
     }
     g.Mlp(m, v, true, false);   // V
     g.Mlp(m, v, false, false);  // target V

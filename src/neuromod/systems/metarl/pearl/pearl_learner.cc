@@ -126,8 +126,22 @@ PearlLosses PearlLearner::TrainStep(const PearlBatch& host_batch) {
   const rl::sac::PolicyLossTerms policy_loss =
       rl::sac::PolicyLoss(pi.log_prob, min_q_new, pi.mean, pi.log_std,
                           options_.policy_mean_reg_weight, options_.policy_std_reg_weight);
+  // Only the actor's gradients: backward() would also compute the critics' weight gradients
+  // along min(Q1, Q2)(s, ã, z̄) — the two networks' weight-gradient products, ~10% of the step's
+  // arithmetic — which oyster computes and then discards (its next step zeroes the critics'
+  // gradients before using them). autograd::grad runs only the part of the graph that reaches
+  // the actor's parameters; their gradients are the same sums.
   policy_opt_->zero_grad();
-  policy_loss.total.backward();
+  std::vector<torch::Tensor> policy_params = policy_->parameters();
+  const std::vector<torch::Tensor> policy_grads =
+      torch::autograd::grad({policy_loss.total}, policy_params, /*grad_outputs=*/{},
+                            /*retain_graph=*/false, /*create_graph=*/false, /*allow_unused=*/true);
+  for (size_t i = 0; i < policy_params.size(); ++i) {
+    // A returned gradient may be a view (e.g. of a split); the optimiser's zero_grad()
+    // detaches gradients in place, which views refuse, so those are stored as copies.
+    const torch::Tensor& g = policy_grads[i];
+    if (g.defined()) policy_params[i].mutable_grad() = g.is_view() ? g.clone() : g;
+  }
   policy_opt_->step();
 
   PearlLosses out;
