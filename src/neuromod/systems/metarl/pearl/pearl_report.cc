@@ -230,6 +230,8 @@ std::vector<std::string> WritePlots(const std::map<std::string, PolicyRuns>& run
     posterior.panels.push_back(std::move(panel));
   }
   if (!posterior.panels.empty()) {
+    posterior.columns = std::min<int>(2, static_cast<int>(posterior.panels.size()));
+    if (posterior.columns == 1) posterior.title = "PEARL: posterior mean vs goal angle";
     const std::string path = plot_dir + "/pearl_posterior.png";
     report::RenderSmallMultiples(posterior, path, /*panel_width=*/520, /*panel_height=*/340);
     written.push_back(path);
