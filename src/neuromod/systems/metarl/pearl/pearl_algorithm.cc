@@ -12,14 +12,14 @@
 
 namespace neuromod::metarl {
 namespace {
+using internal::Concat;
+using Clock = std::chrono::steady_clock;
 
 // A [1, n] float tensor's values.
 std::vector<double> TensorValues(const torch::Tensor& t) {
   const torch::Tensor c = t.detach().to(torch::kCPU, torch::kDouble).contiguous();
   return {c.data_ptr<double>(), c.data_ptr<double>() + c.numel()};
 }
-using internal::Concat;
-using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -340,8 +340,8 @@ PearlMetaTestResult PearlAlgorithm::MetaTest(std::span<const int64_t> tasks, int
     std::vector<double> parameters;
     if (described.contains("goal")) {
       result.task_parameter_names = {"goal_x", "goal_y"};
-      for (const auto& g : described["goal"]) parameters.push_back(g.get<double>());
-      result.oracle_return.push_back(GreedyGoalReturn(task, described["goal"]));
+      parameters = described["goal"].get<std::vector<double>>();
+      result.oracle_return.push_back(GreedyGoalReturn(task, parameters));
     } else if (described.contains("task_value")) {
       result.task_parameter_names = {"task_value"};
       parameters.push_back(described["task_value"].get<double>());
@@ -351,18 +351,20 @@ PearlMetaTestResult PearlAlgorithm::MetaTest(std::span<const int64_t> tasks, int
   return result;
 }
 
-double PearlAlgorithm::GreedyGoalReturn(int64_t task, const Json& goal) {
+double PearlAlgorithm::GreedyGoalReturn(int64_t task, std::span<const double> goal) {
   // Each step moves every coordinate by min(|goal - position|, limit) towards the goal (the
   // environment clips the velocity per axis): no policy is closer on any axis after any step,
   // so none earns more of the -distance reward. A fresh environment; the run's streams are not
   // touched.
   auto env = MakeTaskEnv(task);
   std::vector<float> obs(static_cast<size_t>(obs_dim_)), action(static_cast<size_t>(action_dim_));
+  NEUROMOD_CHECK(goal.size() == action.size() && action.size() <= obs.size(), "a goal of ",
+                 goal.size(), " coordinates for ", action.size(), " actions");
   env->Reset(0, env::AsBytes(obs));
   double total = 0.0;
   for (int64_t t = 0; t < options_.max_path_length; ++t) {
     for (size_t i = 0; i < action.size(); ++i) {
-      action[i] = static_cast<float>(goal.at(i).get<double>() - obs[i]);
+      action[i] = static_cast<float>(goal[i] - obs[i]);
     }
     const env::StepResult r = env->Step(env::Action::Continuous(action), env::AsBytes(obs));
     total += r.reward;

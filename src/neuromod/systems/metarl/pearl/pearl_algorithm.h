@@ -129,7 +129,7 @@ class PearlAlgorithm {
   void AddPath(int64_t task, const Path& path, bool add_to_encoder_buffer);
   torch::Tensor ContextTensor(const std::vector<float>& context) const;
   // The meta-test's oracle for goal-reaching tasks (see PearlMetaTestResult::oracle_return).
-  double GreedyGoalReturn(int64_t task, const Json& goal);
+  double GreedyGoalReturn(int64_t task, std::span<const double> goal);
 
   PearlOptions options_;
   uint64_t seed_;
