@@ -95,8 +95,8 @@ TEST(PennaTMazeController, SearchWithoutModulationReachesTheOptimum) {
   std::ofstream(dir / "network_inputs.csv") << csv.str();
   const auto tool = neuromod::testing::RunCommand(
       std::string(NEUROMOD_TOOLS_PYTHON) + " " + std::string(NEUROMOD_SOURCE_DIR) +
-      "/tools/penna_tmaze_controller.py --inputs " +
-      (dir / "network_inputs.csv").string() + " --genomes-only " + (dir / "genomes").string());
+      "/tools/penna_tmaze_controller.py --inputs " + (dir / "network_inputs.csv").string() +
+      " --genomes-only " + (dir / "genomes").string());
   ASSERT_EQ(tool.status, 0) << tool.out << tool.err;
   EXPECT_NE(tool.out.find("| F | a maze end ahead without the teal cue |"), std::string::npos)
       << tool.out;
@@ -115,8 +115,8 @@ TEST(PennaTMazeController, SearchWithoutModulationReachesTheOptimum) {
     *modulatory = 0;
     for (auto t : genome.types) *modulatory += t == NeuronType::kModulatory;
     Network network;
-    return EvaluateIndividual(MakePhenotype(genome), *maze, schedule, 50, inputs,
-                              {3, 0.001f, 100}, 7, network)
+    return EvaluateIndividual(MakePhenotype(genome), *maze, schedule, 50, inputs, {3, 0.001f, 100},
+                              7, network)
         .fitness;
   };
   int modulatory = -1;

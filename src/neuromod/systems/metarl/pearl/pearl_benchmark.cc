@@ -135,7 +135,7 @@ void BM_PearlMatmulFloor(benchmark::State& state) {
     g.Mlp(mc, encoder, true, false);
     g.Mlp(m, policy, true, false);
     for (int k = 0; k < 2; ++k) {
-      g.Mlp(m, q, true, true);  // Q(s, a, z): critic loss, gradient to z (the encoder)
+      g.Mlp(m, q, true, true);         // Q(s, a, z): critic loss, gradient to z (the encoder)
       g.Mlp(m, q, true, true, false);  // Q(s, ã, z̄): V target, policy loss; gradient to ã
     }
     g.Mlp(m, v, true, false);   // V

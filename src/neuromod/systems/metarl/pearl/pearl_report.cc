@@ -319,11 +319,11 @@ experiment::ReportResult ReportPearlExperiment(const std::vector<std::string>& d
       if (p.oracle_return.empty()) continue;
       std::vector<double> prior, posterior;
       for (const auto& c : p.meta_curves) prior.push_back(c.front()), posterior.push_back(c.back());
-      inference_rows.push_back({name,
-                                {report::IntervalCell(prior), report::IntervalCell(posterior),
-                                 report::IntervalCell(p.oracle_return),
-                                 report::IntervalCell(p.goal_r2)},
-                                {std::to_string(p.oracle_return.size())}});
+      inference_rows.push_back(
+          {name,
+           {report::IntervalCell(prior), report::IntervalCell(posterior),
+            report::IntervalCell(p.oracle_return), report::IntervalCell(p.goal_r2)},
+           {std::to_string(p.oracle_return.size())}});
     }
     md << "\nGoal inference (meta-test; mean over the test tasks, then mean ± 95% t-interval "
           "over seeds): the return of the first trajectory, acted on z from the prior before "
