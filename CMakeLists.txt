@@ -27,11 +27,26 @@ if(NEUROMOD_SANITIZE)
   set(NEUROMOD_BUILD_PYTHON OFF CACHE BOOL "" FORCE)
 endif()
 
+# The linker: GNU gold when the compiler accepts it (binutils ships it), ≈ 6× faster than the
+# default ld.bfd on the ~100 executables that link LibTorch (0.2 s against 1.3 s per test binary
+# here). -DNEUROMOD_LINKER=bfd|lld|mold picks another; an empty value keeps the compiler's default.
+set(NEUROMOD_LINKER "gold" CACHE STRING "Linker passed as -fuse-ld= (empty: compiler default)")
+if(NEUROMOD_LINKER)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=${NEUROMOD_LINKER}" NEUROMOD_LINKER_WORKS_${NEUROMOD_LINKER})
+  if(NEUROMOD_LINKER_WORKS_${NEUROMOD_LINKER})
+    add_link_options("-fuse-ld=${NEUROMOD_LINKER}")
+  else()
+    message(STATUS "neuromod: -fuse-ld=${NEUROMOD_LINKER} not supported; the default linker is used")
+  endif()
+endif()
+
 include(GNUInstallDirs)
 include(cmake/NeuromodDependencies.cmake)
 include(cmake/NeuromodMpi.cmake)
 include(cmake/NeuromodMujoco.cmake)
 include(cmake/NeuromodTargets.cmake)
+include(cmake/NeuromodTorchScan.cmake)
 
 add_subdirectory(src)
 if(NEUROMOD_BUILD_TESTS)

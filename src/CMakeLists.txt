@@ -58,6 +58,9 @@ target_include_directories(neuromod PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
 target_link_libraries(neuromod PUBLIC neuromod_core ${TORCH_LIBRARIES}
                                PRIVATE ${NEUROMOD_BLAS_LIBRARY})
 target_precompile_headers(neuromod PRIVATE <torch/torch.h>)
+# Sources of these folders that do not use LibTorch (configs, reports, run plumbing) compile
+# without it: the PCH alone costs ≈ 9 s of compiler time per unit (cmake/NeuromodTorchScan.cmake).
+neuromod_skip_pch_unless_torch(${_torch_sources})
 set_target_properties(neuromod PROPERTIES VERSION ${PROJECT_VERSION}
                                           SOVERSION ${PROJECT_VERSION_MAJOR})
 neuromod_target_options(neuromod)

@@ -22,8 +22,9 @@ foreach(src IN LISTS _test_sources)
   target_compile_definitions(${name} PRIVATE
     NEUROMOD_CLI_PATH="$<TARGET_FILE:neuromod_cli>"
     NEUROMOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  file(READ ${src} _content)
-  if(_content MATCHES "#include <torch/")
+  # Tests that include LibTorch, directly or through neuromod's headers, share the PCH.
+  neuromod_needs_torch(${src} _uses_torch)
+  if(_uses_torch)
     target_precompile_headers(${name} REUSE_FROM neuromod_test_pch)
   endif()
   add_dependencies(${name} neuromod_cli)
