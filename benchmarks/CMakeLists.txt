@@ -6,6 +6,7 @@ if(_bench_sources)
   target_link_libraries(neuromod_benchmarks PRIVATE neuromod benchmark::benchmark benchmark::benchmark_main)
   neuromod_target_options(neuromod_benchmarks)
   # One PCH for the benchmark files that use LibTorch (the others compile without it).
-  target_precompile_headers(neuromod_benchmarks PRIVATE <torch/torch.h>)
+  target_precompile_headers(neuromod_benchmarks PRIVATE
+                            ${PROJECT_SOURCE_DIR}/src/neuromod/nn/libtorch.h)
   neuromod_skip_pch_unless_torch(${_bench_sources})
 endif()

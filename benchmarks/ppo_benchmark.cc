@@ -10,9 +10,9 @@
 // update time).
 #include <ATen/CPUGeneratorImpl.h>
 #include <benchmark/benchmark.h>
-#include <torch/torch.h>
 
 #include "neuromod/agents/ppo_agent.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 #include "neuromod/rl/networks.h"
 #include "neuromod/rl/ppo/bandit_test_env.h"

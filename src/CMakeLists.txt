@@ -57,7 +57,8 @@ target_include_directories(neuromod PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(neuromod PUBLIC neuromod_core ${TORCH_LIBRARIES}
                                PRIVATE ${NEUROMOD_BLAS_LIBRARY})
-target_precompile_headers(neuromod PRIVATE <torch/torch.h>)
+target_precompile_headers(neuromod PRIVATE
+                          ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/libtorch.h)
 # Sources of these folders that do not use LibTorch (configs, reports, run plumbing) compile
 # without it: the PCH alone costs ≈ 9 s of compiler time per unit (cmake/NeuromodTorchScan.cmake).
 neuromod_skip_pch_unless_torch(${_torch_sources})

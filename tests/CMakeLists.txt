@@ -5,7 +5,8 @@ file(GLOB_RECURSE _test_sources CONFIGURE_DEPENDS
 # Test files that include LibTorch share one precompiled header.
 add_library(neuromod_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/pch_anchor.cc)
 target_link_libraries(neuromod_test_pch PUBLIC neuromod GTest::gtest GTest::gmock)
-target_precompile_headers(neuromod_test_pch PUBLIC <torch/torch.h> <gtest/gtest.h>)
+target_precompile_headers(neuromod_test_pch PUBLIC
+                          ${PROJECT_SOURCE_DIR}/src/neuromod/nn/libtorch.h <gtest/gtest.h>)
 # The PCH is only usable with the flags the test executables compile with (-fPIE, warnings).
 set_target_properties(neuromod_test_pch PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_compile_options(neuromod_test_pch PRIVATE -fPIE)

@@ -3,13 +3,12 @@
 #ifndef NEUROMOD_TESTS_TESTING_AGENT_FIXTURES_H_
 #define NEUROMOD_TESTS_TESTING_AGENT_FIXTURES_H_
 
-#include <torch/torch.h>
-
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "neuromod/agents/ppo_agent.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/ppo/bandit_test_env.h"
 
 namespace neuromod::testing {
@@ -25,8 +24,8 @@ inline lifelong::AgentContext Context(int tasks = 2, uint64_t seed = 7) {
   return c;
 }
 
-inline std::unique_ptr<lifelong::Agent> Make(const std::string& method, Json config = Json::object(),
-                                      uint64_t seed = 7) {
+inline std::unique_ptr<lifelong::Agent> Make(const std::string& method,
+                                             Json config = Json::object(), uint64_t seed = 7) {
   return lifelong::MethodRegistry::Global().Get(method, "method").factory(config, Context(2, seed));
 }
 

@@ -5,10 +5,10 @@
 #define NEUROMOD_TESTS_TESTING_NETWORK_FIXTURES_H_
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
 
 #include <memory>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/networks.h"
 #include "neuromod/rl/ppo/ppo.h"
 

@@ -5,14 +5,13 @@
 #ifndef NEUROMOD_TESTS_TESTING_TEAM_FIXTURES_H_
 #define NEUROMOD_TESTS_TESTING_TEAM_FIXTURES_H_
 
-#include <torch/torch.h>
-
 #include <bit>
 #include <cstdint>
 #include <vector>
 
 #include "neuromod/core/rng.h"
 #include "neuromod/core/spin_team.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/actor_critic.h"
 #include "neuromod/rl/flat_rmsprop.h"
 

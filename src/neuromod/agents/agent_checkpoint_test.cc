@@ -3,13 +3,13 @@
 // RuntimeFailure naming the tensor and both shapes; truncated or damaged agent.pt files are
 // RuntimeFailures too, never a crash or a silently different network.
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "testing/agent_fixtures.h"
 
 namespace neuromod::agents {

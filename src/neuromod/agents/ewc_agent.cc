@@ -1,11 +1,10 @@
 #include "neuromod/agents/ewc_agent.h"
 
-#include <torch/torch.h>
-
 #include <string>
 
 #include "neuromod/core/error.h"
 #include "neuromod/nn/kernels.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::agents {
 

@@ -1,12 +1,12 @@
 #include "neuromod/agents/gaussian_agent.h"
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
 
 #include <filesystem>
 
 #include "neuromod/core/error.h"
 #include "neuromod/nn/checked_load.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 
 namespace neuromod::agents {

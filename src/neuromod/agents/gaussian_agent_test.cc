@@ -3,11 +3,11 @@
 #include "neuromod/agents/gaussian_agent.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <algorithm>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/gaussian/target_test_env.h"
 
 namespace neuromod::agents {

@@ -1,11 +1,11 @@
 // Registers the Chapter 5 baseline methods: ppo, ste (single-task expert), ewc-mh, ewc-sh. On a
 // Box action space each builds the Gaussian agent of agents/gaussian_agent.h (its `continuous:`
 // config section); on a Discrete one the categorical agents.
-#include <torch/torch.h>
 
 #include "neuromod/agents/ewc_agent.h"
 #include "neuromod/agents/gaussian_agent.h"
 #include "neuromod/agents/ppo_agent.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/gaussian/gaussian_actor_critic.h"
 
 namespace neuromod::agents {

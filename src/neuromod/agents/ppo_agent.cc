@@ -1,13 +1,13 @@
 #include "neuromod/agents/ppo_agent.h"
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
 
 #include <filesystem>
 #include <limits>
 
 #include "neuromod/core/error.h"
 #include "neuromod/nn/checked_load.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 
 namespace neuromod::agents {

@@ -10,10 +10,10 @@
 #ifndef NEUROMOD_NN_CHECKED_LOAD_H_
 #define NEUROMOD_NN_CHECKED_LOAD_H_
 
-#include <torch/torch.h>
-
 #include <string>
 #include <vector>
+
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::nn {
 

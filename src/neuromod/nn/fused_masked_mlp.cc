@@ -1,7 +1,5 @@
 #include "neuromod/nn/fused_masked_mlp.h"
 
-#include <torch/torch.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -9,6 +7,7 @@
 #include "neuromod/core/spin_team.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/kernels.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/masked_layer.h"
 #include "neuromod/nn/small_matmul.h"
 

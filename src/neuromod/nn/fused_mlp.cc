@@ -1,13 +1,12 @@
 #include "neuromod/nn/fused_mlp.h"
 
-#include <torch/torch.h>
-
 #include <algorithm>
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/spin_team.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/kernels.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/small_matmul.h"
 
 namespace neuromod::nn {

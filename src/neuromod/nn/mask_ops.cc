@@ -1,10 +1,9 @@
 #include "neuromod/nn/mask_ops.h"
 
-#include <torch/torch.h>
-
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::nn {
 

@@ -1,6 +1,6 @@
 #include "neuromod/nn/masked_conv2d.h"
 
-#include <torch/torch.h>
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::nn {
 

@@ -1,12 +1,11 @@
 #include "neuromod/nn/masked_layer.h"
 
-#include <torch/torch.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::nn {
 

@@ -1,9 +1,9 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/mask_ops.h"
 #include "neuromod/nn/masked_conv2d.h"
 #include "neuromod/nn/masked_linear.h"

@@ -1,6 +1,6 @@
 #include "neuromod/nn/masked_linear.h"
 
-#include <torch/torch.h>
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::nn {
 

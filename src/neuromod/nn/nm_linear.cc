@@ -1,10 +1,11 @@
 #include "neuromod/nn/nm_linear.h"
 
-#include <torch/torch.h>
+#include <torch/nn/functional.h>
 
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::nn {
 

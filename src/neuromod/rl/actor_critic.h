@@ -8,12 +8,12 @@
 #ifndef NEUROMOD_RL_ACTOR_CRITIC_H_
 #define NEUROMOD_RL_ACTOR_CRITIC_H_
 
-#include <torch/torch.h>
-
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod {
 class SpinTeam;

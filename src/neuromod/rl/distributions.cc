@@ -1,11 +1,10 @@
 #include "neuromod/rl/distributions.h"
 
-#include <torch/torch.h>
-
 #include <cmath>
 #include <numbers>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl {
 namespace {

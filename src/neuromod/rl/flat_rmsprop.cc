@@ -1,13 +1,12 @@
 #include "neuromod/rl/flat_rmsprop.h"
 
-#include <torch/torch.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/spin_team.h"
 #include "neuromod/nn/kernels.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl {
 

@@ -1,10 +1,9 @@
 #include "neuromod/rl/networks.h"
 
-#include <torch/torch.h>
-
 #include <string>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl {
 

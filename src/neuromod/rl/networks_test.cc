@@ -5,13 +5,13 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/flat_rmsprop.h"
 #include "neuromod/rl/ppo/ppo.h"
 #include "testing/network_fixtures.h"

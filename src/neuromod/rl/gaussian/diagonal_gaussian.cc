@@ -1,9 +1,9 @@
 #include "neuromod/rl/gaussian/diagonal_gaussian.h"
 
-#include <torch/torch.h>
-
 #include <cmath>
 #include <numbers>
+
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl {
 

@@ -2,9 +2,10 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
+
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl {
 namespace {

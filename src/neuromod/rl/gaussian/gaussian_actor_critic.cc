@@ -1,8 +1,7 @@
 #include "neuromod/rl/gaussian/gaussian_actor_critic.h"
 
-#include <torch/torch.h>
-
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/networks.h"
 
 namespace neuromod::rl {

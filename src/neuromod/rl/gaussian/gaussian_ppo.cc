@@ -1,7 +1,6 @@
 #include "neuromod/rl/gaussian/gaussian_ppo.h"
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
 
 #include <algorithm>
 #include <chrono>
@@ -11,6 +10,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/core/rng.h"
 #include "neuromod/nn/checked_load.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/gaussian/diagonal_gaussian.h"
 
 namespace neuromod::rl {

@@ -1,7 +1,5 @@
 #include "neuromod/rl/ppo/ppo.h"
 
-#include <torch/torch.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/advantages.h"
 
 namespace neuromod::rl {

@@ -2,11 +2,12 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/nn/utils/clip_grad.h>
 
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/networks.h"
 #include "neuromod/rl/ppo/bandit_test_env.h"
 

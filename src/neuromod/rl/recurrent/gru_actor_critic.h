@@ -12,9 +12,11 @@
 #define NEUROMOD_RL_RECURRENT_GRU_ACTOR_CRITIC_H_
 
 #include <ATen/core/Generator.h>
-#include <torch/torch.h>
+#include <torch/nn/modules/rnn.h>
 
 #include <cstdint>
+
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl {
 

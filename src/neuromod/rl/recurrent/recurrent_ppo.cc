@@ -1,5 +1,7 @@
 #include "neuromod/rl/recurrent/recurrent_ppo.h"
 
+#include <torch/nn/utils/clip_grad.h>
+
 #include <cmath>
 
 #include "neuromod/rl/advantages.h"

@@ -19,12 +19,12 @@
 #define NEUROMOD_RL_RECURRENT_RECURRENT_PPO_H_
 
 #include <ATen/core/Generator.h>
-#include <torch/torch.h>
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/ppo/ppo.h"
 #include "neuromod/rl/recurrent/gru_actor_critic.h"
 

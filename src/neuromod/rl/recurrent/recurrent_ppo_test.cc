@@ -1,9 +1,10 @@
 #include "neuromod/rl/recurrent/recurrent_ppo.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
+
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl {
 namespace {

@@ -1,10 +1,9 @@
 #include "neuromod/rl/sac/rlkit_mlp.h"
 
-#include <torch/torch.h>
-
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl::sac {
 

@@ -1,6 +1,6 @@
 #include "neuromod/rl/sac/sac_losses.h"
 
-#include <torch/torch.h>
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::rl::sac {
 

@@ -3,12 +3,12 @@
 // hand-built batch (twin-Q minimum, target, entropy term, soft target update).
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
 #include <sstream>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/sac/replay_buffer.h"
 #include "neuromod/rl/sac/rlkit_mlp.h"
 #include "neuromod/rl/sac/sac_losses.h"

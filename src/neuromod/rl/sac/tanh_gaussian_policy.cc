@@ -1,9 +1,8 @@
 #include "neuromod/rl/sac/tanh_gaussian_policy.h"
 
-#include <torch/torch.h>
-
 #include <cmath>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/sac/rlkit_mlp.h"
 
 namespace neuromod::rl::sac {

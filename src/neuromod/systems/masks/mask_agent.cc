@@ -1,6 +1,6 @@
 #include "neuromod/systems/masks/mask_agent.h"
 
-#include <torch/torch.h>
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::systems::masks {
 

@@ -2,10 +2,10 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <filesystem>
 
+#include "neuromod/nn/libtorch.h"
 #include "testing/agent_fixtures.h"
 
 namespace neuromod::systems::masks {

@@ -1,13 +1,13 @@
 // Mask methods on a Box action space (thesis §5.5.3): the registry builds the Gaussian agent over
 // MaskGaussianActorCritic; continuous masks learn, learned tasks are kept, binary RI_D differs.
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <memory>
 
 #include "neuromod/agents/gaussian_agent.h"
 #include "neuromod/core/error.h"
 #include "neuromod/lifelong/agent.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/gaussian/target_test_env.h"
 #include "neuromod/systems/masks/mask_gaussian_network.h"
 

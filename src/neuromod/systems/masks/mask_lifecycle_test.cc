@@ -7,11 +7,12 @@
 // running averages) and differentiates by hand. The two must give the same scores and β.
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/nn/utils/clip_grad.h>
 
 #include <memory>
 #include <vector>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/ppo/ppo.h"
 #include "neuromod/systems/masks/mask_network.h"
 

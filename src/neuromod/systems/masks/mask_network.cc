@@ -1,8 +1,7 @@
 #include "neuromod/systems/masks/mask_network.h"
 
-#include <torch/torch.h>
-
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::systems::masks {
 

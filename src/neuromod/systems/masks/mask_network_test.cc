@@ -2,10 +2,10 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <vector>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/flat_rmsprop.h"
 #include "neuromod/rl/ppo/ppo.h"
 #include "testing/team_fixtures.h"

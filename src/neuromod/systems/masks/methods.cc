@@ -3,9 +3,9 @@
 // (binary masks, reference branch `maskri_d_for_cw10`) and mask-ri-c (continuous masks, branch
 // `maskri_c_for_cw10`). On a Box action space each builds the Gaussian agent
 // (agents/gaussian_agent.h) over MaskGaussianActorCritic; on a Discrete one MaskAgent.
-#include <torch/torch.h>
 
 #include "neuromod/agents/gaussian_agent.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/masks/mask_agent.h"
 #include "neuromod/systems/masks/mask_gaussian_network.h"
 

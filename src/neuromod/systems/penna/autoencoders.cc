@@ -1,7 +1,8 @@
 #include "neuromod/systems/penna/autoencoders.h"
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
+#include <torch/nn/modules/activation.h>
+#include <torch/nn/modules/conv.h>
 
 #include <algorithm>
 #include <array>
@@ -11,6 +12,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/nn/blas.h"
 #include "neuromod/nn/checked_load.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::systems::penna {
 namespace {

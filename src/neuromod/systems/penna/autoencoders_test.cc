@@ -1,11 +1,11 @@
 #include "neuromod/systems/penna/autoencoders.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <sstream>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::systems::penna {
 namespace {

@@ -1,12 +1,12 @@
 #include "neuromod/systems/penna/conv_autoencoder_step.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
 #include <sstream>
 
 #include "neuromod/core/rng.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/penna/autoencoders.h"
 
 namespace neuromod::systems::penna {

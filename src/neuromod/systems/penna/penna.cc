@@ -1,7 +1,6 @@
 #include "neuromod/systems/penna/penna.h"
 
-#include <torch/torch.h>
-
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 
 namespace neuromod::systems::penna {

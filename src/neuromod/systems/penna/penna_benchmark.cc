@@ -6,13 +6,13 @@
 // individuals, and whole generations of the real system. Run: neuromod_benchmarks
 // --benchmark_filter=Penna
 #include <benchmark/benchmark.h>
-#include <torch/torch.h>
 
 #include <algorithm>
 #include <vector>
 
 #include "neuromod/evolution/evaluate.h"
 #include "neuromod/evolution/ga.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 #include "neuromod/systems/penna/penna.h"
 

@@ -3,10 +3,10 @@
 #include "neuromod/systems/penna/penna_compare.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/metarl_config.h"
 #include "neuromod/systems/metarl/metarl_run.h"
 #include "neuromod/systems/penna/meta_trial_baseline.h"

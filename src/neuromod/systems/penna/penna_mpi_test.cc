@@ -1,7 +1,6 @@
 // MPI distribution of a population: `mpirun -np 2` of a short run gives the same generations,
 // bit for bit, as one process with the same seed (evolution/communicator.h).
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +10,7 @@
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/evolution/communicator.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/penna/penna.h"
 
 namespace neuromod::systems::penna {

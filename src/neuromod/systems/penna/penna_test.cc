@@ -1,7 +1,6 @@
 #include "neuromod/systems/penna/penna.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <sstream>
 
@@ -9,6 +8,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/envs/ctgraph/ctgraph.h"
 #include "neuromod/envs/tmaze/tmaze.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::systems::penna {
 namespace {

@@ -1,8 +1,7 @@
 #include "neuromod/systems/metarl/cavia/autograd_objective.h"
 
-#include <torch/torch.h>
-
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::metarl {
 namespace {

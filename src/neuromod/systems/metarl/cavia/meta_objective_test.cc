@@ -6,13 +6,13 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
 #include <string>
 
 #include "neuromod/core/config_io.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/conjugate_gradient.h"
 #include "neuromod/systems/metarl/cavia/autograd_objective.h"
 #include "neuromod/systems/metarl/cavia/meta_trainer.h"

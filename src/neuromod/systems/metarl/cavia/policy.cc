@@ -1,10 +1,11 @@
 #include "neuromod/systems/metarl/cavia/policy.h"
 
-#include <torch/torch.h>
+#include <torch/nn/functional.h>
 
 #include <cstring>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/nm_linear.h"
 
 namespace neuromod::metarl {

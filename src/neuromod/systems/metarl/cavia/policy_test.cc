@@ -2,11 +2,11 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/engine/mlp_layout.h"
 
 namespace neuromod::metarl {

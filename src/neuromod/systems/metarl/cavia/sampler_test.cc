@@ -3,7 +3,6 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
 #include <set>
@@ -13,6 +12,7 @@
 #include "neuromod/env/registry.h"
 #include "neuromod/envs/ctgraph/ctgraph.h"
 #include "neuromod/envs/nav2d/nav2d.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/cavia/engine_policy.h"
 #include "neuromod/systems/metarl/cavia/meta_tester.h"
 #include "neuromod/systems/metarl/cavia/meta_trainer.h"

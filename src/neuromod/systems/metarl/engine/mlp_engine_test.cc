@@ -5,11 +5,11 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <string>
 #include <vector>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/cavia/policy.h"
 #include "neuromod/systems/metarl/engine/policy_head.h"
 

@@ -1,7 +1,5 @@
 #include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 
-#include <torch/torch.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -9,6 +7,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::metarl {
 namespace {

@@ -10,9 +10,9 @@
 // One intra-op thread (a run uses one thread per seed).
 #include <ATen/CPUGeneratorImpl.h>
 #include <benchmark/benchmark.h>
-#include <torch/torch.h>
 
 #include "neuromod/nn/blas.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 #include "neuromod/rl/sac/replay_buffer.h"
 #include "neuromod/systems/metarl/pearl/pearl_learner.h"

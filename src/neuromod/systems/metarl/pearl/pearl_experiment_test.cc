@@ -5,7 +5,7 @@
 #include "neuromod/systems/metarl/pearl/pearl_experiment.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/cuda.h>
 
 #include <algorithm>
 #include <atomic>
@@ -16,6 +16,7 @@
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/pearl/pearl_run.h"
 
 namespace neuromod::metarl {

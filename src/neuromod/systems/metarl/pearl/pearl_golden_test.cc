@@ -12,7 +12,6 @@
 // Relative error ≤ 1e-4 (vectors: max |Δ| / max |reference|), with the learner in float64 (the
 // fixture's precision: the comparison is of algorithms) and in float32 (the production path).
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "neuromod/core/config.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/sac/sac_losses.h"
 #include "neuromod/systems/metarl/pearl/pearl_learner.h"
 #include "neuromod/systems/metarl/pearl/pearl_posterior.h"

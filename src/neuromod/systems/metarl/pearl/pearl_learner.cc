@@ -1,9 +1,9 @@
 #include "neuromod/systems/metarl/pearl/pearl_learner.h"
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
 
 #include "neuromod/core/rng.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/sac/sac_losses.h"
 
 namespace neuromod::metarl {

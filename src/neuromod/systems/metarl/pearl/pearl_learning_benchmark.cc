@@ -4,8 +4,8 @@
 // return after two exploration trajectories, averaged over the 40 goals) before and after
 // training. Run with --benchmark_filter=PearlPointRobotLearning; one repetition.
 #include <benchmark/benchmark.h>
-#include <torch/torch.h>
 
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 #include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 

@@ -1,6 +1,6 @@
 #include "neuromod/systems/metarl/pearl/pearl_posterior.h"
 
-#include <torch/torch.h>
+#include "neuromod/nn/libtorch.h"
 
 namespace neuromod::metarl {
 

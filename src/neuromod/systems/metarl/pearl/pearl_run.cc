@@ -1,7 +1,5 @@
 #include "neuromod/systems/metarl/pearl/pearl_run.h"
 
-#include <torch/torch.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -16,6 +14,7 @@
 #include "neuromod/experiment/run_checkpoint.h"
 #include "neuromod/experiment/run_directory.h"
 #include "neuromod/experiment/run_summary.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 
 namespace neuromod::metarl {

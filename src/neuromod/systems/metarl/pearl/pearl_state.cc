@@ -1,7 +1,6 @@
 // Checkpointing of PEARL's learner and algorithm state (pearl_learner.h, pearl_algorithm.h): the
 // networks, the Adam moments, both generators, the replay and encoder buffers and the counters,
 // so that a run restored from them continues bit for bit.
-#include <torch/torch.h>
 
 #include <cstring>
 #include <fstream>
@@ -9,6 +8,7 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/nn/checked_load.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 #include "neuromod/systems/metarl/pearl/pearl_learner.h"
 

@@ -2,12 +2,12 @@
 // target update, determinism, and a miniature meta-training run on point-robot.
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include <cmath>
 
 #include "neuromod/core/error.h"
 #include "neuromod/env/registry.h"
+#include "neuromod/nn/libtorch.h"
 #include "neuromod/systems/metarl/pearl/pearl_algorithm.h"
 #include "neuromod/systems/metarl/pearl/pearl_posterior.h"
 
