@@ -55,7 +55,9 @@ function(neuromod_skip_pch_unless_torch)
   foreach(src IN LISTS ARGN)
     neuromod_needs_torch("${src}" _torch)
     if(NOT _torch)
-      set_property(SOURCE "${src}" APPEND PROPERTY SKIP_PRECOMPILE_HEADERS ON)
+      # ... and alone: a unity batch would compile them with the PCH.
+      set_source_files_properties("${src}" PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+                                                      SKIP_UNITY_BUILD_INCLUSION ON)
     endif()
   endforeach()
 endfunction()

@@ -1,5 +1,5 @@
-# Two libraries, so that LibTorch's heavy headers (and their precompiled header) are only seen
-# by the folders that need them, and torch-free users can link neuromod_core alone.
+#Two libraries, so that LibTorch's heavy headers (and their precompiled header) are only seen
+#by the folders that need them, and torch - free users can link neuromod_core alone.
 set(NEUROMOD_TORCH_DIRS nn rl agents systems)
 
 file(GLOB_RECURSE _all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/*.cc)
@@ -62,16 +62,25 @@ target_precompile_headers(neuromod PRIVATE
 # Sources of these folders that do not use LibTorch (configs, reports, run plumbing) compile
 # without it: the PCH alone costs ≈ 9 s of compiler time per unit (cmake/NeuromodTorchScan.cmake).
 neuromod_skip_pch_unless_torch(${_torch_sources})
+# Unity build of the torch layer: its torch units compile in batches of 8, so that each batch pays
+# the PCH's fixed cost (≈ 6 s) and the shared template instantiations once instead of per file
+# (issue 21 §4). Turn it off while editing these folders (-DNEUROMOD_UNITY_BUILD=OFF): a change
+# then recompiles one file instead of its batch.
+option(NEUROMOD_UNITY_BUILD "Compile the torch layer's sources in batches (faster first build)" ON)
+if(NEUROMOD_UNITY_BUILD)
+  set_target_properties(neuromod PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 set_target_properties(neuromod PROPERTIES VERSION ${PROJECT_VERSION}
                                           SOVERSION ${PROJECT_VERSION_MAJOR})
 neuromod_target_options(neuromod)
 # nn/small_matmul's AVX2 + FMA kernels (dispatched at run time; torch-free, so no PCH).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/small_matmul_avx2.cc
-                            PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma" SKIP_PRECOMPILE_HEADERS ON)
+                            PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma" SKIP_PRECOMPILE_HEADERS ON
+                                       SKIP_UNITY_BUILD_INCLUSION ON)
 # ... and its AVX-512 forward.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/small_matmul_avx512.cc
                             PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mfma"
-                                       SKIP_PRECOMPILE_HEADERS ON)
+                                       SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
 
 file(GLOB_RECURSE _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/*.cc)
 list(FILTER _cli_sources EXCLUDE REGEX "_(test|benchmark)\\.cc$")

@@ -35,7 +35,7 @@ Json WithoutContinuousSection(const Json& config) {
 }
 
 namespace {
-std::string CheckpointPath(const std::string& dir) { return dir + "/agent.pt"; }
+std::string GaussianCheckpointPath(const std::string& dir) { return dir + "/agent.pt"; }
 }  // namespace
 
 GaussianPpoAgent::GaussianPpoAgent(const GaussianAgentSetup& setup,
@@ -201,11 +201,11 @@ void GaussianPpoAgent::Save(const std::string& dir) const {
     archive.write(k + "returns", s.returns, true);
     archive.write(k + "advantages", s.advantages, true);
   }
-  archive.save_to(CheckpointPath(dir));
+  archive.save_to(GaussianCheckpointPath(dir));
 }
 
 void GaussianPpoAgent::Load(const std::string& dir) {
-  const std::string file = CheckpointPath(dir);
+  const std::string file = GaussianCheckpointPath(dir);
   const std::string what = "checkpoint " + file;
   try {
     torch::serialize::InputArchive archive;

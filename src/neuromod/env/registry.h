@@ -79,7 +79,7 @@ struct EnvironmentRegistrar {
 #define NEUROMOD_REGISTER_ENVIRONMENT(type_expr)                                       \
   namespace {                                                                          \
   const ::neuromod::env::EnvironmentRegistrar NEUROMOD_CONCAT(neuromod_env_registrar_, \
-                                                              __LINE__)(type_expr);    \
+                                                              __COUNTER__)(type_expr); \
   }
 
 #endif  // NEUROMOD_ENV_REGISTRY_H_

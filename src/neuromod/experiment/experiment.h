@@ -129,12 +129,12 @@ struct ExperimentRegistrar {
 #define NEUROMOD_REGISTER_EXPERIMENT_KIND(kind_expr)                     \
   namespace {                                                            \
   const ::neuromod::experiment::ExperimentKindRegistrar NEUROMOD_CONCAT( \
-      neuromod_experiment_kind_registrar_, __LINE__)(kind_expr);         \
+      neuromod_experiment_kind_registrar_, __COUNTER__)(kind_expr);      \
   }
 #define NEUROMOD_REGISTER_EXPERIMENT(type_expr)                      \
   namespace {                                                        \
   const ::neuromod::experiment::ExperimentRegistrar NEUROMOD_CONCAT( \
-      neuromod_experiment_registrar_, __LINE__)(type_expr);          \
+      neuromod_experiment_registrar_, __COUNTER__)(type_expr);       \
   }
 
 #endif  // NEUROMOD_EXPERIMENT_EXPERIMENT_H_

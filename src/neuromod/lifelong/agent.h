@@ -124,7 +124,7 @@ struct MethodRegistrar {
 #define NEUROMOD_REGISTER_METHOD(type_expr)                                               \
   namespace {                                                                             \
   const ::neuromod::lifelong::MethodRegistrar NEUROMOD_CONCAT(neuromod_method_registrar_, \
-                                                              __LINE__)(type_expr);       \
+                                                              __COUNTER__)(type_expr);    \
   }
 
 #endif  // NEUROMOD_LIFELONG_AGENT_H_

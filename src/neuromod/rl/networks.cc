@@ -20,14 +20,15 @@ void OrthogonalInit(torch::Tensor& weight, double gain, at::Generator generator)
   weight.mul_(gain);
 }
 
-namespace {
-torch::nn::Linear MakeLinear(int64_t in, int64_t out, double scale, at::Generator& gen) {
+torch::nn::Linear OrthogonalLinear(int64_t in, int64_t out, double gain, at::Generator& gen) {
   torch::nn::Linear layer(torch::nn::LinearOptions(in, out));
-  OrthogonalInit(layer->weight, scale, gen);
+  OrthogonalInit(layer->weight, gain, gen);
   torch::NoGradGuard no_grad;
   layer->bias.zero_();
   return layer;
 }
+
+namespace {
 std::string HeadName(const char* base, int head, int num_heads) {
   std::string name(base);
   if (num_heads > 1) {
@@ -47,16 +48,16 @@ CategoricalActorCriticNetImpl::CategoricalActorCriticNetImpl(const ActorCriticNe
   for (size_t i = 0; i < options.hidden_sizes().size(); ++i) {
     const int64_t out = options.hidden_sizes()[i];
     trunk_.push_back(
-        register_module("trunk_" + std::to_string(i), MakeLinear(in, out, 1.0, generator)));
+        register_module("trunk_" + std::to_string(i), OrthogonalLinear(in, out, 1.0, generator)));
     in = out;
   }
   for (int h = 0; h < options.num_heads(); ++h) {
     actor_heads_.push_back(register_module(
         HeadName("actor", h, options.num_heads()),
-        MakeLinear(in, options.num_actions(), options.head_init_scale(), generator)));
+        OrthogonalLinear(in, options.num_actions(), options.head_init_scale(), generator)));
     value_heads_.push_back(
         register_module(HeadName("value", h, options.num_heads()),
-                        MakeLinear(in, 1, options.head_init_scale(), generator)));
+                        OrthogonalLinear(in, 1, options.head_init_scale(), generator)));
   }
   auto fused = [this](const torch::nn::Linear& layer) {
     fused_layers_.push_back(std::make_unique<nn::DenseFusedLayer>(layer->weight, layer->bias));

@@ -28,6 +28,10 @@ namespace neuromod::rl {
 // Gaussian (transposed when rows < cols), column signs fixed by sign(diag R), times `gain`.
 void OrthogonalInit(torch::Tensor& weight, double gain, at::Generator generator);
 
+// A Linear layer with OrthogonalInit weights of `gain` and zero bias (the PPO reference's
+// layer_init).
+torch::nn::Linear OrthogonalLinear(int64_t in, int64_t out, double gain, at::Generator& gen);
+
 struct ActorCriticNetOptions {
   ActorCriticNetOptions(int64_t input_dim, int64_t num_actions)
       : input_dim_(input_dim), num_actions_(num_actions) {}

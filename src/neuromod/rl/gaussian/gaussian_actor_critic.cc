@@ -31,13 +31,6 @@ torch::Tensor Activate(const torch::Tensor& x, Activation activation) {
 }
 
 namespace {
-torch::nn::Linear MakeLinear(int64_t in, int64_t out, double scale, at::Generator& gen) {
-  torch::nn::Linear layer(torch::nn::LinearOptions(in, out));
-  OrthogonalInit(layer->weight, scale, gen);
-  torch::NoGradGuard no_grad;
-  layer->bias.zero_();
-  return layer;
-}
 std::string Indexed(const std::string& base, int i, int n) {
   return n > 1 ? base + "_" + std::to_string(i) : base;
 }
@@ -55,7 +48,7 @@ GaussianMlpActorCriticImpl::GaussianMlpActorCriticImpl(const GaussianNetOptions&
     for (size_t i = 0; i < options.hidden_sizes().size(); ++i) {
       const int64_t out = options.hidden_sizes()[i];
       body->push_back(
-          register_module(name + std::to_string(i), MakeLinear(in, out, 1.0, generator)));
+          register_module(name + std::to_string(i), OrthogonalLinear(in, out, 1.0, generator)));
       in = out;
     }
   }
@@ -63,13 +56,13 @@ GaussianMlpActorCriticImpl::GaussianMlpActorCriticImpl(const GaussianNetOptions&
   const int n = options.num_heads();
   const double s = options.head_init_scale();
   for (int h = 0; h < n; ++h) {
-    mean_heads_.push_back(register_module(Indexed("mean", h, n),
-                                          MakeLinear(feature, options.action_dim(), s, generator)));
+    mean_heads_.push_back(register_module(
+        Indexed("mean", h, n), OrthogonalLinear(feature, options.action_dim(), s, generator)));
     value_heads_.push_back(
-        register_module(Indexed("value", h, n), MakeLinear(feature, 1, s, generator)));
+        register_module(Indexed("value", h, n), OrthogonalLinear(feature, 1, s, generator)));
     if (options.log_std() == LogStdKind::kHead) {
       log_std_heads_.push_back(register_module(
-          Indexed("log_std", h, n), MakeLinear(feature, options.action_dim(), s, generator)));
+          Indexed("log_std", h, n), OrthogonalLinear(feature, options.action_dim(), s, generator)));
     } else {
       log_std_params_.push_back(
           register_parameter(Indexed("log_std", h, n), torch::zeros({1, options.action_dim()})));

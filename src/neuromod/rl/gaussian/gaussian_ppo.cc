@@ -9,17 +9,14 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/nn/checked_load.h"
 #include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/gaussian/diagonal_gaussian.h"
 
 namespace neuromod::rl {
 
-namespace {
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-}  // namespace
+namespace {}  // namespace
 
 const Schema<GaussianOptions>& GaussianSchema() {
   using O = GaussianOptions;
@@ -239,10 +236,10 @@ void GaussianPpo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationSt
     log_probs_[t].copy_(GaussianLogProb(out.mean, out.log_std, a));
     values_[t].copy_(out.value);
     Clip(actions_[t].data_ptr<float>(), workers, clipped.data());
-    seconds_inference += Seconds(start);
+    seconds_inference += SecondsSince(start);
     start = std::chrono::steady_clock::now();
     envs.StepContinuous(clipped);
-    seconds_env += Seconds(start);
+    seconds_env += SecondsSince(start);
     start = std::chrono::steady_clock::now();
     const auto r = envs.rewards();
     const auto term = envs.terminated();
@@ -269,13 +266,13 @@ void GaussianPpo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationSt
       }
     }
     EncodeRows(envs.observations(), workers, label, true, states + (t + 1) * workers * width);
-    seconds_inference += Seconds(start);
+    seconds_inference += SecondsSince(start);
   }
   const auto start = std::chrono::steady_clock::now();
   const torch::Tensor last =
       torch::from_blob(states + steps * workers * width, {workers, width}, torch::kFloat);
   values_[steps].copy_(network_->Forward(last).value);
-  seconds_inference += Seconds(start);
+  seconds_inference += SecondsSince(start);
   const auto now = envs.observations();
   carried_obs_.assign(now.begin(), now.end());
   carried_label_ = label;
@@ -387,7 +384,7 @@ void GaussianPpo::Update(const GaussianSamples& samples, const Penalty& penalty,
   stats.entropy = sum_entropy / n;
   stats.penalty = sum_penalty / n;
   stats.grad_norm = sum_norm / n;
-  stats.seconds_update += Seconds(start);
+  stats.seconds_update += SecondsSince(start);
 }
 
 void GaussianPpo::Act(std::span<const std::byte> observations, int batch, int label, bool mean,

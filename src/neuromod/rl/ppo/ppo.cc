@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/advantages.h"
 
@@ -45,9 +46,6 @@ int64_t SampleCategorical(const float* logits, int64_t num_actions, float u, dou
   return chosen;
 }
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 }  // namespace
 
 const Schema<PpoOptions>& PpoSchema() {
@@ -386,7 +384,7 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& sta
     const int64_t num_actions = InferenceForward(row, workers);
     if (t == steps) {  // V(s_T) for bootstrapping
       std::memcpy(values + steps * workers, values_.data(), sizeof(float) * workers);
-      seconds_inference += Seconds(start);
+      seconds_inference += SecondsSince(start);
       break;
     }
     const torch::Tensor u = torch::rand({workers}, generator_);
@@ -400,7 +398,7 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& sta
       log_probs[t * workers + w] = static_cast<float>(log_prob);
       values[t * workers + w] = values_[static_cast<size_t>(w)];
     }
-    seconds_inference += Seconds(start);
+    seconds_inference += SecondsSince(start);
     start = std::chrono::steady_clock::now();
     envs.Step(action_buffer_);
     const auto r = envs.rewards();
@@ -417,7 +415,7 @@ void Ppo::CollectRollout(env::VectorEnv& envs, int label, PpoIterationStats& sta
         truncated += trunc[static_cast<size_t>(w)] && !term[static_cast<size_t>(w)];
       }
     }
-    seconds_env += Seconds(start);
+    seconds_env += SecondsSince(start);
     if (truncated > 0) BootstrapTruncated(envs, label, truncation + t * workers);
   }
   stats.env_steps += steps * workers;
@@ -546,7 +544,7 @@ void Ppo::Update(const PpoSamples& samples, const Penalty& penalty, PpoIteration
   stats.entropy = sum_entropy / n;
   stats.penalty = sum_penalty / n;
   stats.grad_norm = sum_norm / n;
-  stats.seconds_update += Seconds(start);
+  stats.seconds_update += SecondsSince(start);
 }
 
 void Ppo::ActGreedy(std::span<const std::byte> observations, int batch, int label,

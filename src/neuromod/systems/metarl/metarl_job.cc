@@ -9,6 +9,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/evolution/communicator.h"
 #include "neuromod/experiment/interrupt.h"
 #include "neuromod/experiment/run_checkpoint.h"
@@ -22,10 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using experiment::RunStatus;
-
-double Since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 class MetaRlJob {
  public:
@@ -142,7 +139,7 @@ class MetaRlJob {
         {"best_return", s.best_iteration >= 0 ? Json(s.best_return) : Json(nullptr)},
         {"env_steps", env_steps_},
         {"test_env_steps", test_env_steps_},
-        {"wall_seconds", previous_wall_ + Since(start_)},
+        {"wall_seconds", previous_wall_ + SecondsSince(start_)},
         {"seconds", {seconds_sampling_, seconds_update_, seconds_meta_test_}}};
     checkpoint_.Save(state, [&](const std::string& staging) {
       WriteParameters(staging + "/theta.bin", s.theta);
@@ -202,7 +199,7 @@ class MetaRlJob {
     const auto t0 = Clock::now();
     MetaTestResult r = run_.MetaTest(theta, FinalTestSeed(spec_.seed));
     test_env_steps_ += r.env_steps;
-    seconds_meta_test_ += Since(t0);
+    seconds_meta_test_ += SecondsSince(t0);
     return r;
   }
 
@@ -219,7 +216,7 @@ class MetaRlJob {
     const auto t0 = Clock::now();
     const RepresentationSimilarity analysis =
         run_.Analyse(s.theta, DeriveSeed(spec_.seed, kAnalysisStream));
-    seconds_meta_test_ += Since(t0);
+    seconds_meta_test_ += SecondsSince(t0);
     Json analysis_json = analysis.ToJson();
     analysis_json["policy"] = policy_name_;
     analysis_json["seed"] = spec_.seed;
@@ -231,7 +228,7 @@ class MetaRlJob {
     base.experiment = spec_.experiment;
     base.method = policy_name_;
     base.seed = spec_.seed;
-    base.wall_seconds = previous_wall_ + Since(start_);
+    base.wall_seconds = previous_wall_ + SecondsSince(start_);
     base.env_steps = env_steps_;
     base.reports_forward_transfer = false;
     base.timing.seconds_inference = seconds_sampling_;

@@ -6,15 +6,12 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/systems/metarl/cavia/policy.h"
 
 namespace neuromod::metarl {
 namespace {
-
-double Since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 MlpSpec ResolveSpec(const MetaRlConfig& config, PolicyKind kind, const EnvironmentFactory& make) {
   const auto probe = make();
@@ -72,7 +69,7 @@ void MetaRlRun::Train(int64_t until, const MetaRlCallbacks& callbacks) {
     }
     state_.theta.assign(theta.begin(), theta.end());
     state_.next_iteration = it + 1;
-    if (callbacks.iteration) callbacks.iteration(stats, Since(start));
+    if (callbacks.iteration) callbacks.iteration(stats, SecondsSince(start));
     if (it % config_.test_every == 0) {
       start = std::chrono::steady_clock::now();
       const MetaTestResult r = MetaTest(state_.theta, IterationSeed(seed_, kMetaTestStream, it));
@@ -82,7 +79,7 @@ void MetaRlRun::Train(int64_t until, const MetaRlCallbacks& callbacks) {
         state_.best_iteration = it;
         state_.best_theta = state_.theta;
       }
-      if (callbacks.meta_test) callbacks.meta_test(it, r, Since(start));
+      if (callbacks.meta_test) callbacks.meta_test(it, r, SecondsSince(start));
     }
     const bool boundary = (it + 1) % config_.checkpoint_interval == 0 || it + 1 == until;
     if (boundary && callbacks.checkpoint) callbacks.checkpoint(state_);

@@ -12,12 +12,12 @@
 namespace neuromod::systems::penna {
 namespace {
 
-std::string ConfigRootOf(const Json& tree) {
+std::string CompareConfigRootOf(const Json& tree) {
   return tree.is_object() && tree.contains("_config_root") ? tree["_config_root"].get<std::string>()
                                                            : ".";
 }
 
-experiment::RunResults Run(const Json& resolved, const experiment::RunRequest& request) {
+experiment::RunResults RunCompare(const Json& resolved, const experiment::RunRequest& request) {
   const PennaCompare c = ParsePennaCompare(resolved);
   evolution::Communicator& comm = evolution::WorldCommunicator();
   const int64_t ready = 1;
@@ -62,9 +62,9 @@ NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
     "penna-compare",
     "PENN-A against MAML, CAVIA and RL² on the same CT-graph trials (Chapter 3, Figs. 3.4-3.5)",
     {},
-    [](const Json& config) { return ResolvePennaCompare(config, ConfigRootOf(config)); },
+    [](const Json& config) { return ResolvePennaCompare(config, CompareConfigRootOf(config)); },
     [](const Json& resolved) { return resolved.at("methods").get<std::vector<std::string>>(); },
-    Run,
+    RunCompare,
     ReportPennaCompare,
     [] {
       return std::vector<experiment::ExperimentKind::CatalogEntry>{

@@ -4,15 +4,10 @@
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/core/timing.h"
 
 namespace neuromod::metarl {
-namespace {
-
-double Since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 uint64_t IterationSeed(uint64_t seed, uint64_t stream, int64_t iteration) {
   return DeriveSeed(DeriveSeed(seed, stream), static_cast<uint64_t>(iteration));
@@ -67,7 +62,7 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
   policy_.SetContexts(contexts_);
   sampler_.Sample(policy_, options_.meta_batch, reset_seed, env::ActMode::kSample, rollouts_);
   for (size_t i = 0; i < n; ++i) std::swap(tasks_[i].pre, rollouts_[i]);
-  stats.sampling_seconds += Since(start);
+  stats.sampling_seconds += SecondsSince(start);
   // Baselines, advantages, inner steps.
   const double b = static_cast<double>(options_.batch);
   stats.inner_loss = 0.0;
@@ -80,14 +75,14 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
     PackRows(t.pre, t.pre_advantages, -1.0 / b, 0.0, t.pre_rows, options_.dedup);
     stats.pre_rows += t.pre_rows.rows;
     stats.pre_steps += t.pre_rows.steps;
-    stats.baseline_seconds += Since(start);
+    stats.baseline_seconds += SecondsSince(start);
     start = std::chrono::steady_clock::now();
     t.context.assign(static_cast<size_t>(ctx), 0.0f);
     t.inner_loss = InnerStep(engine_, head_, theta_.data(), t.context.data(), t.pre_rows,
                              options_.objective.algorithm, options_.objective.fast_lr, t.pre_act,
                              t.adapted, inner_);
     stats.inner_loss += t.inner_loss / static_cast<double>(n);
-    stats.inner_seconds += Since(start);
+    stats.inner_seconds += SecondsSince(start);
   }
   // Post-update trajectories with the adapted contexts (CAVIA) or parameters (MAML).
   start = std::chrono::steady_clock::now();
@@ -104,7 +99,7 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
   }
   sampler_.Sample(policy_, options_.meta_batch, reset_seed + 1, env::ActMode::kSample, rollouts_);
   for (size_t i = 0; i < n; ++i) std::swap(tasks_[i].post, rollouts_[i]);
-  stats.sampling_seconds += Since(start);
+  stats.sampling_seconds += SecondsSince(start);
   start = std::chrono::steady_clock::now();
   const double a = head_.gaussian() ? static_cast<double>(layout_.out_dim()) : 1.0;
   for (size_t i = 0; i < n; ++i) {
@@ -115,7 +110,7 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
     stats.post_rows += t.post_rows.rows;
     stats.post_steps += t.post_rows.steps;
   }
-  stats.baseline_seconds += Since(start);
+  stats.baseline_seconds += SecondsSince(start);
   double pre = 0.0, post = 0.0;
   int64_t steps = 0;
   for (const auto& t : tasks_) {

@@ -6,6 +6,7 @@
 #include <ctime>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/nn/libtorch.h"
 
@@ -18,10 +19,6 @@ using Clock = std::chrono::steady_clock;
 std::vector<double> TensorValues(const torch::Tensor& t) {
   const torch::Tensor c = t.detach().to(torch::kCPU, torch::kDouble).contiguous();
   return {c.data_ptr<double>(), c.data_ptr<double>() + c.numel()};
-}
-
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 double ThreadCpuSeconds() {
@@ -255,13 +252,13 @@ PearlIterationStats PearlAlgorithm::RunIteration() {
     }
   }
   stats.env_steps = total_env_steps_ - before;
-  stats.seconds_sample = Since(t0);
+  stats.seconds_sample = SecondsSince(t0);
   const double c1 = ThreadCpuSeconds();
   stats.cpu_seconds_sample = c1 - c0;
   const auto t1 = Clock::now();
   for (int64_t s = 0; s < options_.num_train_steps_per_itr; ++s) stats.last_losses = TrainStep();
   stats.train_steps = options_.num_train_steps_per_itr;
-  stats.seconds_train = Since(t1);
+  stats.seconds_train = SecondsSince(t1);
   stats.cpu_seconds_train = ThreadCpuSeconds() - c1;
   ++iteration_;
   return stats;

@@ -10,6 +10,7 @@
 #include "neuromod/core/config_io.h"
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/experiment/interrupt.h"
 #include "neuromod/experiment/run_checkpoint.h"
 #include "neuromod/experiment/run_directory.h"
@@ -24,11 +25,7 @@ using Clock = std::chrono::steady_clock;
 using experiment::RunStatus;
 using internal::Concat;
 
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string Number(double v) {
+std::string Number10(double v) {
   std::ostringstream s;
   s << std::setprecision(10) << v;
   return s.str();
@@ -131,7 +128,7 @@ class PearlRun {
       if (done % x_.eval_every == 0 || done == x_.iterations) {
         const auto t0 = Clock::now();
         const double r = algorithm_->EvaluateTasks(algorithm_->eval_tasks());
-        seconds_eval = Since(t0);
+        seconds_eval = SecondsSince(t0);
         if (!std::isfinite(r)) return Fail("the test-task return is NaN/Inf", done);
         eval_rows_.push_back({stats.iteration, algorithm_->total_env_steps(), r});
       }
@@ -175,19 +172,20 @@ class PearlRun {
              "z_variance\n";
     for (const auto& r : train_rows_) {
       train << r.iteration << ',' << r.env_steps << ',' << r.train_steps << ','
-            << Number(r.losses.qf_loss) << ',' << Number(r.losses.vf_loss) << ','
-            << Number(r.losses.policy_loss) << ',' << Number(r.losses.kl_div) << ','
-            << Number(r.losses.z_mean_abs) << ',' << Number(r.losses.z_variance) << '\n';
+            << Number10(r.losses.qf_loss) << ',' << Number10(r.losses.vf_loss) << ','
+            << Number10(r.losses.policy_loss) << ',' << Number10(r.losses.kl_div) << ','
+            << Number10(r.losses.z_mean_abs) << ',' << Number10(r.losses.z_variance) << '\n';
     }
     eval << "iteration,env_steps,test_return\n";
     for (const auto& r : eval_rows_) {
-      eval << r.iteration << ',' << r.env_steps << ',' << Number(r.test_return) << '\n';
+      eval << r.iteration << ',' << r.env_steps << ',' << Number10(r.test_return) << '\n';
     }
     timing << "iteration,seconds_sample,seconds_train,seconds_eval,cpu_seconds_sample,"
               "cpu_seconds_train\n";
     for (const auto& r : timing_rows_) {
-      timing << r.iteration << ',' << Number(r.sample) << ',' << Number(r.train) << ','
-             << Number(r.eval) << ',' << Number(r.cpu_sample) << ',' << Number(r.cpu_train) << '\n';
+      timing << r.iteration << ',' << Number10(r.sample) << ',' << Number10(r.train) << ','
+             << Number10(r.eval) << ',' << Number10(r.cpu_sample) << ',' << Number10(r.cpu_train)
+             << '\n';
     }
     WriteFileAtomic(spec_.dir + "/train.csv", train.str());
     WriteFileAtomic(spec_.dir + "/eval.csv", eval.str());
@@ -198,7 +196,7 @@ class PearlRun {
     Json state = algorithm_->CounterState();
     state["policy"] = spec_.policy;
     state["seed"] = spec_.seed;
-    state["wall_seconds"] = previous_wall_ + Since(start_);
+    state["wall_seconds"] = previous_wall_ + SecondsSince(start_);
     state["train_rows"] = RowsJson(train_rows_);
     state["eval_rows"] = RowsJson(eval_rows_);
     state["timing_rows"] = RowsJson(timing_rows_);
@@ -260,10 +258,10 @@ class PearlRun {
     csv << '\n';
     for (size_t k = 0; k < meta.tasks.size(); ++k) {
       csv << meta.tasks[k];
-      for (double v : meta.task_parameters[k]) csv << ',' << Number(v);
-      if (oracle) csv << ',' << Number(meta.oracle_return[k]);
-      for (double v : meta.posterior_mean[k]) csv << ',' << Number(v);
-      for (double v : meta.posterior_variance[k]) csv << ',' << Number(v);
+      for (double v : meta.task_parameters[k]) csv << ',' << Number10(v);
+      if (oracle) csv << ',' << Number10(meta.oracle_return[k]);
+      for (double v : meta.posterior_mean[k]) csv << ',' << Number10(v);
+      for (double v : meta.posterior_variance[k]) csv << ',' << Number10(v);
       csv << '\n';
     }
     return csv.str();
@@ -273,7 +271,7 @@ class PearlRun {
     const auto t0 = Clock::now();
     const PearlMetaTestResult meta =
         algorithm_->MetaTest(algorithm_->eval_tasks(), x_.meta_test_trajectories);
-    const double seconds_meta_test = Since(t0);
+    const double seconds_meta_test = SecondsSince(t0);
     std::ostringstream csv;
     csv << "task,trajectory,return\n";
     for (size_t k = 0; k < meta.tasks.size(); ++k) {
@@ -281,7 +279,7 @@ class PearlRun {
         if (!std::isfinite(meta.returns[k][n])) {
           return Fail("a meta-test return is NaN/Inf", algorithm_->iteration());
         }
-        csv << meta.tasks[k] << ',' << n << ',' << Number(meta.returns[k][n]) << '\n';
+        csv << meta.tasks[k] << ',' << n << ',' << Number10(meta.returns[k][n]) << '\n';
       }
     }
     WriteFileAtomic(spec_.dir + "/meta_test.csv", csv.str());
@@ -291,7 +289,7 @@ class PearlRun {
     s.experiment = x_.experiment;
     s.method = spec_.policy;
     s.seed = spec_.seed;
-    s.wall_seconds = previous_wall_ + Since(start_);
+    s.wall_seconds = previous_wall_ + SecondsSince(start_);
     s.env_steps = algorithm_->total_env_steps();
     s.reports_forward_transfer = false;
     for (const auto& r : timing_rows_) {
