@@ -56,10 +56,20 @@ if(TARGET ctgraph_images_test)
 endif()
 
 # The installed package works for a user project.
+# A sanitizer build's consumer is instrumented too (the library needs the sanitizer runtime).
+if(NEUROMOD_SANITIZE)
+  list(JOIN _neuromod_sanitize " " _consumer_flags)
+else()
+  set(_consumer_flags "")
+endif()
 add_test(NAME install_consumer_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR}
-                 ${PROJECT_SOURCE_DIR})
+                 ${PROJECT_SOURCE_DIR} "${_consumer_flags}")
 set_tests_properties(install_consumer_test PROPERTIES TIMEOUT 600)
+if(NEUROMOD_SANITIZE)
+  set_tests_properties(install_consumer_test PROPERTIES ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
 
 # Code, configs, docs and tools cite upstream sources and docs/reference/, never paths users do
 # not have (the rule cannot regress).

@@ -236,7 +236,8 @@ TEST(SmallMatmul, PartsReproduceTheWholeBitForBit) {
     // <d, P0> = −4 + (−1·2 + 6·1) = 0 and <d, own> = 10 + (−1·4 + 6·(−1)) = 0.
     const std::vector<float> dy{2, 2}, x{1, 3}, w{0.5f, -1, -0.5f, 1}, own{4, -1, 4, -1},
         prev{2, 1, 2, 1};
-    std::vector<float> grad{1, 1, 1, 1}, sums(2 * 2 * 8), tails(1), d_row(2);
+    // row_tails holds out · (in % 8) floats.
+    std::vector<float> grad{1, 1, 1, 1}, sums(2 * 2 * 8), tails(2 * 2), d_row(2);
     std::vector<double> dots(2);
     for (int64_t o = 0; o < 2; ++o) {
       MaskedWeightGradientRows(dy.data(), x.data(), 1, 2, 2, w.data(), 0.5f, grad.data(),
