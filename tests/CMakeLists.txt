@@ -33,6 +33,8 @@ foreach(src IN LISTS _test_sources)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
   if(NEUROMOD_SANITIZE)
+    # Instrumented code runs several times slower (penna_cli_test took 448 s here under ASan).
+    set_tests_properties(${name} PROPERTIES TIMEOUT 1800)
     # Leak reports would list LibTorch's and the registries' process-lifetime allocations; a
     # sanitizer error fails the test (and the CLI the test runs) with a report on stderr.
     set_tests_properties(${name} PROPERTIES ENVIRONMENT
