@@ -6,6 +6,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/core/spin_team.h"
 #include "neuromod/nn/blas.h"
+#include "neuromod/nn/grad_buffer.h"
 #include "neuromod/nn/kernels.h"
 #include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/masked_layer.h"
@@ -14,13 +15,6 @@
 namespace neuromod::nn {
 
 namespace {
-
-float* MaskedGradPointer(const torch::Tensor& param, const char* what) {
-  const torch::Tensor& grad = param.grad();
-  NEUROMOD_CHECK(grad.defined() && grad.is_contiguous(), "fused masked MLP: ", what,
-                 " has no contiguous gradient buffer (bind the parameters to an optimiser)");
-  return grad.data_ptr<float>();
-}
 
 nn::kernels::MaskFunction MaskFunctionOf(const MaskedLayerOptions& options) {
   if (options.mask_type() == MaskType::kContinuous) return nn::kernels::MaskFunction::kContinuous;
@@ -181,7 +175,7 @@ void FusedMaskedMlp::Layer::AccumulateParameterGradients() {
   const int t = layer.task();
   const int64_t n = out() * in();
   const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
-  float* grad = MaskedGradPointer(own, "the task's scores");
+  float* grad = ContiguousGradPointer(own, "fused masked MLP: ", "the task's scores");
   const float* weight = layer.weight().data_ptr<float>();
   float* d = scratch_.data();  // ∂L/∂W_eff on entry, d = ∂L/∂W_eff ⊙ W after
   if (!combination_) {
@@ -203,7 +197,7 @@ void FusedMaskedMlp::Layer::AccumulateGradients(const float* dy, const float* x,
   MaskedLayer& layer = *layer_;
   const int t = layer.task();
   const torch::Tensor& own = layer.scores()[static_cast<size_t>(t)];
-  float* grad = MaskedGradPointer(own, "the task's scores");
+  float* grad = ContiguousGradPointer(own, "fused masked MLP: ", "the task's scores");
   const float* weight = layer.weight().data_ptr<float>();
   if (!combination_) {
     small_matmul::MaskedWeightGradient(dy, x, batch, out(), in(), weight, 1.0f, grad, nullptr,
@@ -225,7 +219,7 @@ void FusedMaskedMlp::Layer::AccumulateGradients(const float* dy, const float* x,
 void FusedMaskedMlp::Layer::BeginGradients(int members) {
   MaskedLayer& layer = *layer_;
   const torch::Tensor& own = layer.scores()[static_cast<size_t>(layer.task())];
-  rows_grad_ = MaskedGradPointer(own, "the task's scores");
+  rows_grad_ = ContiguousGradPointer(own, "fused masked MLP: ", "the task's scores");
   rows_own_ = own.data_ptr<float>();
   rows_weight_ = layer.weight().data_ptr<float>();
   if (!combination_) return;
@@ -284,7 +278,8 @@ void FusedMaskedMlp::Layer::AccumulateBetaGradient() {
     mean += static_cast<double>(coefficients_[static_cast<size_t>(j)]) *
             static_cast<double>(dots_[static_cast<size_t>(j)]);
   }
-  float* beta_grad = MaskedGradPointer(layer.beta(), "beta") + t * layer.beta().size(1);
+  float* beta_grad =
+      ContiguousGradPointer(layer.beta(), "fused masked MLP: ", "beta") + t * layer.beta().size(1);
   for (int j = 0; j <= t; ++j) {
     beta_grad[j] += static_cast<float>(static_cast<double>(coefficients_[static_cast<size_t>(j)]) *
                                        (static_cast<double>(dots_[static_cast<size_t>(j)]) - mean));

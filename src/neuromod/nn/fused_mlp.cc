@@ -5,6 +5,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/core/spin_team.h"
 #include "neuromod/nn/blas.h"
+#include "neuromod/nn/grad_buffer.h"
 #include "neuromod/nn/kernels.h"
 #include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/small_matmul.h"
@@ -15,13 +16,6 @@ namespace {
 
 void Grow(std::vector<float>& v, int64_t n) {
   if (static_cast<int64_t>(v.size()) < n) v.resize(static_cast<size_t>(n));
-}
-
-float* GradPointer(const torch::Tensor& param, const char* what) {
-  const torch::Tensor& grad = param.grad();
-  NEUROMOD_CHECK(grad.defined() && grad.is_contiguous(), "fused MLP: the ", what,
-                 " has no contiguous gradient buffer (bind the parameters to an optimiser)");
-  return grad.data_ptr<float>();
 }
 
 }  // namespace
@@ -48,7 +42,8 @@ const float* DenseFusedLayer::Bias() {
 }
 
 FusedLayer::GradientTarget DenseFusedLayer::Gradients() {
-  return {GradPointer(weight_, "weight"), /*accumulate=*/true, GradPointer(bias_, "bias")};
+  return {ContiguousGradPointer(weight_, "fused MLP: the ", "weight"), /*accumulate=*/true,
+          ContiguousGradPointer(bias_, "fused MLP: the ", "bias")};
 }
 
 FusedMlp::FusedMlp(std::vector<FusedLayer*> trunk, std::vector<FusedLayer*> heads)

@@ -7,8 +7,6 @@
 #include "neuromod/core/timing.h"
 
 namespace neuromod::metarl {
-namespace {}  // namespace
-
 uint64_t IterationSeed(uint64_t seed, uint64_t stream, int64_t iteration) {
   return DeriveSeed(DeriveSeed(seed, stream), static_cast<uint64_t>(iteration));
 }
