@@ -23,6 +23,7 @@
 
 #include "convert.h"
 #include "neuromod/core/error.h"
+#include "neuromod/core/strings.h"
 #include "neuromod/env/registry.h"
 
 namespace neuromod::python {
@@ -45,17 +46,15 @@ std::vector<std::string> TaskNames() {
   return names;
 }
 
-std::string Joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
-  return out.empty() ? "none" : out;
+std::string NamesOrNone(const std::vector<std::string>& items) {
+  return items.empty() ? "none" : Join(items, ", ");
 }
 
 // The task a config names, checked against the registered tasks (ConfigError otherwise).
 std::string TaskOf(const Json& config) {
   if (config.is_null())
     throw ConfigError("config key 'factory': missing; registered Python tasks: " +
-                      Joined(TaskNames()));
+                      NamesOrNone(TaskNames()));
   if (!config.is_object())
     throw ConfigError("environment 'python': config must be a mapping {factory: NAME}");
   for (const auto& [k, v] : config.items()) {
@@ -64,7 +63,7 @@ std::string TaskOf(const Json& config) {
   }
   if (!config.contains("factory") || !config["factory"].is_string()) {
     throw ConfigError("config key 'factory': expected the name of a Python task; registered: " +
-                      Joined(TaskNames()));
+                      NamesOrNone(TaskNames()));
   }
   const auto name = config["factory"].get<std::string>();
   std::lock_guard<std::mutex> lock(Tasks().mutex);
@@ -72,7 +71,7 @@ std::string TaskOf(const Json& config) {
     std::vector<std::string> names;
     for (const auto& [n, f] : Tasks().factories) names.push_back(n);
     throw ConfigError("config key 'factory': '" + name + "' is not a registered Python task (" +
-                      Joined(names) +
+                      NamesOrNone(names) +
                       "); Python tasks exist while neuromod.lifelong.run (or load_agent with "
                       "tasks=) runs");
   }

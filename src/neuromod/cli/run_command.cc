@@ -59,12 +59,6 @@ std::vector<std::string> ParseMethodList(const std::string& text) {
   return out;
 }
 
-std::string Joined(const std::vector<std::string>& items, const std::string& separator) {
-  std::string out;
-  for (const auto& i : items) out += (out.empty() ? "" : separator) + i;
-  return out;
-}
-
 const char* StatusName(experiment::RunStatus s) {
   switch (s) {
     case experiment::RunStatus::kCompleted:
@@ -122,7 +116,7 @@ void CheckResumedConfig(const std::string& out_dir, const Json& resolved, bool a
   }
   if (!differences.empty() && !allow_change && !eval_only) {
     throw UsageError("--resume: the configuration differs from the one " + out_dir +
-                     " was started with (" + path + ") at: " + Joined(differences, ", ") +
+                     " was started with (" + path + ") at: " + Join(differences, ", ") +
                      "; rerun with the original options, or pass --allow-config-change to "
                      "continue with the new values");
   }
@@ -130,7 +124,7 @@ void CheckResumedConfig(const std::string& out_dir, const Json& resolved, bool a
   const auto network = experiment::NetworkKeyChanges(differences, kind.network_keys);
   if (!network.empty()) {
     throw UsageError(flag + ": the configuration differs from the one " + out_dir +
-                     " was trained with (" + path + ") at: " + Joined(network, ", ") +
+                     " was trained with (" + path + ") at: " + Join(network, ", ") +
                      "; these keys define the networks its checkpoints hold, which only load "
                      "into the network they were trained with — use the original values, or "
                      "train a new run with another --out");
@@ -139,9 +133,9 @@ void CheckResumedConfig(const std::string& out_dir, const Json& resolved, bool a
     const auto finished = FinishedRuns(out_dir);
     if (!finished.empty()) {
       throw UsageError(
-          flag + ": " + Joined(finished, ", ") + " in " + out_dir +
+          flag + ": " + Join(finished, ", ") + " in " + out_dir +
           " finished with the configuration of " + path +
-          "; their results would not follow the new values at: " + Joined(differences, ", ") +
+          "; their results would not follow the new values at: " + Join(differences, ", ") +
           " — resume without the change, or train the new configuration with "
           "another --out (or --force)");
     }
@@ -251,7 +245,7 @@ int RunCommand(const Args& args) {
       for (const auto& k : kind.shortcuts) valid.push_back(k.flag);
       throw UsageError(std::string(s.flag) + " does not apply to '" + target + "', a " + kind.name +
                        " experiment; its shortcuts: " +
-                       (valid.empty() ? "none" : Joined(valid, ", ")) + " (or --set key=value)");
+                       (valid.empty() ? "none" : Join(valid, ", ")) + " (or --set key=value)");
     }
     if (s.integer) {
       tree[it->key] = ParseIntegerOption(*s.text, s.flag, 1, int64_t{1} << 40);
@@ -291,7 +285,7 @@ int RunCommand(const Args& args) {
     throw UsageError("--eval-only does not apply to " + kind.name +
                      " experiments: their evaluation is part of training (the run's "
                      "summary.json); kinds with --eval-only: " +
-                     Joined(supported, ", "));
+                     Join(supported, ", "));
   }
 
   const std::string name = resolved.contains("experiment") && resolved["experiment"].is_string()

@@ -22,6 +22,16 @@ inline std::vector<std::string> Split(std::string_view text, char delimiter) {
   return fields;
 }
 
+// Joins `items` with `separator` between them: {"a", "b"} with ", " gives "a, b"; {} gives "".
+inline std::string Join(const std::vector<std::string>& items, std::string_view separator) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
 }  // namespace neuromod
 
 #endif  // NEUROMOD_CORE_STRINGS_H_

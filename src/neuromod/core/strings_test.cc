@@ -4,6 +4,7 @@
 
 namespace neuromod {
 namespace {
+namespace strings_test {
 
 TEST(Split, KeepsEmptyFields) {
   EXPECT_EQ(Split("a.b.c", '.'), (std::vector<std::string>{"a", "b", "c"}));
@@ -13,5 +14,14 @@ TEST(Split, KeepsEmptyFields) {
   EXPECT_EQ(Split("solo", ','), (std::vector<std::string>{"solo"}));
 }
 
+TEST(Join, PutsTheSeparatorBetweenItemsOnly) {
+  EXPECT_EQ(Join({"a", "b", "c"}, ", "), "a, b, c");
+  EXPECT_EQ(Join({"solo"}, ", "), "solo");
+  EXPECT_EQ(Join({}, ", "), "");
+  EXPECT_EQ(Join({"", ""}, "."), ".");
+  EXPECT_EQ(Join(Split("x.y..z", '.'), "."), "x.y..z");
+}
+
+}  // namespace strings_test
 }  // namespace
 }  // namespace neuromod

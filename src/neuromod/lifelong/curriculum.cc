@@ -7,18 +7,13 @@
 #include <set>
 
 #include "neuromod/core/config_io.h"
+#include "neuromod/core/strings.h"
 #include "neuromod/env/registry.h"
 #include "neuromod/lifelong/agent.h"
 
 namespace neuromod::lifelong {
 
 namespace {
-
-std::string Joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
-  return out;
-}
 
 // `reference:` is optional; when present every figure is a [mean, half-width] pair.
 void ValidateReference(const Json& r, const std::string& key) {
@@ -94,7 +89,7 @@ const Schema<CurriculumOptions>& CurriculumSchema() {
              if (!o.against.empty() && !MethodRegistry::Global().Contains(o.against)) {
                throw ConfigError("config key '" + prefix + "against': value '" + o.against +
                                  "' is not a method; expected one of: " +
-                                 Joined(MethodRegistry::Global().Names()));
+                                 Join(MethodRegistry::Global().Names(), ", "));
              }
              for (auto it = o.method_overrides.begin(); it != o.method_overrides.end(); ++it) {
                MethodRegistry::Global().Get(it.key(), "method");
