@@ -20,10 +20,7 @@ message(STATUS "neuromod Python bindings: Python ${Python3_VERSION}, pybind11 ${
 
 set(_package_dir ${CMAKE_CURRENT_BINARY_DIR}/neuromod)
 file(GLOB _module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
-# `neuromod.run` is the CLI's run flow itself (same options, outputs and run-directory rules).
-set(_cli_sources ${PROJECT_SOURCE_DIR}/src/neuromod/cli/run_command.cc
-                 ${PROJECT_SOURCE_DIR}/src/neuromod/cli/cli_util.cc)
-pybind11_add_module(neuromod_python MODULE NO_EXTRAS ${_module_sources} ${_cli_sources})
+pybind11_add_module(neuromod_python MODULE NO_EXTRAS ${_module_sources})
 set_target_properties(neuromod_python PROPERTIES OUTPUT_NAME _neuromod
                                                  LIBRARY_OUTPUT_DIRECTORY ${_package_dir}
                                                  # The registries are function-local statics of
@@ -32,10 +29,12 @@ set_target_properties(neuromod_python PROPERTIES OUTPUT_NAME _neuromod
                                                  CXX_VISIBILITY_PRESET default
                                                  VISIBILITY_INLINES_HIDDEN OFF)
 target_include_directories(neuromod_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(neuromod_python PRIVATE neuromod CLI11::CLI11 yaml-cpp)
-target_compile_definitions(neuromod_python PRIVATE
-  NEUROMOD_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs"
-  NEUROMOD_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/neuromod/configs")
+# `neuromod.run` is the CLI's run flow itself (same options, outputs and run-directory rules).
+target_link_libraries(neuromod_python PRIVATE neuromod_run_flow neuromod CLI11::CLI11 yaml-cpp)
+# pybind11 costs ≈ 15–20 s of compiler time per unit: the bindings compile in two batches.
+if(NEUROMOD_UNITY_BUILD)
+  set_target_properties(neuromod_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+endif()
 neuromod_target_options(neuromod_python)
 
 # The pure-Python files, copied next to the module (re-copied when they change).

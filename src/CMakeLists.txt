@@ -82,11 +82,26 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/small_matmul
                             PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mfma"
                                        SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
 
+# The run flow (`neuromod run`, cli/run_command.cc and its helpers) is shared by the CLI and the
+# Python module's neuromod.run: compiled once, position-independent for the module.
+set(_run_flow_sources ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/run_command.cc
+                      ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/cli_util.cc)
+add_library(neuromod_run_flow OBJECT ${_run_flow_sources})
+set_target_properties(neuromod_run_flow PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(neuromod_run_flow PUBLIC neuromod CLI11::CLI11 yaml-cpp)
+target_compile_definitions(neuromod_run_flow PRIVATE
+  NEUROMOD_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs"
+  NEUROMOD_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/neuromod/configs")
+neuromod_target_options(neuromod_run_flow)
+
 file(GLOB_RECURSE _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/cli/*.cc)
 list(FILTER _cli_sources EXCLUDE REGEX "_(test|benchmark)\\.cc$")
+list(REMOVE_ITEM _cli_sources ${_run_flow_sources})
 add_executable(neuromod_cli ${_cli_sources})
 set_target_properties(neuromod_cli PROPERTIES OUTPUT_NAME neuromod)
-target_link_libraries(neuromod_cli PRIVATE neuromod CLI11::CLI11 yaml-cpp)
-target_compile_definitions(neuromod_cli PRIVATE NEUROMOD_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs"
-  NEUROMOD_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/neuromod/configs")
+target_link_libraries(neuromod_cli PRIVATE neuromod_run_flow neuromod CLI11::CLI11 yaml-cpp)
+# CLI11 and nlohmann-json cost ≈ 15–20 s of compiler time per unit: the commands compile together.
+if(NEUROMOD_UNITY_BUILD)
+  set_target_properties(neuromod_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 3)
+endif()
 neuromod_target_options(neuromod_cli)

@@ -13,6 +13,7 @@
 #include "testing/cli.h"
 
 namespace {
+namespace cli_hardening_test {
 namespace fs = std::filesystem;
 using neuromod::testing::Cli;
 using neuromod::testing::Json;
@@ -260,4 +261,5 @@ TEST(CliHardening, CtrlCCheckpointsAndTheResumedRunEndsIdentically) {
   fs::remove_all(b);
 }
 
+}  // namespace cli_hardening_test
 }  // namespace

@@ -10,6 +10,7 @@
 #include "testing/cli.h"
 
 namespace {
+namespace cli_hostile_input_test {
 namespace fs = std::filesystem;
 using neuromod::testing::Cli;
 using neuromod::testing::ReadText;
@@ -201,4 +202,5 @@ TEST(CliHostileInput, ReportRefusesRepeatedForeignAndUnknownInput) {
   fs::remove_all(dir);
 }
 
+}  // namespace cli_hostile_input_test
 }  // namespace

@@ -13,6 +13,7 @@
 #include <string>
 
 namespace {
+namespace cli_test {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 using neuromod::testing::Cli;
@@ -245,4 +246,5 @@ TEST(Cli, ShortMg10RunOnTheGridWorlds) {
   fs::remove_all(dir);
 }
 
+}  // namespace cli_test
 }  // namespace

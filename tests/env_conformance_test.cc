@@ -19,6 +19,7 @@
 
 namespace neuromod::env {
 namespace {
+namespace env_conformance_test {
 
 struct Case {
   std::string env_name;
@@ -39,7 +40,7 @@ std::vector<Case> AllCases() {
   return cases;
 }
 
-std::string CaseName(const testing::TestParamInfo<Case>& info) {
+std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
   std::string s = info.param.env_name + "_" + info.param.config_name;
   for (auto& c : s) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -47,7 +48,7 @@ std::string CaseName(const testing::TestParamInfo<Case>& info) {
   return s;
 }
 
-class EnvConformance : public testing::TestWithParam<Case> {
+class EnvConformance : public ::testing::TestWithParam<Case> {
  protected:
   std::unique_ptr<Environment> Make() const {
     return MakeEnvironment(GetParam().env_name, GetParam().config);
@@ -262,7 +263,7 @@ TEST_P(EnvConformance, CheckpointRoundTripContinuesIdentically) {
   EXPECT_TRUE(run(*restored, actions, 400) == expected);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllRegistered, EnvConformance, testing::ValuesIn(AllCases()), CaseName);
+INSTANTIATE_TEST_SUITE_P(AllRegistered, EnvConformance, ::testing::ValuesIn(AllCases()), CaseName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EnvConformance);
 
 TEST(EnvRegistry, UnknownEnvironmentIsAUsageErrorListingTheRegisteredOnes) {
@@ -275,5 +276,6 @@ TEST(EnvRegistry, UnknownEnvironmentIsAUsageErrorListingTheRegisteredOnes) {
   }
 }
 
+}  // namespace env_conformance_test
 }  // namespace
 }  // namespace neuromod::env

@@ -13,6 +13,7 @@
 
 namespace neuromod::lifelong {
 namespace {
+namespace lifelong_methods_test {
 namespace fs = std::filesystem;
 
 struct ShortCt8 {
@@ -46,7 +47,7 @@ fs::path Temp(const std::string& name) {
   return p;
 }
 
-class MethodsTest : public testing::TestWithParam<std::string> {};
+class MethodsTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MethodsTest, ResumeAfterAKillEqualsAnUninterruptedRun) {
   const ShortCt8 ct8;
@@ -173,8 +174,8 @@ TEST(CheckpointValidation, InconsistentStatesAreNamed) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Chapter5, MethodsTest,
-                         testing::Values("mask-blc", "mask-lc", "mask-ri", "ewc-mh", "ewc-sh",
-                                         "ppo", "ste"),
+                         ::testing::Values("mask-blc", "mask-lc", "mask-ri", "ewc-mh", "ewc-sh",
+                                           "ppo", "ste"),
                          [](const auto& info) {
                            std::string s = info.param;
                            for (auto& c : s) {
@@ -183,5 +184,6 @@ INSTANTIATE_TEST_SUITE_P(Chapter5, MethodsTest,
                            return s;
                          });
 
+}  // namespace lifelong_methods_test
 }  // namespace
 }  // namespace neuromod::lifelong

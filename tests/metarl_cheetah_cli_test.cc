@@ -12,6 +12,7 @@
 #include "testing/cli.h"
 
 namespace {
+namespace metarl_cheetah_cli_test {
 namespace fs = std::filesystem;
 using neuromod::testing::Cli;
 using neuromod::testing::Json;
@@ -140,4 +141,5 @@ TEST(MetaRlCheetahCli, ListNamesEachPolicyOnceWithTheKindsThatDefineIt) {
   EXPECT_NE(list.find("experiment metarl-cheetah-vel — "), std::string::npos);
 }
 
+}  // namespace metarl_cheetah_cli_test
 }  // namespace

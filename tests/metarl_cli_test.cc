@@ -13,6 +13,7 @@
 #include "testing/cli.h"
 
 namespace {
+namespace metarl_cli_test {
 namespace fs = std::filesystem;
 using neuromod::testing::Cli;
 using neuromod::testing::Json;
@@ -158,4 +159,5 @@ TEST(MetaRlCli, BadInputExitsWithStatus2AndNamesTheProblem) {
   EXPECT_NE(list.out.find("experiment metarl-ct-d4"), std::string::npos) << list.out;
 }
 
+}  // namespace metarl_cli_test
 }  // namespace

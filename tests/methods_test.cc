@@ -11,6 +11,7 @@
 
 namespace neuromod::agents {
 namespace {
+namespace methods_test {
 
 using neuromod::testing::Make;
 using neuromod::testing::Params;
@@ -79,5 +80,6 @@ TEST(Agents, DeterministicAndSaveLoadContinueBitIdentical) {
   }
 }
 
+}  // namespace methods_test
 }  // namespace
 }  // namespace neuromod::agents

@@ -15,6 +15,7 @@
 
 namespace neuromod {
 namespace {
+namespace pearl_cli_test {
 using testing::Cli;
 using testing::Json;
 using testing::Result;
@@ -154,5 +155,6 @@ TEST(PearlCli, BadInputIsAUsageErrorAndWritesNothing) {
   }
 }
 
+}  // namespace pearl_cli_test
 }  // namespace
 }  // namespace neuromod

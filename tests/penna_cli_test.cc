@@ -25,6 +25,7 @@
 #include "testing/cli.h"
 
 namespace {
+namespace penna_cli_test {
 namespace fs = std::filesystem;
 using neuromod::testing::Json;
 using neuromod::testing::ReadText;
@@ -485,4 +486,5 @@ TEST_F(PennaCli, ShortComparisonRunsEveryMethodAndReports) {
   EXPECT_EQ(r[3].status, 0) << r[3].err;
 }
 
+}  // namespace penna_cli_test
 }  // namespace

@@ -25,6 +25,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace penna_tmaze_controller_test {
 namespace fs = std::filesystem;
 namespace tmaze = envs::tmaze;
 
@@ -130,5 +131,6 @@ TEST(PennaTMazeController, SearchWithoutModulationReachesTheOptimum) {
   fs::remove_all(dir);
 }
 
+}  // namespace penna_tmaze_controller_test
 }  // namespace
 }  // namespace neuromod::evolution

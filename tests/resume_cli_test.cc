@@ -13,6 +13,7 @@
 #include "testing/cli.h"
 
 namespace {
+namespace resume_cli_test {
 namespace fs = std::filesystem;
 using neuromod::testing::Cli;
 using neuromod::testing::InterruptWhenExists;
@@ -117,4 +118,5 @@ TEST(ResumeCli, MetaRlCheetahDirStoppedBySigtermEndsAsTheUninterruptedRun) {
   fs::remove_all(b);
 }
 
+}  // namespace resume_cli_test
 }  // namespace

@@ -14,6 +14,7 @@
 
 namespace neuromod::agents {
 namespace {
+namespace agent_checkpoint_test {
 namespace fs = std::filesystem;
 using neuromod::testing::Context;
 using neuromod::testing::Make;
@@ -102,5 +103,6 @@ TEST_P(AgentCheckpoint, TruncatedOrDamagedFilesAreRuntimeFailures) {
 INSTANTIATE_TEST_SUITE_P(Methods, AgentCheckpoint,
                          ::testing::Values("ppo", "ewc-mh", "mask-blc", "mask-ri"));
 
+}  // namespace agent_checkpoint_test
 }  // namespace
 }  // namespace neuromod::agents

@@ -11,6 +11,7 @@
 
 namespace neuromod::agents {
 namespace {
+namespace ewc_agent_test {
 
 using neuromod::testing::Make;
 using neuromod::testing::Params;
@@ -131,5 +132,6 @@ TEST(Ewc, FastPathFisherAndPenalisedUpdateMatchAutograd) {
   EXPECT_NEAR(stats_fast.policy_loss, stats_reference.policy_loss, 1e-5);
 }
 
+}  // namespace ewc_agent_test
 }  // namespace
 }  // namespace neuromod::agents

@@ -12,6 +12,7 @@
 
 namespace neuromod::agents {
 namespace {
+namespace gaussian_agent_test {
 
 lifelong::AgentContext Context() {
   lifelong::AgentContext c;
@@ -138,5 +139,6 @@ TEST(GaussianAgent, CheckpointRoundTripContinuesBitIdentically) {
   EXPECT_EQ(a->TrainIteration(*envs).values, b->TrainIteration(*envs_b).values);
 }
 
+}  // namespace gaussian_agent_test
 }  // namespace
 }  // namespace neuromod::agents

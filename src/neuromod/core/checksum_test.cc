@@ -9,6 +9,7 @@
 
 namespace neuromod {
 namespace {
+namespace checksum_test {
 
 TEST(Checksum, KnownSha256Vectors) {
   // FIPS 180-2 test vectors.
@@ -32,5 +33,6 @@ TEST(Checksum, FileDigestEqualsBytesDigestAndMissingFilesAreNamed) {
   }
 }
 
+}  // namespace checksum_test
 }  // namespace
 }  // namespace neuromod

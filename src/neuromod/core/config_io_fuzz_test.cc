@@ -16,6 +16,7 @@
 
 namespace neuromod {
 namespace {
+namespace config_io_fuzz_test {
 namespace fs = std::filesystem;
 
 constexpr size_t kTextLimitForTest = (size_t{16} << 20) + 1;  // one byte over config_io's limit
@@ -155,5 +156,6 @@ TEST(YamlFuzz, TruncatedAndMutatedConfigsNeverCrash) {
   EXPECT_GT(files, 10);
 }
 
+}  // namespace config_io_fuzz_test
 }  // namespace
 }  // namespace neuromod

@@ -6,6 +6,7 @@
 
 namespace neuromod {
 namespace {
+namespace config_test {
 
 struct Inner {
   double rate = 0.5;
@@ -129,11 +130,13 @@ TEST(Config, KeysListsEveryLeaf) {
             (std::vector<std::string>{"shape.depth", "flag", "range", "inner.rate", "inner.mode"}));
 }
 
+}  // namespace config_test
 }  // namespace
 }  // namespace neuromod
 
 namespace neuromod {
 namespace {
+namespace config_test {
 
 std::string YamlError(const std::string& yaml) {
   try {
@@ -187,5 +190,6 @@ TEST(ConfigYaml, ADirectoryIsNotAConfigFile) {
   EXPECT_THROW(LoadYamlFile(::testing::TempDir()), ConfigError);
 }
 
+}  // namespace config_test
 }  // namespace
 }  // namespace neuromod

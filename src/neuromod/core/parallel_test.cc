@@ -8,6 +8,7 @@
 
 namespace neuromod {
 namespace {
+namespace parallel_test {
 
 TEST(ThreadPool, RunsEveryIndexOnce) {
   for (int threads : {1, 2, 3}) {
@@ -90,5 +91,6 @@ TEST(ThreadPool, TicksWhileWaiting) {
   EXPECT_GT(ticks.load(), 0);
 }
 
+}  // namespace parallel_test
 }  // namespace
 }  // namespace neuromod

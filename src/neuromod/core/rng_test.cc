@@ -6,6 +6,7 @@
 
 namespace neuromod {
 namespace {
+namespace rng_test {
 
 TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {
   Rng a(1), b(1), c(2);
@@ -55,5 +56,6 @@ TEST(Rng, DerivedSeedsDiffer) {
   EXPECT_EQ(DeriveSeed(5, 3), DeriveSeed(5, 3));
 }
 
+}  // namespace rng_test
 }  // namespace
 }  // namespace neuromod

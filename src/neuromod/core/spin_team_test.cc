@@ -9,6 +9,7 @@
 
 namespace neuromod {
 namespace {
+namespace spin_team_test {
 
 TEST(Partition, ContiguousAlignedAndComplete) {
   // 100 over 3 parts at multiples of 16: cuts at 100·1/3 = 33 → 32 and 100·2/3 = 66 → 64.
@@ -71,5 +72,6 @@ TEST(SpinTeam, SleepingHelpersWakeUp) {
   EXPECT_EQ(hits.load(), 15);
 }
 
+}  // namespace spin_team_test
 }  // namespace
 }  // namespace neuromod

@@ -6,6 +6,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace behaviour_test {
 
 // Two trials of 10 episodes, 3 tasks, switches before episodes 4 and 7.
 std::vector<Trial> TwoTrials() { return {{{0, 1, 2}, {4, 7}}, {{3, 0, 1}, {4, 7}}}; }
@@ -54,5 +55,6 @@ TEST(Behaviour, RejectsShapesThatDoNotFitTheSchedule) {
   EXPECT_THROW(SummariseBehaviour(TwoTrials(), 10, {{0, 0}, {0, 0}}), UsageError);
 }
 
+}  // namespace behaviour_test
 }  // namespace
 }  // namespace neuromod::evolution

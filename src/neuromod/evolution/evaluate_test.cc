@@ -11,6 +11,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace evaluate_test {
 
 Json PennaConfig(const std::string& file) {
   return LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/envs/" + file);
@@ -149,5 +150,6 @@ TEST(Evaluate, DeterministicForASeedAndDifferentAcrossSeeds) {
   EXPECT_GT(differs, 0);  // random dense networks do more than crash at the first decision
 }
 
+}  // namespace evaluate_test
 }  // namespace
 }  // namespace neuromod::evolution

@@ -12,6 +12,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace evolved_policy_test {
 
 // A fixed feature extractor: latent k = mean of pixels 9k..9k+8 of a 12×12 image, / 254.
 class BlockMeans : public FeatureExtractor {
@@ -76,5 +77,6 @@ TEST(EvolvedPolicy, MatchesTheFitnessEvaluationWithoutNoise) {
   EXPECT_GT(nontrivial, 0);
 }
 
+}  // namespace evolved_policy_test
 }  // namespace
 }  // namespace neuromod::evolution

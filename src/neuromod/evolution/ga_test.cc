@@ -7,6 +7,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace ga_test {
 
 const std::vector<double> kFitness{0.1, 0.5, 0.3, 0.9, 0.2, 0.8, 0.4, 0.4, 0.7, 0.6, 0.0, 0.3};
 
@@ -115,5 +116,6 @@ TEST(Communicator, BlocksPartitionThePopulation) {
   EXPECT_EQ(Fake(2).BlockOf(0, 23), std::make_pair(0, 11));  // 23·0/2, 23·1/2
 }
 
+}  // namespace ga_test
 }  // namespace
 }  // namespace neuromod::evolution

@@ -11,6 +11,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace genome_io_test {
 
 std::vector<Genome> Population() {
   GaOptions o;
@@ -57,5 +58,6 @@ TEST(GenomeIo, DamagedInputIsARuntimeFailureNamingTheFile) {
   EXPECT_THROW(GenomeFromJson(j, "g.json"), RuntimeFailure);
 }
 
+}  // namespace genome_io_test
 }  // namespace
 }  // namespace neuromod::evolution

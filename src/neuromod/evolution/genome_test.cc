@@ -6,6 +6,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace genome_test {
 
 // rows [in, bias, out, h], targets [out, h]; weight(r, c) = 10·r + c + 1 (distinct markers,
 // outside the gene range on purpose: the operators only move genes).
@@ -169,5 +170,6 @@ TEST(Crossover, OnePointOnRowsWithRuleGeneSwap) {
   }
 }
 
+}  // namespace genome_test
 }  // namespace
 }  // namespace neuromod::evolution

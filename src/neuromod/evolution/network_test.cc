@@ -7,6 +7,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace network_test {
 
 // One input, the bias, the output (standard) and one modulatory neuron:
 // rows [input, bias, out, mod], targets [out, mod].
@@ -162,5 +163,6 @@ TEST(Tanh, WithinFourUlpOfLibm) {
   EXPECT_EQ(Tanh(-20.0f), -1.0f);
 }
 
+}  // namespace network_test
 }  // namespace
 }  // namespace neuromod::evolution

@@ -20,6 +20,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace penna_operators_test {
 
 Json Reference() {
   std::ifstream in(std::string(NEUROMOD_SOURCE_DIR) +
@@ -200,5 +201,6 @@ TEST(PennaOperators, ZzPrintTable) {
   }
 }
 
+}  // namespace penna_operators_test
 }  // namespace
 }  // namespace neuromod::evolution

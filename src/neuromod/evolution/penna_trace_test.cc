@@ -26,6 +26,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace penna_trace_test {
 
 const Json& Fixture() {
   static const Json fixture = [] {
@@ -298,5 +299,6 @@ TEST(PennaTrace, ReferencePrecisionReproducesEveryNumber) {
   for (const Json& g : f["genomes"]) CheckTrace(f, g, Precision::kReference, 1e-6);
 }
 
+}  // namespace penna_trace_test
 }  // namespace
 }  // namespace neuromod::evolution

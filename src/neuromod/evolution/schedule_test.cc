@@ -8,6 +8,7 @@
 
 namespace neuromod::evolution {
 namespace {
+namespace schedule_test {
 
 TEST(Schedule, CtGraphSwitchIsUniformIn35To65) {
   ScheduleOptions o;  // 4 trials, 100 episodes, 2 tasks, 4 goals
@@ -73,5 +74,6 @@ TEST(OptimalFitness, HandDerivedValues) {
   EXPECT_DOUBLE_EQ(OptimalFitness({{{0, 1}, {50}}, {{0, 1}, {50}}}, 100, 8, 2.0), 185.0);
 }
 
+}  // namespace schedule_test
 }  // namespace
 }  // namespace neuromod::evolution

@@ -18,6 +18,7 @@
 
 namespace neuromod::experiment {
 namespace {
+namespace run_checkpoint_fuzz_test {
 namespace fs = std::filesystem;
 
 std::string ReadAll(const fs::path& p) {
@@ -182,5 +183,6 @@ TEST(StateReaderFuzz, WrongTypesAreNamedByKey) {
   EXPECT_NE(problem([&] { r.At("missing"); }).find("missing"), std::string::npos);
 }
 
+}  // namespace run_checkpoint_fuzz_test
 }  // namespace
 }  // namespace neuromod::experiment

@@ -10,6 +10,7 @@
 
 namespace neuromod::experiment {
 namespace {
+namespace run_checkpoint_test {
 namespace fs = std::filesystem;
 
 fs::path Fresh(const std::string& name) {
@@ -91,5 +92,6 @@ TEST(StateReader, ChecksTypesAndRangesNamingFileAndKey) {
             std::string::npos);
 }
 
+}  // namespace run_checkpoint_test
 }  // namespace
 }  // namespace neuromod::experiment

@@ -11,6 +11,7 @@
 
 namespace neuromod::experiment {
 namespace {
+namespace run_directory_test {
 namespace fs = std::filesystem;
 
 fs::path Fresh(const std::string& name) {
@@ -127,5 +128,6 @@ TEST(RunDirectory, NetworkKeyChangesMatchPatternsAndSections) {
   EXPECT_TRUE(NetworkKeyChanges({"steps_per_task"}, patterns).empty());
 }
 
+}  // namespace run_directory_test
 }  // namespace
 }  // namespace neuromod::experiment

@@ -8,6 +8,7 @@
 
 namespace neuromod::experiment {
 namespace {
+namespace run_jobs_test {
 
 TEST(RunJobs, PlansMethodMajorJobsWithTheirRunDirectories) {
   const auto jobs = PlanRunJobs("out", {"ppo", "mask-lc"}, {3, 7});
@@ -64,5 +65,6 @@ TEST(RunJobs, NothingStartsAfterAStopRequest) {
   EXPECT_TRUE(r.runs[1].method == "a" && r.runs[1].seed == 1u);
 }
 
+}  // namespace run_jobs_test
 }  // namespace
 }  // namespace neuromod::experiment

@@ -8,6 +8,7 @@
 
 namespace neuromod::lifelong {
 namespace {
+namespace curriculum_report_test {
 namespace fs = std::filesystem;
 
 // Writes a finished run: summary.json plus a 2-task eval.csv with 2 points per task.
@@ -189,5 +190,6 @@ TEST(Report, EmptyDirectoryIsAUsageError) {
   fs::remove_all(dir);
 }
 
+}  // namespace curriculum_report_test
 }  // namespace
 }  // namespace neuromod::lifelong

@@ -16,6 +16,7 @@
 
 namespace neuromod::lifelong {
 namespace {
+namespace curriculum_test {
 namespace fs = std::filesystem;
 
 // Knows the CT-graph's optimal actions for a task once it has trained on it for at least two
@@ -253,5 +254,6 @@ TEST(Curriculum, BadTaskEntriesAreConfigErrors) {
   EXPECT_THROW(ParseTasks(CurriculumSchema().Parse(e).tasks, ".", 8), ConfigError);
 }
 
+}  // namespace curriculum_test
 }  // namespace
 }  // namespace neuromod::lifelong

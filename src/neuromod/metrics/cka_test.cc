@@ -9,6 +9,7 @@
 
 namespace neuromod::metrics {
 namespace {
+namespace cka_test {
 
 std::vector<float> Random(int64_t n, int64_t p, uint64_t seed) {
   Rng rng(seed);
@@ -80,5 +81,6 @@ TEST(Cka, MatrixAgreesWithPairsInBothSpacesAndFlagsNoVariance) {
   EXPECT_TRUE(std::isnan(LinearCka(Rep(constant, 3, 2), Rep(other, 3, 2))));
 }
 
+}  // namespace cka_test
 }  // namespace
 }  // namespace neuromod::metrics

@@ -10,6 +10,7 @@
 
 namespace neuromod::metrics {
 namespace {
+namespace lifelong_metrics_test {
 
 // Three tasks, two evaluation points per task window (rows 0-1: task 0, 2-3: task 1, 4-5: task 2).
 EvalMatrix Example() {
@@ -177,5 +178,6 @@ TEST(LifelongMetricsTest, RejectsRaggedMatrix) {
   EXPECT_THROW(TotalEvaluation(EvalMatrix{}), UsageError);
 }
 
+}  // namespace lifelong_metrics_test
 }  // namespace
 }  // namespace neuromod::metrics

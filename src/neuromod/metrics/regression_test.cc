@@ -10,6 +10,7 @@
 
 namespace neuromod::metrics {
 namespace {
+namespace regression_test {
 
 // Leave-one-out by refitting: simple regression on the other n − 1 points (slope = cov / var).
 double BruteForceLoo1D(const std::vector<double>& x, const std::vector<double>& y) {
@@ -84,5 +85,6 @@ TEST(RegressionTest, UndefinedCasesAreNaN) {
   EXPECT_THROW(LeaveOneOutR2({{1}, {2}}, y), UsageError);
 }
 
+}  // namespace regression_test
 }  // namespace
 }  // namespace neuromod::metrics

@@ -10,6 +10,7 @@
 
 namespace neuromod::metrics {
 namespace {
+namespace statistics_test {
 
 TEST(StatisticsTest, MeanAndSampleStd) {
   const std::vector<double> v = {2, 4, 4, 4, 5, 5, 7, 9};
@@ -244,5 +245,6 @@ TEST(StatisticsTest, BootstrapRejectsBadOptions) {
   EXPECT_THROW(BootstrapMeanDifference(x, x, rng, {.level = 0.0}), UsageError);
 }
 
+}  // namespace statistics_test
 }  // namespace
 }  // namespace neuromod::metrics

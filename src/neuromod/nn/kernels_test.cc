@@ -7,6 +7,7 @@
 
 namespace neuromod::nn::kernels {
 namespace {
+namespace kernels_test {
 
 TEST(VectorMath, MaskedProductThresholdsAtZeroAsTheReference) {
   const float scores[5] = {-0.5f, 0.0f, 0.25f, -0.0f, 2.0f};
@@ -91,5 +92,6 @@ TEST(VectorMath, QuadraticPenaltyValueAndGradient) {
   }
 }
 
+}  // namespace kernels_test
 }  // namespace
 }  // namespace neuromod::nn::kernels

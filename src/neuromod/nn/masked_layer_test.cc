@@ -10,6 +10,7 @@
 
 namespace neuromod::nn {
 namespace {
+namespace masked_layer_test {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
@@ -226,5 +227,6 @@ TEST(MaskedConv2d, FanInAndForward) {
   EXPECT_EQ(conv->mask_bytes_per_task(), (54 + 7) / 8);
 }
 
+}  // namespace masked_layer_test
 }  // namespace
 }  // namespace neuromod::nn

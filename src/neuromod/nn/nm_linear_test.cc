@@ -10,6 +10,7 @@
 
 namespace neuromod::nn {
 namespace {
+namespace nm_linear_test {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
@@ -154,5 +155,6 @@ TEST(NMGate, ParseAndNames) {
   EXPECT_TRUE(GateIsDifferentiable(NMGate::kHard, HardGateGradient::kStraightThrough));
 }
 
+}  // namespace nm_linear_test
 }  // namespace
 }  // namespace neuromod::nn

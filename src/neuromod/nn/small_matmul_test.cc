@@ -14,6 +14,7 @@
 
 namespace neuromod::nn::small_matmul {
 namespace {
+namespace small_matmul_test {
 
 std::vector<float> RandomVector(int64_t n, uint64_t seed) {
   Rng rng(seed);
@@ -319,5 +320,6 @@ TEST(SmallMatmul, PartsReproduceTheWholeBitForBit) {
   }
 }
 
+}  // namespace small_matmul_test
 }  // namespace
 }  // namespace neuromod::nn::small_matmul

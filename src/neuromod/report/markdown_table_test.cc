@@ -10,6 +10,7 @@
 
 namespace neuromod::report {
 namespace {
+namespace markdown_table_test {
 
 using metrics::BootstrapInterval;
 using metrics::MeanInterval;
@@ -92,5 +93,6 @@ TEST(MarkdownTableTest, CompareSamplesComputesWelchAndBootstrap) {
   EXPECT_FALSE(CompareSamples(std::vector<double>{}, other, rng).interval.has_value());
 }
 
+}  // namespace markdown_table_test
 }  // namespace
 }  // namespace neuromod::report

@@ -13,6 +13,7 @@
 
 namespace neuromod::report {
 namespace {
+namespace plots_test {
 
 namespace fs = std::filesystem;
 
@@ -417,5 +418,6 @@ TEST(PlotsTest, ImageGridDrawsUpscaledImagesWithCaptions) {
   EXPECT_THROW(RenderImageGrid(grid, path), UsageError);
 }
 
+}  // namespace plots_test
 }  // namespace
 }  // namespace neuromod::report

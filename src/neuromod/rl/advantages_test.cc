@@ -6,6 +6,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace advantages_test {
 
 // One column, T = 3, γ = 0.5, τ = 0.5, episode ends after step 1 (c = 1, 0, 1).
 struct Fixture {
@@ -106,5 +107,6 @@ TEST(Advantages, MaskedWeightedNormalizeAgainstHandValues) {
   EXPECT_NEAR(out[2], -2.0f, 1e-6);  // padding keeps the reference's value A·m − μ (over σ)
 }
 
+}  // namespace advantages_test
 }  // namespace
 }  // namespace neuromod::rl

@@ -8,6 +8,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace distributions_test {
 
 constexpr double kHalfLogTwoPi = 0.91893853320467274;
 
@@ -68,5 +69,6 @@ TEST(Distributions, WeightedTimeMeanIsTheReferenceReduction) {
   EXPECT_NEAR(WeightedTimeMean(x3, mask).item<double>(), 16.5, 1e-12);
 }
 
+}  // namespace distributions_test
 }  // namespace
 }  // namespace neuromod::rl

@@ -19,6 +19,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace networks_test {
 
 using neuromod::testing::MaxAbsDifference;
 using neuromod::testing::PlainNet;
@@ -142,5 +143,6 @@ TEST(PlainManualGradients, OnePpoUpdateMatchesAutograd) {
   EXPECT_NEAR(stats_fast.grad_norm, stats_reference.grad_norm, 1e-4 * stats_reference.grad_norm);
 }
 
+}  // namespace networks_test
 }  // namespace
 }  // namespace neuromod::rl

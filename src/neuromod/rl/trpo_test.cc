@@ -11,6 +11,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace trpo_test {
 
 // A = [[4,1,0],[1,3,1],[0,1,2]], b = [1,2,3]: by elimination y = 1/9, x = 2/9, z = 13/9.
 void ApplyA(std::span<const float> v, std::span<float> out) {
@@ -222,5 +223,6 @@ TEST(LinearFeatureBaseline, FitMatchesTheClosedFormSolution) {
   }
 }
 
+}  // namespace trpo_test
 }  // namespace
 }  // namespace neuromod::rl

@@ -12,6 +12,7 @@
 
 namespace neuromod {
 namespace {
+namespace numpy_generator_test {
 
 struct SeedWords {
   uint64_t seed;
@@ -250,5 +251,6 @@ TEST(NumpyGenerator, RandomDoublesMatchNumpy) {
   EXPECT_DOUBLE_EQ(g.Random(), 0.89501418800918);
 }
 
+}  // namespace numpy_generator_test
 }  // namespace
 }  // namespace neuromod

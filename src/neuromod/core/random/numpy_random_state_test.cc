@@ -11,6 +11,7 @@
 
 namespace neuromod {
 namespace {
+namespace numpy_random_state_test {
 
 TEST(NumpyRandomStateTest, SeedingMatchesNumpyState) {
   // RandomState(s).get_state()[1]: key[0], key[1], key[2], key[623]; pos 624.
@@ -127,5 +128,6 @@ TEST(NumpyRandomStateTest, StateRoundTripAndReseed) {
   EXPECT_FALSE(a.state().has_gauss);
 }
 
+}  // namespace numpy_random_state_test
 }  // namespace
 }  // namespace neuromod

@@ -13,6 +13,7 @@
 
 namespace neuromod::envs::ctgraph {
 namespace {
+namespace ctgraph_images_test {
 
 std::string Sha256Hex(std::span<const uint8_t> data) {
   unsigned char digest[EVP_MAX_MD_SIZE];
@@ -182,5 +183,6 @@ TEST(CTGraphImagesTest, OneHotSet) {
   EXPECT_EQ(ComputeOneHotSet(4, 10)[0], 244);
 }
 
+}  // namespace ctgraph_images_test
 }  // namespace
 }  // namespace neuromod::envs::ctgraph

@@ -19,6 +19,7 @@
 
 namespace neuromod::minigrid {
 namespace {
+namespace crossing_test {
 
 using Layout = std::vector<std::string>;
 
@@ -761,11 +762,13 @@ TEST(CrossingRegistry, ShippedMg10ConfigsBuildTheGoldenLayouts) {
   }
 }
 
+}  // namespace crossing_test
 }  // namespace
 }  // namespace neuromod::minigrid
 
 namespace neuromod::minigrid {
 namespace {
+namespace crossing_test {
 
 // Replays `actions` from a reset; returns the episode's return and whether it reached the goal.
 std::pair<double, bool> Replay(CrossingEnv& env, const std::vector<int64_t>& actions) {
@@ -810,5 +813,6 @@ TEST(CrossingOptimalActions, ShortestPathsOnHandCheckedLayouts) {
   EXPECT_FALSE(CrossingEnv(s1).Describe().contains("optimal_actions"));
 }
 
+}  // namespace crossing_test
 }  // namespace
 }  // namespace neuromod::minigrid

@@ -15,6 +15,7 @@
 
 namespace neuromod::minigrid {
 namespace {
+namespace grid_test {
 
 using View = std::array<uint8_t, kViewEncodingSize>;
 
@@ -352,5 +353,6 @@ TEST(MinigridView, FastViewEqualsLiteralPipelineOnRandomGrids) {
   EXPECT_GT(compared, 1000);
 }
 
+}  // namespace grid_test
 }  // namespace
 }  // namespace neuromod::minigrid

@@ -15,6 +15,7 @@
 
 namespace neuromod::envs::mujoco {
 namespace {
+namespace half_cheetah_test {
 
 std::unique_ptr<HalfCheetahEnv> Make(CheetahTask task, CheetahOptions options = {}) {
   return std::make_unique<HalfCheetahEnv>(task, options);
@@ -289,5 +290,6 @@ TEST(HalfCheetah, RendersAStickFigure) {
   EXPECT_GT(body_pixels, 500);
 }
 
+}  // namespace half_cheetah_test
 }  // namespace
 }  // namespace neuromod::envs::mujoco

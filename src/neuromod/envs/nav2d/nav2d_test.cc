@@ -10,6 +10,7 @@
 
 namespace neuromod::envs::nav2d {
 namespace {
+namespace nav2d_test {
 
 std::array<float, 2> Read(const std::vector<std::byte>& obs) {
   std::array<float, 2> p;
@@ -103,5 +104,6 @@ TEST(Nav2d, StateRoundTrips) {
   EXPECT_THROW(b.SetState({{"position", {1}}}), UsageError);
 }
 
+}  // namespace nav2d_test
 }  // namespace
 }  // namespace neuromod::envs::nav2d

@@ -9,6 +9,7 @@
 
 namespace neuromod::envs::point_robot {
 namespace {
+namespace point_robot_test {
 
 TEST(PointRobot, GoalsAreNumpySeededUniformPairs) {
   const auto goals = PointRobotGoals(PointRobotOptions{});
@@ -49,5 +50,6 @@ TEST(PointRobot, TaskIndexSelectsAGoalAndIsRangeChecked) {
   EXPECT_THROW(env::MakeEnvironment("point-robot", {{"task_index", 40}}), ConfigError);
 }
 
+}  // namespace point_robot_test
 }  // namespace
 }  // namespace neuromod::envs::point_robot

@@ -9,6 +9,7 @@
 
 namespace neuromod::envs::tmaze {
 namespace {
+namespace tmaze_test {
 
 struct Outcome {
   double total = 0.0;
@@ -132,5 +133,6 @@ TEST(TMaze, RegisteredWithSchemaAndRenderImages) {
   EXPECT_THROW(env::MakeEnvironment("tmaze", Json{{"no_such_key", 1}}), ConfigError);
 }
 
+}  // namespace tmaze_test
 }  // namespace
 }  // namespace neuromod::envs::tmaze

@@ -9,6 +9,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace diagonal_gaussian_test {
 
 // Hand-computed: μ = (0, 1), log σ = (0, ln 2), a = (1, 0).
 //   dim 0: −½·1² − 0 − ½ln2π;  dim 1: −½·(−1/2)² − ln2 − ½ln2π.
@@ -60,5 +61,6 @@ TEST(DiagonalGaussian, SamplesHaveTheRequestedMomentsAndFollowTheGenerator) {
   EXPECT_NEAR(s.select(1, 1).std().item<double>(), 0.5, 0.01);
 }
 
+}  // namespace diagonal_gaussian_test
 }  // namespace
 }  // namespace neuromod::rl

@@ -12,6 +12,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace gaussian_ppo_test {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
@@ -227,5 +228,6 @@ TEST(GaussianSchema, NamesTheKeyAndTheAllowedValues) {
   }
 }
 
+}  // namespace gaussian_ppo_test
 }  // namespace
 }  // namespace neuromod::rl

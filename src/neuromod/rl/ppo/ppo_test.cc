@@ -13,6 +13,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace ppo_test {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
@@ -355,5 +356,6 @@ TEST(Ppo, SchemaHasEveryKey) {
   EXPECT_THROW(PpoSchema().Parse(Json{{"gama", 0.5}}), ConfigError);
 }
 
+}  // namespace ppo_test
 }  // namespace
 }  // namespace neuromod::rl

@@ -8,6 +8,7 @@
 
 namespace neuromod::rl {
 namespace {
+namespace recurrent_ppo_test {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
@@ -138,5 +139,6 @@ TEST(RecurrentPpo, UpdateIsDeterministicAndChangesTheParameters) {
   }
 }
 
+}  // namespace recurrent_ppo_test
 }  // namespace
 }  // namespace neuromod::rl

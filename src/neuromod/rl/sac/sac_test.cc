@@ -16,6 +16,7 @@
 
 namespace neuromod::rl::sac {
 namespace {
+namespace sac_test {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 torch::Tensor T(std::vector<float> v, std::vector<int64_t> shape) {
@@ -285,5 +286,6 @@ TEST(NMActor, GateGradientsMatchFiniteDifferences) {
   EXPECT_GT(checked, 40);
 }
 
+}  // namespace sac_test
 }  // namespace
 }  // namespace neuromod::rl::sac

@@ -10,6 +10,7 @@
 
 namespace neuromod::systems::masks {
 namespace {
+namespace mask_agent_test {
 
 using neuromod::testing::Make;
 using neuromod::testing::Params;
@@ -83,5 +84,6 @@ TEST(MaskAgent, UnseenTaskUsesTaskZeroMask) {
   (void)p_unseen;
 }
 
+}  // namespace mask_agent_test
 }  // namespace
 }  // namespace neuromod::systems::masks

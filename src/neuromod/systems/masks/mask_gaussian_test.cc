@@ -13,6 +13,7 @@
 
 namespace neuromod::systems::masks {
 namespace {
+namespace mask_gaussian_test {
 
 lifelong::AgentContext Context(uint64_t seed = 4) {
   lifelong::AgentContext c;
@@ -152,5 +153,6 @@ TEST(MaskGaussian, StateIndependentLogStdIsRefusedWithTheKey) {
   }
 }
 
+}  // namespace mask_gaussian_test
 }  // namespace
 }  // namespace neuromod::systems::masks

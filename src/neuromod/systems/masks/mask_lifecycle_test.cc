@@ -18,6 +18,7 @@
 
 namespace neuromod::systems::masks {
 namespace {
+namespace mask_lifecycle_test {
 
 constexpr int64_t kInput = 6, kActions = 3, kSamples = 64, kTasks = 3;
 
@@ -160,5 +161,6 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{nn::MaskCombination::kBalancedLinear, ZeroGrad::kZeroTensor},
                       Case{nn::MaskCombination::kRandom, ZeroGrad::kZeroTensor}));
 
+}  // namespace mask_lifecycle_test
 }  // namespace
 }  // namespace neuromod::systems::masks

@@ -12,6 +12,7 @@
 
 namespace neuromod::systems::masks {
 namespace {
+namespace mask_network_test {
 
 constexpr int64_t kInput = 6, kActions = 3, kBatch = 5;
 
@@ -159,5 +160,6 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{nn::MaskCombination::kBalancedLinear, nn::MaskType::kContinuous, false,
                            2}));
 
+}  // namespace mask_network_test
 }  // namespace
 }  // namespace neuromod::systems::masks

@@ -16,6 +16,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace cheetah_tasks_test {
 
 bool CheetahBuilt() { return env::EnvironmentRegistry::Global().Contains("cheetah-dir"); }
 
@@ -139,5 +140,6 @@ TEST(CheetahTasks, PearlTaskSetsAreRefused) {
   }
 }
 
+}  // namespace cheetah_tasks_test
 }  // namespace
 }  // namespace neuromod::metarl

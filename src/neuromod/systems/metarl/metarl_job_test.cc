@@ -17,6 +17,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace metarl_job_test {
 namespace fs = std::filesystem;
 
 // The shared small configuration, with a smaller CKA analysis.
@@ -144,5 +145,6 @@ TEST(MetaRlJob, ACheckpointWithANonFiniteParameterIsRefusedByFile) {
   fs::remove_all(dir);
 }
 
+}  // namespace metarl_job_test
 }  // namespace
 }  // namespace neuromod::metarl

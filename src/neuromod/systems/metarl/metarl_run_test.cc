@@ -11,6 +11,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace metarl_run_test {
 
 MetaRlConfig SmallCtConfig() { return testing::SmallCtMetaRlConfig(); }
 
@@ -115,5 +116,6 @@ TEST(MetaRlRun, NonFiniteParametersStopTrainingNamingTheIteration) {
   EXPECT_EQ(run.state().next_iteration, 1);  // not advanced past the failed iteration
 }
 
+}  // namespace metarl_run_test
 }  // namespace
 }  // namespace neuromod::metarl

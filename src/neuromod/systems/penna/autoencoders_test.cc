@@ -9,6 +9,7 @@
 
 namespace neuromod::systems::penna {
 namespace {
+namespace autoencoders_test {
 
 std::vector<uint8_t> Images(int n, int pixels, uint64_t seed) {
   Rng rng(seed);
@@ -149,5 +150,6 @@ TEST(Autoencoder, TrainingOnTheBufferReducesTheLossAndSaveLoadRoundTrips) {
   for (size_t i = 0; i < p.size(); ++i) EXPECT_TRUE(torch::equal(p[i], q[i])) << i;
 }
 
+}  // namespace autoencoders_test
 }  // namespace
 }  // namespace neuromod::systems::penna

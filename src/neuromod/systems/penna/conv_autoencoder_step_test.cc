@@ -11,6 +11,7 @@
 
 namespace neuromod::systems::penna {
 namespace {
+namespace conv_autoencoder_step_test {
 
 constexpr int kPixels = 3 * 32 * 32;
 using Params = std::array<const float*, ConvAutoencoderStep::kParameters>;
@@ -257,5 +258,6 @@ TEST(ConvAutoencoderStep, TrainIsDeterministicAndResumable) {
   for (size_t i = 0; i < p.size(); ++i) EXPECT_TRUE(torch::equal(p[i], q[i])) << i;
 }
 
+}  // namespace conv_autoencoder_step_test
 }  // namespace
 }  // namespace neuromod::systems::penna

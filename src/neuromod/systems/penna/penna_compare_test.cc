@@ -14,6 +14,7 @@
 
 namespace neuromod::systems::penna {
 namespace {
+namespace penna_compare_test {
 
 Json PennaD2() {
   return env::EnvironmentRegistry::Global()
@@ -165,5 +166,6 @@ TEST(PennaCompareConfig, BuiltInResolvesAndBadKeysAreNamed) {
   EXPECT_THROW(ResolvePennaCompare(bad, root), ConfigError);
 }
 
+}  // namespace penna_compare_test
 }  // namespace
 }  // namespace neuromod::systems::penna

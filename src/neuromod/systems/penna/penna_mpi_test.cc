@@ -15,6 +15,7 @@
 
 namespace neuromod::systems::penna {
 namespace {
+namespace penna_mpi_test {
 
 PennaOptions Short() {
   PennaOptions o = CtGraphPreset(
@@ -77,5 +78,6 @@ TEST(PennaMpi, TwoRanksMatchOneProcess) {
   std::filesystem::remove(out.string() + ".log");
 }
 
+}  // namespace penna_mpi_test
 }  // namespace
 }  // namespace neuromod::systems::penna

@@ -12,6 +12,7 @@
 
 namespace neuromod::systems::penna {
 namespace {
+namespace penna_test {
 
 Json EnvConfig(const std::string& file) {
   return LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/envs/" + file);
@@ -137,5 +138,6 @@ TEST(Penna, BadOptionsAreUsageErrors) {
   EXPECT_THROW(PennaRun(o, single), UsageError);
 }
 
+}  // namespace penna_test
 }  // namespace
 }  // namespace neuromod::systems::penna

@@ -28,6 +28,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace cavia_golden_test {
 
 constexpr double kTolerance = 1e-4;
 
@@ -285,5 +286,6 @@ INSTANTIATE_TEST_SUITE_P(Cases, CaviaGolden,
                            return name;
                          });
 
+}  // namespace cavia_golden_test
 }  // namespace
 }  // namespace neuromod::metarl

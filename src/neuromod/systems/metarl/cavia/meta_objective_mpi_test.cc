@@ -19,6 +19,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace meta_objective_mpi_test {
 
 std::string Transcript(evolution::Communicator* comm) {
   std::ostringstream out;
@@ -91,5 +92,6 @@ TEST(MetaObjectiveMpi, TwoRanksMatchOneProcess) {
   std::filesystem::remove(out.string() + ".log");
 }
 
+}  // namespace meta_objective_mpi_test
 }  // namespace
 }  // namespace neuromod::metarl

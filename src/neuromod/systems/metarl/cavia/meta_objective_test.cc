@@ -20,6 +20,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace meta_objective_test {
 
 struct Config {
   std::string name;
@@ -182,5 +183,6 @@ TEST(MetaObjective, TrpoIterationStaysInsideTheKlBound) {
   }
 }
 
+}  // namespace meta_objective_test
 }  // namespace
 }  // namespace neuromod::metarl

@@ -13,6 +13,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace meta_objective_threads_test {
 
 struct Case {
   std::string name;
@@ -73,5 +74,6 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"nav_cavia_soft", true, MetaAlgorithm::kCavia, nn::NMGate::kSoft}),
     [](const auto& info) { return info.param.name; });
 
+}  // namespace meta_objective_threads_test
 }  // namespace
 }  // namespace neuromod::metarl

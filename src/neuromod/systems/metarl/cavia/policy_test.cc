@@ -11,6 +11,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace policy_test {
 
 at::Generator Gen(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
@@ -124,5 +125,6 @@ TEST(MetaPolicy, InitialisationFlatParametersAndForwardPaths) {
   EXPECT_EQ(fwd.layers[1].g.sizes(), (std::vector<int64_t>{4, 100}));
 }
 
+}  // namespace policy_test
 }  // namespace
 }  // namespace neuromod::metarl

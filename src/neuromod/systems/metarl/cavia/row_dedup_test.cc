@@ -21,6 +21,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace row_dedup_test {
 
 struct Case {
   std::string name;
@@ -229,5 +230,6 @@ TEST(PackRows, AutoAggregatesOnlyWhenItRemovesATenthOfTheRows) {
   EXPECT_THROW(ParseRowDedup("yes"), UsageError);
 }
 
+}  // namespace row_dedup_test
 }  // namespace
 }  // namespace neuromod::metarl

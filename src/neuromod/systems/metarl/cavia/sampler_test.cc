@@ -21,6 +21,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace sampler_test {
 
 Json CtConfig(const std::string& name) {
   return LoadYamlFile(std::string(NEUROMOD_SOURCE_DIR) + "/configs/envs/ctgraph/" + name + ".yaml");
@@ -253,11 +254,13 @@ TEST(MetaTrainer, SameSeedSameParameters) {
   EXPECT_FALSE(std::equal(a.theta().begin(), a.theta().end(), c.theta().begin()));
 }
 
+}  // namespace sampler_test
 }  // namespace
 }  // namespace neuromod::metarl
 
 namespace neuromod::metarl {
 namespace {
+namespace sampler_test {
 
 TEST(Representations, CkaMatricesPerUpdateLayerAndActivity) {
   const EnvironmentFactory make = [] {
@@ -310,5 +313,6 @@ TEST(Representations, CkaMatricesPerUpdateLayerAndActivity) {
   EXPECT_TRUE(sim.ToJson().contains("cka"));
 }
 
+}  // namespace sampler_test
 }  // namespace
 }  // namespace neuromod::metarl

@@ -15,6 +15,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace mlp_engine_rows_test {
 
 MlpSpec Spec(int64_t nm, nn::NMGate gate) {
   MlpSpec s;
@@ -188,5 +189,6 @@ TEST_P(MlpEngineRows, PerRowContextGradientsAreEachRowsOwn) {
 
 INSTANTIATE_TEST_SUITE_P(Gates, MlpEngineRows, ::testing::Values(0, 1, 2));
 
+}  // namespace mlp_engine_rows_test
 }  // namespace
 }  // namespace neuromod::metarl

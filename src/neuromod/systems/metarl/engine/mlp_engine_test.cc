@@ -15,6 +15,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace mlp_engine_test {
 
 struct Case {
   std::string name;
@@ -210,5 +211,6 @@ TEST(MlpEngine, FisherProductIsTheKlHessianAtTheOldPolicy) {
   }
 }
 
+}  // namespace mlp_engine_test
 }  // namespace
 }  // namespace neuromod::metarl

@@ -21,6 +21,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace pearl_experiment_test {
 namespace fs = std::filesystem;
 
 Json Builtin(const std::string& name) {
@@ -230,5 +231,6 @@ TEST(PearlRun, NaNStopsTheRunKeepingTheLastGoodCheckpoint) {
   fs::remove_all(dir);
 }
 
+}  // namespace pearl_experiment_test
 }  // namespace
 }  // namespace neuromod::metarl

@@ -27,6 +27,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace pearl_golden_test {
 
 constexpr double kTolerance = 1e-4;
 
@@ -228,5 +229,6 @@ INSTANTIATE_TEST_SUITE_P(Cases, PearlGolden,
                                            GoldenCase{"npn", torch::kFloat}),
                          CaseName);
 
+}  // namespace pearl_golden_test
 }  // namespace
 }  // namespace neuromod::metarl

@@ -13,6 +13,7 @@
 
 namespace neuromod::metarl {
 namespace {
+namespace pearl_test {
 
 TEST(PearlPosterior, ProductOfGaussiansMatchesClosedForm) {
   // Task 0: factors N(1, 1), N(3, 3): σ² = 1/(1 + 1/3) = 0.75, μ = 0.75 (1/1 + 3/3) = 1.5.
@@ -152,5 +153,6 @@ TEST(PearlOptions, BadConfigsAreConfigErrorsNamingTheKey) {
   }
 }
 
+}  // namespace pearl_test
 }  // namespace
 }  // namespace neuromod::metarl
