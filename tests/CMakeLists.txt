@@ -15,7 +15,7 @@ neuromod_filter_mujoco_sources(_test_sources)
 # Files that stay alone in their executable: ctgraph_test replaces the global operator new (to
 # count allocations), which would apply to every test linked with it.
 set(_standalone_tests ctgraph_test)
-set(NEUROMOD_TEST_BATCH_SIZE 6 CACHE STRING "Test files per unity batch (1: each file alone)")
+set(NEUROMOD_TEST_BATCH_SIZE 6 CACHE STRING "Test files per unity batch (NEUROMOD_UNITY_BUILD)")
 
 # Test files that include LibTorch share one precompiled header.
 add_library(neuromod_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/pch_anchor.cc)
@@ -67,8 +67,10 @@ foreach(group IN LISTS _test_groups)
   if(_test_group_torch_${group})
     target_precompile_headers(${exe} REUSE_FROM neuromod_test_pch)
   endif()
-  set_target_properties(${exe} PROPERTIES UNITY_BUILD ON
-                                          UNITY_BUILD_BATCH_SIZE ${NEUROMOD_TEST_BATCH_SIZE})
+  if(NEUROMOD_UNITY_BUILD)
+    set_target_properties(${exe} PROPERTIES UNITY_BUILD ON
+                                            UNITY_BUILD_BATCH_SIZE ${NEUROMOD_TEST_BATCH_SIZE})
+  endif()
   add_dependencies(${exe} neuromod_cli)
   neuromod_target_options(${exe})
   foreach(name IN LISTS _test_group_files_${group})
