@@ -42,7 +42,7 @@ std::string FilterForFile(std::string_view file) {
                      it->second.c_str(), test.file());
         return "";
       }
-      if (mine && fresh) filter += (filter.empty() ? "" : ":") + name;
+      if (mine) filter += (filter.empty() ? "" : ":") + name;
     }
   }
   if (filter.empty()) {
