@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "neuromod/core/strings.h"
+
 namespace neuromod::experiment {
 
 bool RunResults::all_completed() const {
@@ -16,26 +18,18 @@ bool RunResults::any_interrupted() const {
                      [](const RunOutcomeLine& r) { return r.status == RunStatus::kInterrupted; });
 }
 
-namespace {
-std::vector<std::string> Parts(const std::string& path) {
-  std::vector<std::string> out;
-  size_t begin = 0;
-  while (true) {
-    const size_t dot = path.find('.', begin);
-    out.push_back(path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
-    if (dot == std::string::npos) return out;
-    begin = dot + 1;
-  }
+std::string ConfigRootOf(const Json& tree) {
+  return tree.is_object() && tree.contains("_config_root") ? tree["_config_root"].get<std::string>()
+                                                           : ".";
 }
-}  // namespace
 
 std::vector<std::string> NetworkKeyChanges(const std::vector<std::string>& differences,
                                            const std::vector<std::string>& patterns) {
   std::vector<std::string> out;
   for (const auto& d : differences) {
-    const auto key = Parts(d);
+    const auto key = Split(d, '.');
     for (const auto& p : patterns) {
-      const auto pattern = Parts(p);
+      const auto pattern = Split(p, '.');
       bool match = true;
       for (size_t i = 0; i < std::min(key.size(), pattern.size()) && match; ++i) {
         match = pattern[i] == "*" || pattern[i] == key[i];

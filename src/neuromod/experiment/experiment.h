@@ -99,6 +99,10 @@ struct ExperimentKind {
   std::vector<std::string> network_keys = {};
 };
 
+// The folder an experiment file's relative paths resolve against: the "_config_root" key that the
+// run flow adds to the tree it hands to ExperimentKind::resolve ("." when the tree has none).
+std::string ConfigRootOf(const Json& tree);
+
 // The differences (ConfigDifferences key paths) that fall under one of `patterns` (see
 // ExperimentKind::network_keys): the pattern itself, a key inside it, or a section holding it.
 std::vector<std::string> NetworkKeyChanges(const std::vector<std::string>& differences,

@@ -128,6 +128,13 @@ TEST(RunDirectory, NetworkKeyChangesMatchPatternsAndSections) {
   EXPECT_TRUE(NetworkKeyChanges({"steps_per_task"}, patterns).empty());
 }
 
+TEST(RunDirectory, ConfigRootOfReadsTheRunFlowsKey) {
+  EXPECT_EQ(ConfigRootOf(Json{{"_config_root", "/opt/configs"}, {"seed", 1}}), "/opt/configs");
+  EXPECT_EQ(ConfigRootOf(Json{{"seed", 1}}), ".");
+  EXPECT_EQ(ConfigRootOf(Json()), ".");
+  EXPECT_EQ(ConfigRootOf(Json::array({1, 2})), ".");
+}
+
 }  // namespace run_directory_test
 }  // namespace
 }  // namespace neuromod::experiment

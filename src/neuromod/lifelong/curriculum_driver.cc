@@ -4,6 +4,7 @@
 #include <atomic>
 
 #include "neuromod/env/registry.h"
+#include "neuromod/experiment/experiment.h"
 #include "neuromod/experiment/run_jobs.h"
 #include "neuromod/lifelong/agent.h"
 #include "neuromod/lifelong/curriculum.h"
@@ -13,11 +14,6 @@
 
 namespace neuromod::lifelong {
 namespace {
-
-std::string ConfigRootOf(const Json& tree) {
-  return tree.is_object() && tree.contains("_config_root") ? tree["_config_root"].get<std::string>()
-                                                           : ".";
-}
 
 // Every method's config must pass its own validation, and every task must be a whole number of
 // that method's iterations (the forward-transfer windows and the plots assume equal windows).
@@ -80,7 +76,7 @@ experiment::ReportResult ReportCurriculum(const std::vector<std::string>& dirs,
 
 Json ResolveCurriculum(const Json& config) {
   Json tree = config;
-  const std::string root = ConfigRootOf(tree);
+  const std::string root = experiment::ConfigRootOf(tree);
   if (tree.is_object()) tree.erase("_config_root");
   const CurriculumOptions options = CurriculumSchema().Parse(tree);
   const auto tasks = ParseTasks(options.tasks, root, options.label_dim);
@@ -119,7 +115,7 @@ experiment::RunResults RunCurriculum(const Json& resolved_in,
                                      const experiment::RunRequest& request) {
   Json resolved = resolved_in;
   resolved.erase("resolved_methods");
-  const std::string root = ConfigRootOf(resolved);
+  const std::string root = experiment::ConfigRootOf(resolved);
   resolved.erase("_config_root");
   CurriculumOptions options = CurriculumSchema().Parse(resolved);
   if (!request.methods.empty()) options.methods = request.methods;

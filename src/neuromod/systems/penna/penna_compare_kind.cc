@@ -5,17 +5,13 @@
 
 #include "neuromod/core/progress.h"
 #include "neuromod/evolution/communicator.h"
+#include "neuromod/experiment/experiment.h"
 #include "neuromod/experiment/interrupt.h"
 #include "neuromod/experiment/run_jobs.h"
 #include "neuromod/systems/penna/penna_compare.h"
 
 namespace neuromod::systems::penna {
 namespace {
-
-std::string CompareConfigRootOf(const Json& tree) {
-  return tree.is_object() && tree.contains("_config_root") ? tree["_config_root"].get<std::string>()
-                                                           : ".";
-}
 
 experiment::RunResults RunCompare(const Json& resolved, const experiment::RunRequest& request) {
   const PennaCompare c = ParsePennaCompare(resolved);
@@ -62,7 +58,9 @@ NEUROMOD_REGISTER_EXPERIMENT_KIND((experiment::ExperimentKind{
     "penna-compare",
     "PENN-A against MAML, CAVIA and RL² on the same CT-graph trials (Chapter 3, Figs. 3.4-3.5)",
     {},
-    [](const Json& config) { return ResolvePennaCompare(config, CompareConfigRootOf(config)); },
+    [](const Json& config) {
+      return ResolvePennaCompare(config, experiment::ConfigRootOf(config));
+    },
     [](const Json& resolved) { return resolved.at("methods").get<std::vector<std::string>>(); },
     RunCompare,
     ReportPennaCompare,

@@ -6,6 +6,7 @@
 
 #include "neuromod/core/progress.h"
 #include "neuromod/evolution/communicator.h"
+#include "neuromod/experiment/experiment.h"
 #include "neuromod/experiment/run_jobs.h"
 #include "neuromod/systems/penna/penna_report.h"
 #include "neuromod/systems/penna/penna_run.h"
@@ -13,12 +14,9 @@
 namespace neuromod::systems::penna {
 namespace {
 
-std::string ConfigRootOf(const Json& tree) {
-  return tree.is_object() && tree.contains("_config_root") ? tree["_config_root"].get<std::string>()
-                                                           : ".";
+Json Resolve(const Json& config) {
+  return ResolvePennaExperiment(config, experiment::ConfigRootOf(config));
 }
-
-Json Resolve(const Json& config) { return ResolvePennaExperiment(config, ConfigRootOf(config)); }
 
 std::vector<std::string> Methods(const Json& resolved) {
   return resolved.at("methods").get<std::vector<std::string>>();
