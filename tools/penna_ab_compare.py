@@ -20,7 +20,12 @@ import numpy as np
 def ReadReference(dirs):
     runs = []
     for d in dirs:
-        for path in sorted(glob.glob(os.path.join(d, "log", "*", "*", "summary.csv"))):
+        # A train_ctgraph.py output folder (log/<run>/<date>/summary.csv) or a copy of one
+        # run's files (results/penna-ab/reference-*/summary.csv).
+        paths = sorted(glob.glob(os.path.join(d, "log", "*", "*", "summary.csv")))
+        if not paths and os.path.exists(os.path.join(d, "summary.csv")):
+            paths = [os.path.join(d, "summary.csv")]
+        for path in paths:
             with open(path) as f:
                 rows = [r for r in csv.reader(f)][1:]
             runs.append((path, np.array([[float(r[1]), float(r[3])] for r in rows if r])))
