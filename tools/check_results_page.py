@@ -47,8 +47,11 @@ def report_lines(neuromod, root, args, cache):
     if key in cache:
         return cache[key]
     source = root / args[0]
-    if not (source.is_dir() and any(source.glob("*/seed*/summary.json"))):
-        raise SystemExit(f"results page: '{args[0]}' has no committed run (no */seed*/summary.json)")
+    # A finished run writes */seed*/summary.json (penna-compare: */seed*/compare.json).
+    if not (source.is_dir() and (any(source.glob("*/seed*/summary.json")) or
+                                 any(source.glob("*/seed*/compare.json")))):
+        raise SystemExit(f"results page: '{args[0]}' has no committed run "
+                         "(no */seed*/summary.json or compare.json)")
     with tempfile.TemporaryDirectory() as tmp:
         copy = Path(tmp) / source.name
         shutil.copytree(source, copy)
