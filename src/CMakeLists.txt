@@ -1,5 +1,5 @@
-#Two libraries, so that LibTorch's heavy headers (and their precompiled header) are only seen
-#by the folders that need them, and torch - free users can link neuromod_core alone.
+# Two libraries, so that LibTorch's heavy headers (and their precompiled header) are only seen
+# by the folders that need them, and torch-free users can link neuromod_core alone.
 set(NEUROMOD_TORCH_DIRS nn rl agents systems)
 
 file(GLOB_RECURSE _all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/*.cc)

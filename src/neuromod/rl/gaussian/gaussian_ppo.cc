@@ -16,8 +16,6 @@
 
 namespace neuromod::rl {
 
-namespace {}  // namespace
-
 const Schema<GaussianOptions>& GaussianSchema() {
   using O = GaussianOptions;
   static const auto* schema =

@@ -17,13 +17,6 @@ const std::vector<std::string>& AllMethods() {
   return m;
 }
 
-Check<double> PositiveValue() {
-  return [](const double& v) -> std::optional<std::string> {
-    if (v > 0.0) return std::nullopt;
-    return std::string("a value > 0");
-  };
-}
-
 const Schema<rl::RecurrentPpoOptions>& RecurrentPpoSchema() {
   using P = rl::RecurrentPpoOptions;
   static const auto* s =
@@ -33,11 +26,11 @@ const Schema<rl::RecurrentPpoOptions>& RecurrentPpoSchema() {
            .Add("clip", &P::clip, "PPO ratio clip ε", InRange(0.0, 1.0))
            .Add("entropy_weight", &P::entropy_weight, "entropy bonus weight", AtLeast(0.0))
            .Add("value_loss_weight", &P::value_loss_weight, "value loss weight", AtLeast(0.0))
-           .Add("learning_rate", &P::learning_rate, "Adam learning rate", PositiveValue())
-           .Add("adam_eps", &P::adam_eps, "Adam ε", PositiveValue())
+           .Add("learning_rate", &P::learning_rate, "Adam learning rate", Positive())
+           .Add("adam_eps", &P::adam_eps, "Adam ε", Positive())
            .Add("epochs", &P::epochs, "PPO epochs per rollout", AtLeast(1))
            .Add("minibatches", &P::minibatches, "groups of streams per epoch", AtLeast(1))
-           .Add("gradient_clip", &P::gradient_clip, "global gradient-norm clip", PositiveValue());
+           .Add("gradient_clip", &P::gradient_clip, "global gradient-norm clip", Positive());
   return *s;
 }
 

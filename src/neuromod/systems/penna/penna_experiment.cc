@@ -12,12 +12,6 @@ namespace {
 using E = PennaExperiment;
 
 Check<double> Probability() { return InRange(0.0, 1.0); }
-Check<double> Positive() {
-  return [](const double& v) -> std::optional<std::string> {
-    if (v > 0.0) return std::nullopt;
-    return std::string("a value > 0");
-  };
-}
 
 const Schema<evolution::GaOptions>& GaSchema() {
   using G = evolution::GaOptions;
@@ -67,6 +61,13 @@ const Schema<AutoencoderOptions>& AutoencoderSchema() {
 }
 
 }  // namespace
+
+Check<double> Positive() {
+  return [](const double& v) -> std::optional<std::string> {
+    if (v > 0.0) return std::nullopt;
+    return std::string("a value > 0");
+  };
+}
 
 const Schema<PennaExperiment>& PennaExperimentSchema() {
   static const auto* s =

@@ -57,6 +57,10 @@ struct PennaExperiment {
 
 const Schema<PennaExperiment>& PennaExperimentSchema();
 
+// The schema check of an option that must be > 0 (learning rates, ε, clips), shared by the
+// penna and penna-compare schemas.
+Check<double> Positive();
+
 // Parses a (resolved or user) tree; "kind" and "_config_root" are ignored.
 PennaExperiment ParsePennaExperiment(const Json& config);
 
