@@ -16,11 +16,15 @@ double Dot(std::span<const float> x, std::span<const float> y) {
 
 ConjugateGradientResult ConjugateGradient(const LinearOperator& a, std::span<const float> b,
                                           std::span<float> x,
-                                          const ConjugateGradientOptions& options) {
+                                          const ConjugateGradientOptions& options,
+                                          std::span<float> ax) {
   NEUROMOD_CHECK(x.size() == b.size(), "ConjugateGradient: x and b differ in size");
+  NEUROMOD_CHECK(ax.empty() || ax.size() == b.size(), "ConjugateGradient: ax and b differ in size");
+  const bool track = !ax.empty();
   const size_t n = b.size();
   std::vector<float> p(b.begin(), b.end()), r(b.begin(), b.end()), z(n);
   std::fill(x.begin(), x.end(), 0.0f);
+  std::fill(ax.begin(), ax.end(), 0.0f);
   double rdotr = Dot(r, r);
   ConjugateGradientResult result;
   for (int it = 0; it < options.iterations; ++it) {
@@ -32,6 +36,9 @@ ConjugateGradientResult ConjugateGradient(const LinearOperator& a, std::span<con
     for (size_t i = 0; i < n; ++i) {
       x[i] += v * p[i];
       r[i] -= v * z[i];
+    }
+    if (track) {
+      for (size_t i = 0; i < n; ++i) ax[i] += v * z[i];
     }
     const double new_rdotr = Dot(r, r);
     const auto mu = static_cast<float>(new_rdotr / rdotr);

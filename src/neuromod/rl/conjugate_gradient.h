@@ -4,6 +4,10 @@
 // iteration the loop stops once rᵀr < residual_tolerance (1e-10). Vectors are float32 as in the
 // reference; the scalars (dot products, step sizes) are accumulated in double. A zero curvature
 // pᵀAp (e.g. b = 0) ends the iteration instead of dividing by zero.
+//
+// A x comes for free: x = Σ_j v_j p_j over the iterations and every A p_j is computed, so
+// A x = Σ_j v_j A p_j (equal to a direct product up to rounding). TRPO's shs = ½ sᵀ(H + δI)s
+// uses it instead of the extra product the reference takes after the loop.
 #ifndef NEUROMOD_RL_CONJUGATE_GRADIENT_H_
 #define NEUROMOD_RL_CONJUGATE_GRADIENT_H_
 
@@ -25,10 +29,12 @@ struct ConjugateGradientResult {
   double residual_squared = 0;  // rᵀr at the end
 };
 
-// Writes the solution into x (size of b).
+// Writes the solution into x (size of b) and, when `ax` is not empty (size of b), A x accumulated
+// from the iterations' products.
 ConjugateGradientResult ConjugateGradient(const LinearOperator& a, std::span<const float> b,
                                           std::span<float> x,
-                                          const ConjugateGradientOptions& options = {});
+                                          const ConjugateGradientOptions& options = {},
+                                          std::span<float> ax = {});
 
 // Σ x_i y_i in double.
 double Dot(std::span<const float> x, std::span<const float> y);

@@ -14,6 +14,16 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 }
 }  // namespace
 
+ShsProduct ParseShsProduct(const std::string& name) {
+  if (name == "cg") return ShsProduct::kFromConjugateGradient;
+  if (name == "product") return ShsProduct::kExtraProduct;
+  throw ConfigError("trpo shs: value '" + name + "' is not allowed; expected one of cg, product");
+}
+
+std::string ShsProductName(ShsProduct mode) {
+  return mode == ShsProduct::kFromConjugateGradient ? "cg" : "product";
+}
+
 TrpoStepResult TrpoStep(TrpoObjective& objective, std::span<float> theta,
                         const TrpoOptions& options) {
   const auto n = static_cast<size_t>(objective.num_parameters());
@@ -30,11 +40,17 @@ TrpoStepResult TrpoStep(TrpoObjective& objective, std::span<float> theta,
     objective.KlHessianVectorProduct(v, out);
     for (size_t i = 0; i < n; ++i) out[i] += damping * v[i];
   };
+  const bool from_cg = options.shs == ShsProduct::kFromConjugateGradient;
   const auto cg = ConjugateGradient(
       damped_hessian, gradient, direction,
-      {.iterations = options.cg_iterations, .residual_tolerance = options.cg_residual_tolerance});
+      {.iterations = options.cg_iterations, .residual_tolerance = options.cg_residual_tolerance},
+      from_cg ? std::span<float>(hs) : std::span<float>());
   result.cg_iterations = cg.iterations;
-  damped_hessian(direction, hs);
+  result.hessian_products = cg.iterations;
+  if (!from_cg) {
+    damped_hessian(direction, hs);
+    ++result.hessian_products;
+  }
   result.shs = 0.5 * Dot(direction, hs);
   result.cg_seconds = Seconds(start);
 

@@ -9,6 +9,10 @@
 //
 // The objective is an interface so that the meta-learners (CAVIA, MAML, and Half-Cheetah's users)
 // supply the loss, the Hessian-vector product and the evaluations however they compute them.
+// shs's (H + δI)s is, by default, accumulated from the conjugate gradient's own products
+// (conjugate_gradient.h: s = Σ v_j p_j, so (H + δI)s = Σ v_j (H + δI)p_j), equal to the reference's
+// extra product after the loop up to rounding and one Hessian product (of 11) cheaper;
+// `ShsProduct::kExtraProduct` takes the reference's product (docs/fidelity.md).
 // One guard the reference lacks: a non-positive or non-finite shs (e.g. a zero gradient) leaves
 // θ_old unchanged instead of dividing by zero.
 #ifndef NEUROMOD_RL_TRPO_H_
@@ -16,8 +20,14 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 
 namespace neuromod::rl {
+
+// Where shs's (H + δI)s comes from (see above).
+enum class ShsProduct { kFromConjugateGradient, kExtraProduct };
+ShsProduct ParseShsProduct(const std::string& name);  // "cg" | "product"
+std::string ShsProductName(ShsProduct mode);
 
 struct TrpoOptions {
   double max_kl = 1e-2;
@@ -26,6 +36,7 @@ struct TrpoOptions {
   double cg_residual_tolerance = 1e-10;
   int line_search_steps = 15;
   double backtrack_ratio = 0.8;
+  ShsProduct shs = ShsProduct::kFromConjugateGradient;
 };
 
 struct TrpoEvaluation {
@@ -57,7 +68,8 @@ struct TrpoStepResult {
   double shs = 0.0;
   // Wall seconds per phase.
   double gradient_seconds = 0.0;
-  double cg_seconds = 0.0;  // conjugate gradient and the shs product (all Hessian products)
+  int hessian_products = 0;  // cg_iterations, + 1 with ShsProduct::kExtraProduct
+  double cg_seconds = 0.0;   // conjugate gradient and the shs product (all Hessian products)
   double line_search_seconds = 0.0;
 };
 

@@ -45,6 +45,32 @@ TEST(ConjugateGradient, OneIterationIsTheSteepestDescentStep) {
   EXPECT_EQ(y, zero);
 }
 
+TEST(ConjugateGradient, AccumulatesAxFromItsOwnProducts) {
+  // After 1 iteration x = 0.28 b and A x = 0.28 A b = [1.68, 2.8, 2.24]; after convergence A x = b.
+  const std::vector<float> b{1, 2, 3};
+  std::vector<float> x(3), ax(3, 7.0f);
+  ConjugateGradient(ApplyA, b, x, {.iterations = 1}, ax);
+  EXPECT_NEAR(ax[0], 1.68, 1e-6);
+  EXPECT_NEAR(ax[1], 2.8, 1e-6);
+  EXPECT_NEAR(ax[2], 2.24, 1e-6);
+  // Two iterations (not yet converged): equal to a direct product of the iterate.
+  int products = 0;
+  const LinearOperator counted = [&](std::span<const float> v, std::span<float> out) {
+    ++products;
+    ApplyA(v, out);
+  };
+  ConjugateGradient(counted, b, x, {.iterations = 2}, ax);
+  EXPECT_EQ(products, 2);
+  std::vector<float> direct(3);
+  ApplyA(x, direct);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ax[i], direct[i], 1e-5) << i;
+  EXPECT_GT(std::abs(direct[0] - b[0]) + std::abs(direct[2] - b[2]), 1e-3);  // not converged
+  ConjugateGradient(ApplyA, b, x, {.iterations = 10}, ax);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ax[i], b[i], 1e-5) << i;
+  std::vector<float> wrong(2);
+  EXPECT_THROW(ConjugateGradient(ApplyA, b, x, {}, wrong), std::exception);
+}
+
 // L(θ) = cᵀθ; KL(θ) = ½ θᵀHθ + cubic·Σ|θ_i|³, H = diag(2, 8), θ_old = 0.
 class ToyObjective : public TrpoObjective {
  public:
@@ -87,6 +113,37 @@ TEST(Trpo, FullStepOnAQuadraticKlLandsJustInsideTheBound) {
   EXPECT_NEAR(r.kl, options.max_kl, 1e-6);
   EXPECT_LT(r.new_loss, r.old_loss);
   EXPECT_NEAR(r.shs, 0.5, 1e-5);  // ½ sᵀ(H + δ)s
+}
+
+TEST(Trpo, ShsFromTheConjugateGradientSavesOneProductAndEqualsTheExtraProduct) {
+  // A KL Hessian CG cannot invert in 1 iteration (H = diag(2, 8)): the iterate is not H⁻¹c.
+  struct Counting : ToyObjective {
+    int products = 0;
+    void KlHessianVectorProduct(std::span<const float> v, std::span<float> out) override {
+      ++products;
+      ToyObjective::KlHessianVectorProduct(v, out);
+    }
+  };
+  for (int iterations : {1, 10}) {
+    SCOPED_TRACE(iterations);
+    Counting from_cg, extra;
+    TrpoOptions options;
+    options.cg_iterations = iterations;
+    std::vector<float> a{0.0f, 0.0f}, b{0.0f, 0.0f};
+    const auto r1 = TrpoStep(from_cg, a, options);
+    options.shs = ShsProduct::kExtraProduct;
+    const auto r2 = TrpoStep(extra, b, options);
+    EXPECT_EQ(from_cg.products, r1.cg_iterations);
+    EXPECT_EQ(extra.products, r2.cg_iterations + 1);
+    EXPECT_EQ(r1.hessian_products, from_cg.products);
+    EXPECT_EQ(r2.hessian_products, extra.products);
+    EXPECT_NEAR(r1.shs, r2.shs, 1e-6 * r2.shs);
+    EXPECT_NEAR(a[0], b[0], 1e-6);
+    EXPECT_NEAR(a[1], b[1], 1e-6);
+  }
+  EXPECT_EQ(ParseShsProduct("cg"), ShsProduct::kFromConjugateGradient);
+  EXPECT_EQ(ShsProductName(ParseShsProduct("product")), "product");
+  EXPECT_THROW(ParseShsProduct("both"), std::exception);
 }
 
 TEST(Trpo, BacktracksUntilTheKlBoundHolds) {

@@ -39,7 +39,11 @@ const Schema<TrpoConfig>& TrpoSchema() {
            .Add("line_search_steps", &TrpoConfig::line_search_steps, "backtracking tries",
                 InRange<int64_t>(1, 10000))
            .Add("backtrack_ratio", &TrpoConfig::backtrack_ratio, "step shrink per try",
-                InRange(1e-6, 0.999999));
+                InRange(1e-6, 0.999999))
+           .Add("shs", &TrpoConfig::shs,
+                "where shs's (H + δI)s comes from: cg (accumulated from the conjugate gradient's "
+                "products) or product (the reference's extra Hessian product)",
+                OneOf({"cg", "product"}));
   return *schema;
 }
 
@@ -139,12 +143,12 @@ MetaTrainerOptions TrainerOptions(const MetaRlConfig& c) {
   o.objective.mixed_term = ParseMixedTerm(c.mixed_term);
   o.dedup = ParseRowDedup(c.dedup);
   o.objective.finite_difference_eps = c.finite_difference_eps;
-  o.objective.cg_iterations = static_cast<int>(c.trpo.cg_iterations);
   o.trpo.max_kl = c.trpo.max_kl;
   o.trpo.cg_iterations = static_cast<int>(c.trpo.cg_iterations);
   o.trpo.cg_damping = c.trpo.cg_damping;
   o.trpo.line_search_steps = static_cast<int>(c.trpo.line_search_steps);
   o.trpo.backtrack_ratio = c.trpo.backtrack_ratio;
+  o.trpo.shs = rl::ParseShsProduct(c.trpo.shs);
   o.gamma = c.gamma;
   o.tau = c.tau;
   o.meta_batch = c.meta_batch;

@@ -30,6 +30,7 @@ struct TrpoConfig {
   double cg_damping = 1e-5;
   int64_t line_search_steps = 15;
   double backtrack_ratio = 0.8;
+  std::string shs = "cg";  // rl::ShsProduct: cg | product
 };
 
 struct AnalysisConfig {

@@ -198,7 +198,6 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
   trpo.cg_damping = settings.at("cg_damping");
   trpo.line_search_steps = settings.at("ls_max_steps");
   trpo.backtrack_ratio = settings.at("ls_backtrack_ratio");
-  options.cg_iterations = trpo.cg_iterations;
   const auto p = static_cast<size_t>(layout.size());
   const auto damping = static_cast<float>(trpo.cg_damping);
   for (MixedTerm mixed : {MixedTerm::kExplicit, MixedTerm::kOperator, MixedTerm::kShared}) {
@@ -229,32 +228,39 @@ TEST_P(CaviaGolden, MetaUpdateEqualsTheAuthorsCode) {
           VectorError(direction, c.at("cg_direction").get<std::vector<double>>()));
 
     // The whole step on a fresh objective (what MetaTrainer::MetaUpdate runs), with the CG
-    // iterations whose direction is recorded: every quantity matches.
-    rl::TrpoOptions golden_trpo = trpo;
-    golden_trpo.cg_iterations = golden_iters;
-    MetaObjective step_objective(engine, head, theta, tasks, options);
-    std::vector<float> after(theta);
-    const rl::TrpoStepResult r = rl::TrpoStep(step_objective, after, golden_trpo);
-    Check("shs" + tag, ScalarError(r.shs, c.at("shs")));
-    ASSERT_EQ(r.accepted, c.at("accepted").get<bool>());
-    ASSERT_EQ(r.line_search_tries, c.at("line_search_tries").get<int>());
-    EXPECT_DOUBLE_EQ(r.step_size, c.at("step_size").get<double>());
-    if (r.accepted) {
-      const double improve = c.at("improve");
-      Check("line-search loss" + tag,
-            ScalarError(r.new_loss, c.at("loss").get<double>() + improve));
-      Check("line-search improvement" + tag, ScalarError(r.new_loss - r.old_loss, improve));
-      Check("line-search KL" + tag, ScalarError(r.kl, c.at("kl")));
-      // θ_new − θ_old against the reference's −α·s/λ.
-      const double alpha = c.at("step_size"), lagrange = c.at("lagrange");
-      const std::vector<double> s = c.at("cg_direction");
-      std::vector<float> moved(p);
-      std::vector<double> want(p);
-      for (size_t k = 0; k < p; ++k) {
-        moved[k] = after[k] - theta[k];
-        want[k] = -alpha * s[k] / lagrange;
+    // iterations whose direction is recorded: every quantity matches, with shs's (H + δI)s from
+    // the CG's products (the default) and from the reference's extra product.
+    for (rl::ShsProduct shs :
+         {rl::ShsProduct::kFromConjugateGradient, rl::ShsProduct::kExtraProduct}) {
+      SCOPED_TRACE("shs " + rl::ShsProductName(shs));
+      rl::TrpoOptions golden_trpo = trpo;
+      golden_trpo.cg_iterations = golden_iters;
+      golden_trpo.shs = shs;
+      MetaObjective step_objective(engine, head, theta, tasks, options);
+      std::vector<float> after(theta);
+      const rl::TrpoStepResult r = rl::TrpoStep(step_objective, after, golden_trpo);
+      EXPECT_EQ(r.hessian_products, golden_iters + (shs == rl::ShsProduct::kExtraProduct ? 1 : 0));
+      Check("shs" + tag, ScalarError(r.shs, c.at("shs")));
+      ASSERT_EQ(r.accepted, c.at("accepted").get<bool>());
+      ASSERT_EQ(r.line_search_tries, c.at("line_search_tries").get<int>());
+      EXPECT_DOUBLE_EQ(r.step_size, c.at("step_size").get<double>());
+      if (r.accepted) {
+        const double improve = c.at("improve");
+        Check("line-search loss" + tag,
+              ScalarError(r.new_loss, c.at("loss").get<double>() + improve));
+        Check("line-search improvement" + tag, ScalarError(r.new_loss - r.old_loss, improve));
+        Check("line-search KL" + tag, ScalarError(r.kl, c.at("kl")));
+        // θ_new − θ_old against the reference's −α·s/λ.
+        const double alpha = c.at("step_size"), lagrange = c.at("lagrange");
+        const std::vector<double> s = c.at("cg_direction");
+        std::vector<float> moved(p);
+        std::vector<double> want(p);
+        for (size_t k = 0; k < p; ++k) {
+          moved[k] = after[k] - theta[k];
+          want[k] = -alpha * s[k] / lagrange;
+        }
+        Check("TRPO step" + tag, VectorError(moved, want));
       }
-      Check("TRPO step" + tag, VectorError(moved, want));
     }
 
     // The scripts' 10 CG iterations: the KL Hessian has rank ≪ P (the rest is the damping), so

@@ -137,10 +137,10 @@ void MetaObjective::Reset(std::span<const float> theta) {
   }
   if (cavia() && !shared_) {
     // Forming the Jacobians costs ~context_dim forward-over-reverse passes; applying the operator
-    // costs two per product (cg_iterations + 1 products) and one for the gradient.
+    // costs two per product (hessian_products of them) and one for the gradient.
     const double bytes = 4.0 * static_cast<double>(tasks.size()) *
                          static_cast<double>(context_dim_) * static_cast<double>(theta.size());
-    const bool cheaper = context_dim_ < 2 * (options.cg_iterations + 1) + 1;
+    const bool cheaper = context_dim_ < 2 * options.hessian_products + 1;
     explicit_ = options.hvp == HvpMode::kExact &&
                 (options.mixed_term == MixedTerm::kExplicit ||
                  (options.mixed_term == MixedTerm::kAuto && cheaper && bytes <= 256e6));

@@ -64,8 +64,8 @@ struct MetaObjectiveOptions {
   HvpMode hvp = HvpMode::kExact;
   double finite_difference_eps = 1e-5;
   MixedTerm mixed_term = MixedTerm::kAuto;
-  int cg_iterations = 10;  // for kAuto's cost comparison
-  int threads = 1;         // compute threads over the task lanes (results do not depend on it)
+  int hessian_products = 10;  // per TRPO step, for kAuto's cost comparison
+  int threads = 1;            // compute threads over the task lanes (results do not depend on it)
   // The KL's Fisher products depend on a post-update row's observation only (the old policy's
   // output distribution there and J v), not on its action: `kAuto`/`kOn` merge each task's
   // post-update rows by observation (κ summed) for the products when that removes at least a

@@ -125,7 +125,8 @@ void MetaTrainer::SampleAndAdapt(int64_t iteration, IterationStats& stats) {
 void MetaTrainer::MetaUpdate(IterationStats& stats) {
   if (objective_ == nullptr) {
     MetaObjectiveOptions o = options_.objective;
-    o.cg_iterations = options_.trpo.cg_iterations;
+    o.hessian_products =
+        options_.trpo.cg_iterations + (options_.trpo.shs == rl::ShsProduct::kExtraProduct ? 1 : 0);
     o.kl_rows = options_.dedup;
     objective_ = std::make_unique<MetaObjective>(engine_, head_, theta_, tasks_, o);
   } else {
