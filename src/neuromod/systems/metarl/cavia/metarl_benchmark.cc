@@ -107,10 +107,12 @@ std::vector<float> InitialTheta(const Setting& s) {
   return theta;
 }
 
-std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup,
-                                         RowDedup dedup = RowDedup::kAuto) {
+std::unique_ptr<MetaTrainer> MakeTrainer(
+    const Setting& s, int warmup, RowDedup dedup = RowDedup::kAuto,
+    rl::ShsProduct shs = rl::ShsProduct::kFromConjugateGradient) {
   MetaTrainerOptions options;  // TRPO defaults
   options.dedup = dedup;
+  options.trpo.shs = shs;
   options.objective.fast_lr = s.fast_lr;
   options.meta_batch = s.meta_batch;
   options.batch = s.batch;
@@ -121,14 +123,17 @@ std::unique_ptr<MetaTrainer> MakeTrainer(const Setting& s, int warmup,
 }
 
 // state.range(0): 0 navigation, 1–3 CT-graph depth 2–4; range(1): 1 NPN, 0 SPN; range(2): 1 the
-// default row aggregation (auto), 0 dense rows (`dedup: off`, the engine before aggregation).
+// default row aggregation (auto), 0 dense rows (`dedup: off`, the engine before aggregation);
+// range(3): 1 shs from the CG's products (the default), 0 the reference's extra product.
 void BM_CaviaIteration(benchmark::State& state) {
   (void)kSingleThread;
   if (state.range(0) == kCheetah && !CheetahBuilt()) return state.SkipWithError("no MuJoCo");
   const Setting s = MakeSetting(static_cast<int>(state.range(0)), state.range(1) == 1);
   // A cheetah iteration takes a minute: measured from the initial policy.
   const int warmup = state.range(0) == kCheetah ? 0 : 5;
-  auto trainer = MakeTrainer(s, warmup, state.range(2) == 1 ? RowDedup::kAuto : RowDedup::kOff);
+  auto trainer = MakeTrainer(
+      s, warmup, state.range(2) == 1 ? RowDedup::kAuto : RowDedup::kOff,
+      state.range(3) == 1 ? rl::ShsProduct::kFromConjugateGradient : rl::ShsProduct::kExtraProduct);
   int64_t it = warmup;
   double sampling = 0, baseline = 0, inner = 0, gradient = 0, cg = 0, line = 0, steps = 0,
          tries = 0, rows = 0, valid = 0;
@@ -157,14 +162,14 @@ void BM_CaviaIteration(benchmark::State& state) {
   state.counters["env_steps"] = steps / n;
 }
 BENCHMARK(BM_CaviaIteration)
-    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}, {1, 0}})
-    ->ArgNames({"setting", "npn", "dedup"})
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}, {1, 0}, {1, 0}})
+    ->ArgNames({"setting", "npn", "dedup", "shs"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_CaviaIteration)
-    ->ArgsProduct({{kCheetah}, {1, 0}, {1}})
-    ->ArgNames({"setting", "npn", "dedup"})
+    ->ArgsProduct({{kCheetah}, {1, 0}, {1}, {1}})
+    ->ArgNames({"setting", "npn", "dedup", "shs"})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
