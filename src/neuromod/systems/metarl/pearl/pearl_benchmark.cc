@@ -3,6 +3,8 @@
 // latent 5, [300]×3 policy/Q/V, [200]×3 encoder):
 //   - BM_PearlTrainStep: one PearlLearner::TrainStep (encoder + SAC losses, backward, 5 Adam
 //     steps, target update) on a synthetic batch; an iteration is 2000 of them;
+//   - BM_PearlFastTrainStep: the same step hand-differentiated (fast/pearl_step.h) on 1 or 2
+//     threads, standard (npn:0) or neuromodulated (npn:1, NM 32) actor;
 //   - BM_PearlBatchSampling: drawing one step's batch and context from per-task buffers;
 //   - BM_PearlMatmulFloor: the bare single-precision GEMMs the step needs (every forward and
 //     backward matrix product autograd runs, at the same shapes), with no elementwise work;
@@ -15,6 +17,7 @@
 #include "neuromod/nn/libtorch.h"
 #include "neuromod/nn/runtime.h"
 #include "neuromod/rl/sac/replay_buffer.h"
+#include "neuromod/systems/metarl/pearl/fast/pearl_step.h"
 #include "neuromod/systems/metarl/pearl/pearl_learner.h"
 
 namespace neuromod::metarl {
@@ -51,6 +54,7 @@ void BM_PearlTrainStep(benchmark::State& state) {
   PearlLearner learner(CheetahVelOptions(), kObs, kAct, 1);
   auto gen = at::make_generator<at::CPUGeneratorImpl>(2);
   const PearlBatch batch = SyntheticBatch(gen);
+  learner.TrainStep(batch);  // as the fast step's benchmark: the first call outside the timing
   for (auto _ : state) benchmark::DoNotOptimize(learner.TrainStep(batch));
   // Seconds of (CPU) time per 2000 steps, i.e. per training iteration.
   state.counters["s_per_iteration_of_2000"] =
@@ -58,6 +62,63 @@ void BM_PearlTrainStep(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PearlTrainStep)->Unit(benchmark::kMillisecond);
+
+void BM_PearlFastTrainStep(benchmark::State& state) {
+  (void)kSingleThread;
+  const bool npn = state.range(1) == 1;
+  PearlOptions options = CheetahVelOptions();
+  fast::PearlStepShapes shapes;
+  shapes.obs_dim = kObs;
+  shapes.action_dim = kAct;
+  shapes.latent = kLatent;
+  shapes.net_size = kNet;
+  shapes.encoder_size = kEnc;
+  shapes.nm_size = npn ? options.nm_size : 0;
+  fast::PearlStep step(shapes, fast::PearlStepHyper{});
+  step.set_threads(static_cast<int>(state.range(0)));
+  // Initial weights from the LibTorch modules (a realistic scale; the arithmetic does not care).
+  options.policy = npn ? "npn" : "spn";
+  PearlLearner learner(options, kObs, kAct, 1);
+  torch::nn::Module* modules[fast::kPearlNets] = {
+      learner.encoder().get(), learner.qf1().get(),       learner.qf2().get(),
+      learner.vf().get(),      learner.target_vf().get(), learner.policy().get()};
+  for (int n = 0; n < fast::kPearlNets; ++n) {
+    std::vector<float>& p = step.parameters(static_cast<fast::PearlNet>(n));
+    p.clear();
+    for (const torch::Tensor& t : modules[n]->parameters()) {
+      const torch::Tensor c = t.detach().contiguous().view(-1);
+      p.insert(p.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+    }
+  }
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(2);
+  const PearlBatch batch = SyntheticBatch(gen);
+  const torch::Tensor z_noise = at::normal(0.0, 1.0, {kTasks, kLatent}, gen);
+  const torch::Tensor action_noise = at::normal(0.0, 1.0, {kTasks * kBatch, kAct}, gen);
+  fast::PearlStepBatch b;
+  b.tasks = kTasks;
+  b.batch = kBatch;
+  b.context = kContext;
+  b.obs = batch.obs.data_ptr<float>();
+  b.actions = batch.actions.data_ptr<float>();
+  b.rewards = batch.rewards.data_ptr<float>();
+  b.next_obs = batch.next_obs.data_ptr<float>();
+  b.terminals = batch.terminals.data_ptr<float>();
+  b.context_rows = batch.context.data_ptr<float>();
+  b.z_noise = z_noise.data_ptr<float>();
+  b.action_noise = action_noise.data_ptr<float>();
+  step.Step(b);  // first use sizes every buffer
+  for (auto _ : state) benchmark::DoNotOptimize(step.Step(b));
+  // Seconds of wall time per 2000 steps, i.e. per training iteration.
+  state.counters["s_per_iteration_of_2000"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) / 2000.0,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PearlFastTrainStep)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "npn"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_PearlBatchSampling(benchmark::State& state) {
   std::vector<rl::sac::ReplayBuffer> buffers;

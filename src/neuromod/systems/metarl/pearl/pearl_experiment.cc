@@ -1,6 +1,7 @@
 // The "pearl" experiment kind and its built-in experiments (pearl_experiment.h).
 #include "neuromod/systems/metarl/pearl/pearl_experiment.h"
 
+#include <algorithm>
 #include <atomic>
 
 #include "neuromod/core/error.h"
@@ -37,6 +38,9 @@ experiment::RunResults RunPearlExperiment(const Json& resolved_in,
         spec.seed = job.seed;
         spec.dir = job.dir;
         spec.resume = request.existing == experiment::ExistingDirectory::kResume;
+        // A run alone (or with spare threads) spreads its step's networks over them.
+        spec.threads =
+            std::max(1, request.threads / std::max<int>(1, static_cast<int>(jobs.size())));
         spec.iterations_done = &iterations_done;
         const PearlRunOutcome outcome = ExecutePearlRun(spec);
         return experiment::JobResult{outcome.status, outcome.message};

@@ -10,7 +10,9 @@
 // moment after its first step is 0.1·g), every network's parameters after the step and the
 // target V after the soft update — for the standard actor (spn) and the NM actor (npn).
 // Relative error ≤ 1e-4 (vectors: max |Δ| / max |reference|), with the learner in float64 (the
-// fixture's precision: the comparison is of algorithms) and in float32 (the production path).
+// fixture's precision: the comparison is of algorithms) and in float32 (the production path) —
+// with the LibTorch engine, and in float32 with the hand-differentiated one (engine "fast"),
+// whose gradients, Adam moments and parameters the learner writes back into its modules.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -120,20 +122,28 @@ std::vector<Net> Nets(PearlLearner& l) {
 struct GoldenCase {
   std::string policy;
   torch::Dtype dtype;
+  std::string engine = "libtorch";  // the fast engine is float32 only
 };
+void PrintTo(const GoldenCase& c, std::ostream* os) {
+  *os << c.policy << (c.dtype == torch::kDouble ? " float64 " : " float32 ") << c.engine;
+}
 
 std::string CaseName(const ::testing::TestParamInfo<GoldenCase>& info) {
-  return info.param.policy + (info.param.dtype == torch::kDouble ? "_float64" : "_float32");
+  return info.param.policy + (info.param.dtype == torch::kDouble ? "_float64" : "_float32") +
+         (info.param.engine == "fast" ? "_fast" : "");
 }
 
 class PearlGolden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(PearlGolden, OneGradientStepMatchesTheAuthorsCode) {
-  const auto [policy, dtype] = GetParam();
+  const auto [policy, dtype, engine] = GetParam();
   const Json& c = Case(policy);
   const int64_t t = Dim("tasks"), b = Dim("batch"), n = Dim("context"), obs = Dim("obs"),
                 act = Dim("action"), latent = Dim("latent");
-  PearlLearner learner(Options(policy), obs, act, /*seed=*/0);
+  PearlOptions options = Options(policy);
+  options.engine = engine;
+  PearlLearner learner(options, obs, act, /*seed=*/0);
+  ASSERT_EQ(learner.fast_engine(), engine == "fast");
   for (const Net& net : Nets(learner)) {
     net.module->to(dtype);
     LoadState(*net.module, c.at("initial").at(net.name), c.at("shapes").at(net.name), dtype);
@@ -226,7 +236,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, PearlGolden,
                          ::testing::Values(GoldenCase{"spn", torch::kDouble},
                                            GoldenCase{"npn", torch::kDouble},
                                            GoldenCase{"spn", torch::kFloat},
-                                           GoldenCase{"npn", torch::kFloat}),
+                                           GoldenCase{"npn", torch::kFloat},
+                                           GoldenCase{"spn", torch::kFloat, "fast"},
+                                           GoldenCase{"npn", torch::kFloat, "fast"}),
                          CaseName);
 
 }  // namespace pearl_golden_test

@@ -2,6 +2,8 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <array>
+
 #include "neuromod/core/rng.h"
 #include "neuromod/nn/libtorch.h"
 #include "neuromod/rl/sac/sac_losses.h"
@@ -52,9 +54,185 @@ PearlLearner::PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t
   qf2_opt_ = MakeAdam(*qf2_, options.qf_lr);
   vf_opt_ = MakeAdam(*vf_, options.vf_lr);
   context_opt_ = MakeAdam(*encoder_, options.context_lr);
+  if (options.fast_engine()) {
+    fast::PearlStepShapes shapes;
+    shapes.obs_dim = obs_dim;
+    shapes.action_dim = action_dim;
+    shapes.latent = latent;
+    shapes.net_size = net;
+    shapes.encoder_size = enc;
+    shapes.nm_size = options.policy == "npn" ? options.nm_size : 0;
+    fast::PearlStepHyper hyper;
+    hyper.discount = options.discount;
+    hyper.soft_target_tau = options.soft_target_tau;
+    hyper.reward_scale = options.reward_scale;
+    hyper.kl_lambda = options.kl_lambda;
+    hyper.policy_mean_reg_weight = options.policy_mean_reg_weight;
+    hyper.policy_std_reg_weight = options.policy_std_reg_weight;
+    hyper.policy_lr = options.policy_lr;
+    hyper.qf_lr = options.qf_lr;
+    hyper.vf_lr = options.vf_lr;
+    hyper.context_lr = options.context_lr;
+    fast_ = std::make_unique<fast::PearlStep>(shapes, hyper);
+  }
+}
+
+PearlLearner::~PearlLearner() = default;
+
+void PearlLearner::set_threads(int threads) {
+  if (fast_ != nullptr) fast_->set_threads(threads);
+}
+
+namespace pearl_learner_internal {
+
+std::array<torch::nn::Module*, fast::kPearlNets> Modules(
+    rl::sac::RlkitMlp& encoder, rl::sac::RlkitMlp& qf1, rl::sac::RlkitMlp& qf2,
+    rl::sac::RlkitMlp& vf, rl::sac::RlkitMlp& target_vf, rl::sac::TanhGaussianPolicy& policy) {
+  return {encoder.get(), qf1.get(), qf2.get(), vf.get(), target_vf.get(), policy.get()};
+}
+
+// The Adam state of parameter p (created, zero, when the optimiser has not stepped it yet).
+torch::optim::AdamParamState& AdamStateOf(torch::optim::Adam& optimizer, const torch::Tensor& p) {
+  auto& states = optimizer.state();
+  const std::string key = c10::guts::to_string(p.unsafeGetTensorImpl());
+  auto it = states.find(key);
+  if (it == states.end()) {
+    auto state = std::make_unique<torch::optim::AdamParamState>();
+    state->step(0);
+    state->exp_avg(torch::zeros_like(p, at::MemoryFormat::Preserve));
+    state->exp_avg_sq(torch::zeros_like(p, at::MemoryFormat::Preserve));
+    it = states.insert({key, std::move(state)}).first;
+  }
+  return static_cast<torch::optim::AdamParamState&>(*it->second);
+}
+
+// Copies between a module's parameters (in order) and one flat vector.
+void ToFlat(const std::vector<torch::Tensor>& tensors, std::vector<float>& flat) {
+  flat.clear();
+  for (const torch::Tensor& t : tensors) {
+    const torch::Tensor c = t.detach().contiguous().view(-1);
+    flat.insert(flat.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  }
+}
+void FromFlat(const std::vector<float>& flat, const std::vector<torch::Tensor>& tensors) {
+  torch::NoGradGuard no_grad;
+  size_t offset = 0;
+  for (const torch::Tensor& t : tensors) {
+    const auto n = static_cast<size_t>(t.numel());
+    NEUROMOD_CHECK(offset + n <= flat.size(), "PEARL fast engine: parameter sizes differ");
+    t.copy_(torch::from_blob(const_cast<float*>(flat.data() + offset), t.sizes(), torch::kFloat));
+    offset += n;
+  }
+  NEUROMOD_CHECK(offset == flat.size(), "PEARL fast engine: parameter sizes differ");
+}
+
+}  // namespace pearl_learner_internal
+
+void PearlLearner::SyncToFast() {
+  using namespace pearl_learner_internal;
+  if (fast_ == nullptr || !fast_stale_) return;
+  const auto modules = Modules(encoder_, qf1_, qf2_, vf_, target_vf_, policy_);
+  torch::optim::Adam* optimizers[fast::kPearlNets] = {
+      context_opt_.get(), qf1_opt_.get(), qf2_opt_.get(),
+      vf_opt_.get(),      nullptr,        policy_opt_.get()};
+  for (int n = 0; n < fast::kPearlNets; ++n) {
+    const auto net = static_cast<fast::PearlNet>(n);
+    const std::vector<torch::Tensor> params = modules[n]->parameters();
+    ToFlat(params, fast_->parameters(net));
+    NEUROMOD_CHECK(
+        static_cast<int64_t>(fast_->parameters(net).size()) == fast_->net(net).num_parameters(),
+        "PEARL fast engine: network sizes differ from the modules'");
+    if (optimizers[n] == nullptr) continue;
+    fast::AdamState& adam = fast_->adam(net);
+    std::vector<torch::Tensor> m, v;
+    int64_t step = 0;
+    for (const torch::Tensor& p : params) {
+      torch::optim::AdamParamState& s = AdamStateOf(*optimizers[n], p);
+      step = s.step();
+      m.push_back(s.exp_avg());
+      v.push_back(s.exp_avg_sq());
+    }
+    adam.step = step;
+    ToFlat(m, adam.exp_avg);
+    ToFlat(v, adam.exp_avg_sq);
+  }
+  fast_stale_ = false;
+}
+
+void PearlLearner::SyncToTorch() {
+  using namespace pearl_learner_internal;
+  if (fast_ == nullptr || !torch_stale_) return;
+  torch_stale_ = false;
+  const auto modules = Modules(encoder_, qf1_, qf2_, vf_, target_vf_, policy_);
+  torch::optim::Adam* optimizers[fast::kPearlNets] = {
+      context_opt_.get(), qf1_opt_.get(), qf2_opt_.get(),
+      vf_opt_.get(),      nullptr,        policy_opt_.get()};
+  for (int n = 0; n < fast::kPearlNets; ++n) {
+    const auto net = static_cast<fast::PearlNet>(n);
+    const std::vector<torch::Tensor> params = modules[n]->parameters();
+    FromFlat(fast_->parameters(net), params);
+    if (optimizers[n] == nullptr) continue;
+    const fast::AdamState& adam = fast_->adam(net);
+    std::vector<torch::Tensor> m, v;
+    for (const torch::Tensor& p : params) {
+      torch::optim::AdamParamState& s = AdamStateOf(*optimizers[n], p);
+      s.step(adam.step);
+      m.push_back(s.exp_avg());
+      v.push_back(s.exp_avg_sq());
+    }
+    if (!adam.exp_avg.empty()) {
+      FromFlat(adam.exp_avg, m);
+      FromFlat(adam.exp_avg_sq, v);
+    }
+  }
+}
+
+PearlLosses PearlLearner::FastTrainStep(const PearlBatch& host_batch) {
+  SyncToFast();
+  const int64_t t = host_batch.obs.size(0), b = host_batch.obs.size(1);
+  const int64_t n = host_batch.context.size(1);
+  // The noise in the LibTorch path's order: ε for z (SampleLatent), then for the actions.
+  const torch::Tensor z_noise =
+      host_batch.z_noise.defined()
+          ? host_batch.z_noise
+          : at::normal(0.0, 1.0, {t, options_.latent_size}, generator_, torch::kFloat);
+  const torch::Tensor action_noise =
+      host_batch.action_noise.defined()
+          ? host_batch.action_noise
+          : at::normal(0.0, 1.0, {t * b, action_dim_}, generator_, torch::kFloat);
+  std::vector<torch::Tensor> keep;  // contiguous float copies where needed
+  auto data = [&](const torch::Tensor& x) -> const float* {
+    NEUROMOD_CHECK(x.scalar_type() == torch::kFloat && x.device().is_cpu(),
+                   "PEARL fast engine: batches are float32 CPU tensors");
+    keep.push_back(x.contiguous());
+    return keep.back().data_ptr<float>();
+  };
+  fast::PearlStepBatch batch;
+  batch.tasks = t;
+  batch.batch = b;
+  batch.context = n;
+  batch.obs = data(host_batch.obs);
+  batch.actions = data(host_batch.actions);
+  batch.rewards = data(host_batch.rewards);
+  batch.next_obs = data(host_batch.next_obs);
+  batch.terminals = data(host_batch.terminals);
+  batch.context_rows = data(host_batch.context);
+  batch.z_noise = data(z_noise);
+  batch.action_noise = data(action_noise);
+  const fast::PearlStepLosses l = fast_->Step(batch);
+  torch_stale_ = true;
+  PearlLosses out;
+  out.qf_loss = l.qf_loss;
+  out.vf_loss = l.vf_loss;
+  out.policy_loss = l.policy_loss;
+  out.kl_div = l.kl_div;
+  out.z_mean_abs = l.z_mean_abs;
+  out.z_variance = l.z_variance;
+  return out;
 }
 
 GaussianPosterior PearlLearner::InferPosterior(const torch::Tensor& context) {
+  SyncToTorch();
   const int64_t tasks = context.size(0), n = context.size(1);
   if (n == 0) return UnitPrior(tasks, options_.latent_size, context.options().device(device_));
   const torch::Tensor params =
@@ -64,6 +242,7 @@ GaussianPosterior PearlLearner::InferPosterior(const torch::Tensor& context) {
 }
 
 PearlLosses PearlLearner::TrainStep(const PearlBatch& host_batch) {
+  if (fast_ != nullptr) return FastTrainStep(host_batch);
   // The batch arrives on the CPU (the replay buffers); no copy when the networks are there too.
   PearlBatch batch;
   using Field = torch::Tensor PearlBatch::*;
@@ -156,6 +335,7 @@ PearlLosses PearlLearner::TrainStep(const PearlBatch& host_batch) {
 
 void PearlLearner::Act(std::span<const float> obs, const torch::Tensor& z, bool deterministic,
                        std::span<float> action) {
+  SyncToTorch();
   torch::NoGradGuard no_grad;
   const torch::Tensor o =
       torch::from_blob(const_cast<float*>(obs.data()), {1, obs_dim_}, torch::kFloat).to(device_);

@@ -13,6 +13,15 @@
 // [300]×3 on (s, a, z); V and V̄ [300]×3 on (s, z) (V̄ starts as a copy of V); the policy a
 // tanh-Gaussian [300]×3 on (s, z). Every initial weight is drawn from one generator seeded from
 // the run seed, networks in that construction order. Adam everywhere, learning rates 3e-4.
+//
+// Two engines take the step (`pearl.engine`): `fast` (the default on the CPU) the
+// hand-differentiated step of fast/pearl_step.h, `libtorch` LibTorch's autograd (the reference
+// path, and the one that runs on a GPU). The LibTorch modules and optimisers stay the learner's
+// state of record: after fast steps they are brought up to date (weights and Adam moments) before
+// anything reads them — acting, inferring, saving, the accessors — and the fast step re-reads them
+// after anything may have changed them (an accessor, Load). Both engines draw the step's noise
+// (ε for z, then for the actions) from the learner's generator in the same order, so the two give
+// the same run up to float rounding.
 #ifndef NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_LEARNER_H_
 #define NEUROMOD_SYSTEMS_METARL_PEARL_PEARL_LEARNER_H_
 
@@ -26,6 +35,7 @@
 
 #include "neuromod/rl/sac/rlkit_mlp.h"
 #include "neuromod/rl/sac/tanh_gaussian_policy.h"
+#include "neuromod/systems/metarl/pearl/fast/pearl_step.h"
 #include "neuromod/systems/metarl/pearl/pearl_options.h"
 #include "neuromod/systems/metarl/pearl/pearl_posterior.h"
 
@@ -58,6 +68,11 @@ struct PearlLosses {
 class PearlLearner {
  public:
   PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t action_dim, uint64_t seed);
+  ~PearlLearner();
+  // Compute threads of the fast engine's step (its networks side by side; results do not depend
+  // on it). The LibTorch engine uses LibTorch's intra-op threads instead.
+  void set_threads(int threads);
+  bool fast_engine() const { return fast_ != nullptr; }
 
   // Algorithm 2, lines 13-21 for one sampled batch.
   PearlLosses TrainStep(const PearlBatch& batch);
@@ -78,26 +93,39 @@ class PearlLearner {
   const PearlOptions& options() const { return options_; }
   const torch::Device& device() const { return device_; }
 
-  rl::sac::RlkitMlp& encoder() { return encoder_; }
-  rl::sac::TanhGaussianPolicy& policy() { return policy_; }
-  rl::sac::RlkitMlp& qf1() { return qf1_; }
-  rl::sac::RlkitMlp& qf2() { return qf2_; }
-  rl::sac::RlkitMlp& vf() { return vf_; }
-  rl::sac::RlkitMlp& target_vf() { return target_vf_; }
+  // The networks and optimisers, up to date (a caller may change them: the fast engine re-reads
+  // them before its next step).
+  rl::sac::RlkitMlp& encoder() { return Touch(encoder_); }
+  rl::sac::TanhGaussianPolicy& policy() { return Touch(policy_); }
+  rl::sac::RlkitMlp& qf1() { return Touch(qf1_); }
+  rl::sac::RlkitMlp& qf2() { return Touch(qf2_); }
+  rl::sac::RlkitMlp& vf() { return Touch(vf_); }
+  rl::sac::RlkitMlp& target_vf() { return Touch(target_vf_); }
   at::Generator& generator() { return generator_; }
-  torch::optim::Adam& policy_optimizer() { return *policy_opt_; }
-  torch::optim::Adam& qf1_optimizer() { return *qf1_opt_; }
-  torch::optim::Adam& qf2_optimizer() { return *qf2_opt_; }
-  torch::optim::Adam& vf_optimizer() { return *vf_opt_; }
-  torch::optim::Adam& context_optimizer() { return *context_opt_; }
+  torch::optim::Adam& policy_optimizer() { return *Touch(policy_opt_); }
+  torch::optim::Adam& qf1_optimizer() { return *Touch(qf1_opt_); }
+  torch::optim::Adam& qf2_optimizer() { return *Touch(qf2_opt_); }
+  torch::optim::Adam& vf_optimizer() { return *Touch(vf_opt_); }
+  torch::optim::Adam& context_optimizer() { return *Touch(context_opt_); }
 
   // Checkpoint (pearl_state.cc): the six networks, the five Adam states and the generator.
-  void Save(const std::string& path) const;
+  void Save(const std::string& path);
   void Load(const std::string& path);  // RuntimeFailure if the file does not fit
   // Whether every parameter of every network is finite.
   bool ParametersFinite();
 
  private:
+  template <class T>
+  T& Touch(T& item) {
+    SyncToTorch();
+    fast_stale_ = true;
+    return item;
+  }
+  // Fast engine: copy its weights and Adam moments into the modules / optimisers, or back.
+  void SyncToTorch();
+  void SyncToFast();
+  PearlLosses FastTrainStep(const PearlBatch& batch);
+
   PearlOptions options_;
   int64_t obs_dim_;
   int64_t action_dim_;
@@ -107,6 +135,9 @@ class PearlLearner {
   rl::sac::RlkitMlp qf1_{nullptr}, qf2_{nullptr}, vf_{nullptr}, target_vf_{nullptr};
   rl::sac::TanhGaussianPolicy policy_{nullptr};
   std::unique_ptr<torch::optim::Adam> policy_opt_, qf1_opt_, qf2_opt_, vf_opt_, context_opt_;
+  std::unique_ptr<fast::PearlStep> fast_;  // engine "fast"
+  bool fast_stale_ = true;                 // the modules may differ from the fast step's copy
+  bool torch_stale_ = false;               // the fast step has moved past the modules
 };
 
 }  // namespace neuromod::metarl

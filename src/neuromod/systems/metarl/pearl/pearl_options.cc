@@ -80,6 +80,10 @@ const Schema<PearlOptions>& PearlSchema() {
            .Add("nm_size", &O::nm_size, "neuromodulators per NM layer", InRange<int64_t>(1, 65536))
            .Add("device", &O::device, "where the networks run: cpu, or cuda (a CUDA LibTorch)",
                 OneOf({"cpu", "cuda"}))
+           .Add("engine", &O::engine,
+                "gradient step: fast (hand-differentiated, CPU), libtorch (autograd; the "
+                "reference path, and the one for device cuda) or auto (fast on the CPU)",
+                OneOf({"auto", "fast", "libtorch"}))
            .Validate([](const O& o, const std::string& prefix) {
              if (o.embedding_batch_size % o.embedding_mini_batch_size != 0) {
                throw ConfigError(Concat("config key '", prefix, "embedding_mini_batch_size': ",
@@ -91,6 +95,11 @@ const Schema<PearlOptions>& PearlSchema() {
                    "config key '", prefix, "device': 'cuda', but the LibTorch this build uses ",
                    "has no CUDA device (built with CUDA: ", at::hasCUDA() ? "yes" : "no",
                    "; see docs/pearl.md, \"GPU\"); allowed here: cpu"));
+             }
+             if (o.device == "cuda" && o.engine == "fast") {
+               throw ConfigError(Concat("config key '", prefix,
+                                        "engine': 'fast' runs on the CPU; with device 'cuda' set ",
+                                        "engine: libtorch"));
              }
              if (!o.use_information_bottleneck) {
                throw ConfigError(Concat("config key '", prefix,

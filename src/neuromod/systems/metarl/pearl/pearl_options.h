@@ -56,6 +56,11 @@ struct PearlOptions {
   // draw come from the same CPU generators on both, so a CUDA run starts from the CPU run's
   // weights and draws; its float results differ by the device's rounding.
   std::string device = "cpu";
+  // Which engine takes the gradient step (pearl_learner.h): "fast" (hand-differentiated, CPU) or
+  // "libtorch" (autograd: the reference path, and the one for `device: cuda`); "auto" (default):
+  // fast on the CPU, libtorch on a GPU.
+  std::string engine = "auto";
+  bool fast_engine() const { return engine == "fast" || (engine == "auto" && device == "cpu"); }
 };
 
 const Schema<PearlOptions>& PearlSchema();

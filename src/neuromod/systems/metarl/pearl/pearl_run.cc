@@ -104,6 +104,7 @@ class PearlRun {
     WriteFileAtomic(spec_.dir + "/config.yaml", ToYaml(config));
     start_ = Clock::now();
     algorithm_ = std::make_unique<PearlAlgorithm>(options_, spec_.seed);
+    algorithm_->learner().set_threads(spec_.threads);
     if (spec_.resume) LoadCheckpoint();
 
     int64_t in_this_process = 0;

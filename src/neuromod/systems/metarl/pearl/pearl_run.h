@@ -21,6 +21,9 @@ struct PearlRunSpec {
   uint64_t seed = 0;
   std::string dir;  // DIR/<policy>/seed<k>
   bool resume = false;
+  // Compute threads of this run's gradient steps (the fast engine's networks side by side; the
+  // results do not depend on it).
+  int threads = 1;
   std::atomic<int64_t>* iterations_done = nullptr;  // progress counter shared by parallel runs
   // Testing hook: return (as if killed, without a final checkpoint) after this many iterations
   // of this process; 0 = never.

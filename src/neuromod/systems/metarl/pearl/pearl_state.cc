@@ -40,7 +40,8 @@ void ReadSub(torch::serialize::InputArchive& archive, const char* key, Loadable&
 
 }  // namespace
 
-void PearlLearner::Save(const std::string& path) const {
+void PearlLearner::Save(const std::string& path) {
+  SyncToTorch();
   torch::serialize::OutputArchive archive;
   WriteSub(archive, "encoder", *encoder_);
   WriteSub(archive, "qf1", *qf1_);
@@ -58,6 +59,9 @@ void PearlLearner::Save(const std::string& path) const {
 }
 
 void PearlLearner::Load(const std::string& path) {
+  // The file replaces the modules; the fast step's copy is re-read before its next step.
+  torch_stale_ = false;
+  fast_stale_ = true;
   try {
     torch::serialize::InputArchive archive;
     archive.load_from(path, device_);
@@ -82,6 +86,7 @@ void PearlLearner::Load(const std::string& path) {
 }
 
 bool PearlLearner::ParametersFinite() {
+  SyncToTorch();
   for (torch::nn::Module* m : std::initializer_list<torch::nn::Module*>{
            encoder_.get(), qf1_.get(), qf2_.get(), vf_.get(), target_vf_.get(), policy_.get()}) {
     for (const auto& p : m->parameters()) {
