@@ -15,6 +15,9 @@ find_package(Threads REQUIRED)
 # CBLAS entry points for the hand-differentiated masked layers (libblas-dev's link name; at run
 # time libblas.so.3 resolves to OpenBLAS through Debian's alternatives, as for LibTorch).
 find_library(NEUROMOD_BLAS_LIBRARY NAMES blas REQUIRED)
+# glibc's vector math library (libc6-dev, glibc ≥ 2.35 for tanhf): the vectorised tanh of the
+# element-wise kernels (nn/kernels.h TanhInPlace); without it they fall back to std::tanh.
+find_library(NEUROMOD_MVEC_LIBRARY NAMES mvec)
 find_package(PkgConfig REQUIRED)        # pkg-config
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # libcairo2-dev (PNG figures)
 find_package(OpenSSL REQUIRED)          # libssl-dev (SHA-256 of checkpoint files and datasets)

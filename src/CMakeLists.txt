@@ -57,6 +57,11 @@ target_include_directories(neuromod PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(neuromod PUBLIC neuromod_core ${TORCH_LIBRARIES}
                                PRIVATE ${NEUROMOD_BLAS_LIBRARY})
+if(NEUROMOD_MVEC_LIBRARY AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_link_libraries(neuromod PRIVATE ${NEUROMOD_MVEC_LIBRARY})
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/kernels.cc PROPERTIES
+                              COMPILE_DEFINITIONS NEUROMOD_HAVE_MVEC=1)
+endif()
 target_precompile_headers(neuromod PRIVATE
                           ${CMAKE_CURRENT_SOURCE_DIR}/neuromod/nn/libtorch.h)
 # Sources of these folders that do not use LibTorch (configs, reports, run plumbing) compile

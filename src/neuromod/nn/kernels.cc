@@ -1,6 +1,10 @@
 #include "neuromod/nn/kernels.h"
 
+#include <algorithm>
 #include <cmath>
+#if defined(NEUROMOD_HAVE_MVEC)
+#include <immintrin.h>
+#endif
 
 // AVX-512 and AVX2 clones next to the baseline one, dispatched once at load time (glibc ifunc).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
@@ -42,6 +46,25 @@ NEUROMOD_CLONES void ReluInPlace(float* y, int64_t n) {
 NEUROMOD_CLONES void ReluBackwardInPlace(const float* y, float* dz, int64_t n) {
   for (int64_t e = 0; e < n; ++e) dz[e] *= static_cast<float>(y[e] > 0.0f);
 }
+
+#if defined(NEUROMOD_HAVE_MVEC)
+// libmvec's SSE-ABI variant (an ifunc: glibc picks the implementation for the CPU at load time).
+extern "C" __m128 _ZGVbN4v_tanhf(__m128);
+void TanhInPlace(float* x, int64_t n) {
+  int64_t e = 0;
+  for (; e + 4 <= n; e += 4) _mm_storeu_ps(x + e, _ZGVbN4v_tanhf(_mm_loadu_ps(x + e)));
+  if (e < n) {  // the tail through the same function, so a value's result does not depend on n
+    alignas(16) float tail[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    std::copy(x + e, x + n, tail);
+    _mm_store_ps(tail, _ZGVbN4v_tanhf(_mm_load_ps(tail)));
+    std::copy(tail, tail + (n - e), x + e);
+  }
+}
+#else
+void TanhInPlace(float* x, int64_t n) {
+  for (int64_t e = 0; e < n; ++e) x[e] = std::tanh(x[e]);
+}
+#endif
 
 NEUROMOD_CLONES void StraightThroughAccumulate(float* g, const float* w, float c, float* grad,
                                                int64_t n) {

@@ -21,6 +21,9 @@ void Scale(float c, const float* x, int64_t n, float* out);
 void ReluInPlace(float* y, int64_t n);
 // dz ← dz ⊙ 1[y > 0] (the gradient through a ReLU whose output is y).
 void ReluBackwardInPlace(const float* y, float* dz, int64_t n);
+// x ← tanh(x): glibc's vector tanhf (libmvec, four lanes at a time, ≤ 4 ulp from the correctly
+// rounded value) where the build found it, else std::tanh. The same values on one machine.
+void TanhInPlace(float* x, int64_t n);
 // Straight-through gradient of W_eff = W ⊙ g(S): g ← g ⊙ w (in place), then grad += c · g.
 void StraightThroughAccumulate(float* g, const float* w, float c, float* grad, int64_t n);
 // Σ x² (eight float partial sums, combined in double).

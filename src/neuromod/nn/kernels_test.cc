@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace neuromod::nn::kernels {
@@ -33,6 +36,34 @@ TEST(VectorMath, ReluAndItsGradient) {
   ReluBackwardInPlace(y, dz, 4);  // no gradient where the output is 0
   const float expected[4] = {0.0f, 0.0f, 7.0f, -3.0f};
   for (int i = 0; i < 4; ++i) EXPECT_EQ(dz[i], expected[i]) << i;
+}
+
+TEST(VectorMath, TanhIsWithinFourUlpOfTheLibmAndKeepsItsLimits) {
+  // 10,003 values over [−12, 12] (not a multiple of 4: the tail), tiny values and the saturation.
+  std::vector<float> x;
+  for (int i = 0; i <= 10000; ++i) x.push_back(-12.0f + 24.0f * static_cast<float>(i) / 10000.0f);
+  x.push_back(1e-30f);
+  x.push_back(-3e-8f);
+  x.push_back(40.0f);
+  std::vector<float> y = x;
+  TanhInPlace(y.data(), static_cast<int64_t>(y.size()));
+  int worst = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const float want = std::tanh(x[i]);
+    int32_t a = 0, b = 0;
+    std::memcpy(&a, &y[i], 4);
+    std::memcpy(&b, &want, 4);
+    worst = std::max(worst, std::abs(a - b));
+  }
+  EXPECT_LE(worst, 4) << "ulp";
+  EXPECT_EQ(y[x.size() - 1], 1.0f);
+  EXPECT_EQ(y[x.size() - 3], 1e-30f);  // tanh x = x below float resolution
+  // The same value gives the same result wherever it sits (vector body or tail).
+  float one[1] = {0.3f}, four[5] = {0.3f, 0.3f, 0.3f, 0.3f, 0.3f};
+  TanhInPlace(one, 1);
+  TanhInPlace(four, 5);
+  EXPECT_EQ(one[0], four[0]);
+  EXPECT_EQ(one[0], four[4]);
 }
 
 TEST(VectorMath, StraightThroughAccumulatesScaledProducts) {

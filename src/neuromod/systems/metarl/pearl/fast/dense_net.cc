@@ -92,8 +92,8 @@ void DenseNet::Forward(const float* theta, const float* input, int64_t rows,
       nn::kernels::ReluInPlace(a.h.data(), static_cast<int64_t>(a.h.size()));
       Linear(a.h.data(), rows, spec_.nm_size, l.out, theta + l.wm, theta + l.bm, a.s);
       a.y.resize(n);
+      nn::kernels::TanhInPlace(a.s.data(), static_cast<int64_t>(n));
       for (size_t k = 0; k < n; ++k) {
-        a.s[k] = std::tanh(a.s[k]);
         const float q = a.a[k] * a.s[k];
         a.y[k] = q > 0.0f ? q : 0.0f;
       }
