@@ -183,7 +183,8 @@ int RunCommand(const Args& args) {
   app.add_option("--out", out_dir, "run directory (default runs/<experiment>)");
   app.add_option("--set", sets, "override a config key: key.path=value (repeatable)");
   app.add_option("--threads", threads_text,
-                 "runs executed side by side, one compute thread each (default: cores)");
+                 "compute threads: runs side by side, one each; threads beyond the runs go into "
+                 "them (meta-RL task lanes, PEARL's networks; same results) (default: cores)");
   app.add_flag("--quiet", quiet, "no progress output");
   app.add_flag("--resume", resume, "continue an existing run directory from its checkpoints");
   app.add_flag("--allow-config-change", allow_change,

@@ -150,8 +150,9 @@ struct Files {
 };
 
 Files RunTo(const fs::path& dir, const PearlExperimentOptions& x, const std::string& policy,
-            int64_t stop_after) {
+            int64_t stop_after, int threads = 1) {
   PearlRunSpec spec;
+  spec.threads = threads;
   spec.experiment = &x;
   spec.policy = policy;
   spec.seed = 4;
@@ -208,6 +209,22 @@ TEST(PearlRun, ResumedRunIsByteIdenticalToAnUninterruptedOne) {
     while (std::getline(timing, row)) {
       EXPECT_GT(std::stod(row.substr(row.rfind(',') + 1)), 0.0) << row;
     }
+    fs::remove_all(root);
+  }
+}
+
+TEST(PearlRun, TwoComputeThreadsGiveTheSameBitsAsOne) {
+  // The fast engine's networks side by side (pearl/fast/pearl_step.h): every output the same.
+  const PearlExperimentOptions x = Tiny(2);
+  for (const std::string policy : {"spn", "npn"}) {
+    const fs::path root = fs::temp_directory_path() / ("pearl_threads_" + policy);
+    fs::remove_all(root);
+    const Files one = RunTo(root / "one", x, policy, 0, 1);
+    const Files two = RunTo(root / "two", x, policy, 0, 2);
+    EXPECT_EQ(one.train, two.train) << policy;
+    EXPECT_EQ(one.eval, two.eval) << policy;
+    EXPECT_EQ(one.meta_test, two.meta_test) << policy;
+    EXPECT_EQ(one.posterior, two.posterior) << policy;
     fs::remove_all(root);
   }
 }
