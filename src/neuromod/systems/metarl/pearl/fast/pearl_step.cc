@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "neuromod/core/error.h"
 #include "neuromod/core/parallel.h"
@@ -338,9 +341,9 @@ PearlStepLosses PearlStep::Step(const PearlStepBatch& batch) {
   Concat(rows, {{batch.obs, o}, {w.z_rows.data(), l}}, w.v_in);
   Concat(rows, {{batch.next_obs, o}, {w.z_rows.data(), l}}, w.vt_in);
 
-  // 2. Forward passes.
-  RunStage({&PearlStep::ForwardQ1, &PearlStep::ForwardQ2, &PearlStep::ForwardV,
-            &PearlStep::ForwardTargetV, &PearlStep::ForwardPolicy},
+  // 2. Forward passes (the actor's, the longest with the NM trunk, handed out first).
+  RunStage({&PearlStep::ForwardPolicy, &PearlStep::ForwardQ1, &PearlStep::ForwardQ2,
+            &PearlStep::ForwardV, &PearlStep::ForwardTargetV},
            w);
   // Q target r·scale + (1 − done)·γ·V̄(s', z).
   w.q_target.resize(static_cast<size_t>(rows));

@@ -1,0 +1,93 @@
+against: "spn"
+checkpoint_every: 1
+eval_every: 1
+experiment: "pearl-point-robot-small"
+iterations: 45
+kind: "pearl"
+meta_test_trajectories: 10
+methods: ["spn"]
+pearl:
+  batch_size: 256
+  context_lr: 0.0003
+  device: "cpu"
+  discount: 0.99
+  embedding_batch_size: 100
+  embedding_mini_batch_size: 100
+  encoder_size: 64
+  engine: "auto"
+  env: "point-robot"
+  env_config:
+    {}
+  eval_deterministic: true
+  kl_lambda: 0.1
+  latent_size: 5
+  max_path_length: 100
+  meta_batch: 16
+  net_size: 64
+  nm_size: 4
+  num_eval_tasks: 40
+  num_evals: 1
+  num_exp_traj_eval: 2
+  num_extra_rl_steps_posterior: 600
+  num_initial_steps: 1000
+  num_steps_per_eval: 600
+  num_steps_posterior: 0
+  num_steps_prior: 400
+  num_tasks_sample: 5
+  num_train_steps_per_itr: 1000
+  num_train_tasks: 40
+  policy_lr: 0.0003
+  policy_mean_reg_weight: 0.001
+  policy_std_reg_weight: 0.001
+  qf_lr: 0.0003
+  replay_buffer_size: 1000000
+  reward_scale: 5.0
+  soft_target_tau: 0.005
+  update_post_train: 1
+  use_information_bottleneck: true
+  vf_lr: 0.0003
+preset: "point-robot"
+reference: ~
+resolved_methods:
+  spn:
+    batch_size: 256
+    context_lr: 0.0003
+    device: "cpu"
+    discount: 0.99
+    embedding_batch_size: 100
+    embedding_mini_batch_size: 100
+    encoder_size: 64
+    engine: "auto"
+    env: "point-robot"
+    env_config:
+      {}
+    eval_deterministic: true
+    kl_lambda: 0.1
+    latent_size: 5
+    max_path_length: 100
+    meta_batch: 16
+    net_size: 64
+    nm_size: 4
+    num_eval_tasks: 40
+    num_evals: 1
+    num_exp_traj_eval: 2
+    num_extra_rl_steps_posterior: 600
+    num_initial_steps: 1000
+    num_iterations: 45
+    num_steps_per_eval: 600
+    num_steps_posterior: 0
+    num_steps_prior: 400
+    num_tasks_sample: 5
+    num_train_steps_per_itr: 1000
+    num_train_tasks: 40
+    policy: "spn"
+    policy_lr: 0.0003
+    policy_mean_reg_weight: 0.001
+    policy_std_reg_weight: 0.001
+    qf_lr: 0.0003
+    replay_buffer_size: 1000000
+    reward_scale: 5.0
+    soft_target_tau: 0.005
+    update_post_train: 1
+    use_information_bottleneck: true
+    vf_lr: 0.0003
