@@ -67,28 +67,16 @@ void BM_PearlFastTrainStep(benchmark::State& state) {
   (void)kSingleThread;
   const bool npn = state.range(1) == 1;
   PearlOptions options = CheetahVelOptions();
-  fast::PearlStepShapes shapes;
-  shapes.obs_dim = kObs;
-  shapes.action_dim = kAct;
-  shapes.latent = kLatent;
-  shapes.net_size = kNet;
-  shapes.encoder_size = kEnc;
-  shapes.nm_size = npn ? options.nm_size : 0;
-  fast::PearlStep step(shapes, fast::PearlStepHyper{});
+  options.policy = npn ? "npn" : "spn";
+  fast::PearlStep step(FastStepShapes(options, kObs, kAct), FastStepHyper(options));
   step.set_threads(static_cast<int>(state.range(0)));
   // Initial weights from the LibTorch modules (a realistic scale; the arithmetic does not care).
-  options.policy = npn ? "npn" : "spn";
   PearlLearner learner(options, kObs, kAct, 1);
   torch::nn::Module* modules[fast::kPearlNets] = {
       learner.encoder().get(), learner.qf1().get(),       learner.qf2().get(),
       learner.vf().get(),      learner.target_vf().get(), learner.policy().get()};
   for (int n = 0; n < fast::kPearlNets; ++n) {
-    std::vector<float>& p = step.parameters(static_cast<fast::PearlNet>(n));
-    p.clear();
-    for (const torch::Tensor& t : modules[n]->parameters()) {
-      const torch::Tensor c = t.detach().contiguous().view(-1);
-      p.insert(p.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-    }
+    FlattenTensors(modules[n]->parameters(), step.parameters(static_cast<fast::PearlNet>(n)));
   }
   auto gen = at::make_generator<at::CPUGeneratorImpl>(2);
   const PearlBatch batch = SyntheticBatch(gen);

@@ -45,35 +45,15 @@ PearlLearner::PearlLearner(const PearlOptions& options, int64_t obs_dim, int64_t
   for (auto& p : target_vf_->parameters()) p.set_requires_grad(false);
   // Built (and initialised) on the CPU from the init generator, then moved: the same initial
   // weights on every device. The optimisers are created on the moved parameters.
-  for (torch::nn::Module* net : std::initializer_list<torch::nn::Module*>{
-           encoder_.get(), qf1_.get(), qf2_.get(), vf_.get(), policy_.get(), target_vf_.get()}) {
-    net->to(device_);
-  }
+  for (const NetSlot& slot : NetSlots()) slot.module->to(device_);
   policy_opt_ = MakeAdam(*policy_, options.policy_lr);
   qf1_opt_ = MakeAdam(*qf1_, options.qf_lr);
   qf2_opt_ = MakeAdam(*qf2_, options.qf_lr);
   vf_opt_ = MakeAdam(*vf_, options.vf_lr);
   context_opt_ = MakeAdam(*encoder_, options.context_lr);
   if (options.fast_engine()) {
-    fast::PearlStepShapes shapes;
-    shapes.obs_dim = obs_dim;
-    shapes.action_dim = action_dim;
-    shapes.latent = latent;
-    shapes.net_size = net;
-    shapes.encoder_size = enc;
-    shapes.nm_size = options.policy == "npn" ? options.nm_size : 0;
-    fast::PearlStepHyper hyper;
-    hyper.discount = options.discount;
-    hyper.soft_target_tau = options.soft_target_tau;
-    hyper.reward_scale = options.reward_scale;
-    hyper.kl_lambda = options.kl_lambda;
-    hyper.policy_mean_reg_weight = options.policy_mean_reg_weight;
-    hyper.policy_std_reg_weight = options.policy_std_reg_weight;
-    hyper.policy_lr = options.policy_lr;
-    hyper.qf_lr = options.qf_lr;
-    hyper.vf_lr = options.vf_lr;
-    hyper.context_lr = options.context_lr;
-    fast_ = std::make_unique<fast::PearlStep>(shapes, hyper);
+    fast_ = std::make_unique<fast::PearlStep>(FastStepShapes(options, obs_dim, action_dim),
+                                              FastStepHyper(options));
   }
 }
 
@@ -84,12 +64,6 @@ void PearlLearner::set_threads(int threads) {
 }
 
 namespace pearl_learner_internal {
-
-std::array<torch::nn::Module*, fast::kPearlNets> Modules(
-    rl::sac::RlkitMlp& encoder, rl::sac::RlkitMlp& qf1, rl::sac::RlkitMlp& qf2,
-    rl::sac::RlkitMlp& vf, rl::sac::RlkitMlp& target_vf, rl::sac::TanhGaussianPolicy& policy) {
-  return {encoder.get(), qf1.get(), qf2.get(), vf.get(), target_vf.get(), policy.get()};
-}
 
 // The Adam state of parameter p (created, zero, when the optimiser has not stepped it yet).
 torch::optim::AdamParamState& AdamStateOf(torch::optim::Adam& optimizer, const torch::Tensor& p) {
@@ -106,14 +80,7 @@ torch::optim::AdamParamState& AdamStateOf(torch::optim::Adam& optimizer, const t
   return static_cast<torch::optim::AdamParamState&>(*it->second);
 }
 
-// Copies between a module's parameters (in order) and one flat vector.
-void ToFlat(const std::vector<torch::Tensor>& tensors, std::vector<float>& flat) {
-  flat.clear();
-  for (const torch::Tensor& t : tensors) {
-    const torch::Tensor c = t.detach().contiguous().view(-1);
-    flat.insert(flat.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-  }
-}
+// The inverse of FlattenTensors: the flat values back into `tensors`.
 void FromFlat(const std::vector<float>& flat, const std::vector<torch::Tensor>& tensors) {
   torch::NoGradGuard no_grad;
   size_t offset = 0;
@@ -128,33 +95,74 @@ void FromFlat(const std::vector<float>& flat, const std::vector<torch::Tensor>& 
 
 }  // namespace pearl_learner_internal
 
+fast::PearlStepShapes FastStepShapes(const PearlOptions& options, int64_t obs_dim,
+                                     int64_t action_dim) {
+  fast::PearlStepShapes shapes;
+  shapes.obs_dim = obs_dim;
+  shapes.action_dim = action_dim;
+  shapes.latent = options.latent_size;
+  shapes.net_size = options.net_size;
+  shapes.encoder_size = options.encoder_size;
+  shapes.nm_size = options.policy == "npn" ? options.nm_size : 0;
+  return shapes;
+}
+
+fast::PearlStepHyper FastStepHyper(const PearlOptions& options) {
+  fast::PearlStepHyper hyper;
+  hyper.discount = options.discount;
+  hyper.soft_target_tau = options.soft_target_tau;
+  hyper.reward_scale = options.reward_scale;
+  hyper.kl_lambda = options.kl_lambda;
+  hyper.policy_mean_reg_weight = options.policy_mean_reg_weight;
+  hyper.policy_std_reg_weight = options.policy_std_reg_weight;
+  hyper.policy_lr = options.policy_lr;
+  hyper.qf_lr = options.qf_lr;
+  hyper.vf_lr = options.vf_lr;
+  hyper.context_lr = options.context_lr;
+  return hyper;
+}
+
+void FlattenTensors(const std::vector<torch::Tensor>& tensors, std::vector<float>& flat) {
+  flat.clear();
+  for (const torch::Tensor& t : tensors) {
+    const torch::Tensor c = t.detach().contiguous().view(-1);
+    flat.insert(flat.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  }
+}
+
+std::array<PearlLearner::NetSlot, fast::kPearlNets> PearlLearner::NetSlots() {
+  return {{{encoder_.get(), context_opt_.get()},
+           {qf1_.get(), qf1_opt_.get()},
+           {qf2_.get(), qf2_opt_.get()},
+           {vf_.get(), vf_opt_.get()},
+           {target_vf_.get(), nullptr},
+           {policy_.get(), policy_opt_.get()}}};
+}
+
 void PearlLearner::SyncToFast() {
   using namespace pearl_learner_internal;
   if (fast_ == nullptr || !fast_stale_) return;
-  const auto modules = Modules(encoder_, qf1_, qf2_, vf_, target_vf_, policy_);
-  torch::optim::Adam* optimizers[fast::kPearlNets] = {
-      context_opt_.get(), qf1_opt_.get(), qf2_opt_.get(),
-      vf_opt_.get(),      nullptr,        policy_opt_.get()};
+  const auto slots = NetSlots();
   for (int n = 0; n < fast::kPearlNets; ++n) {
     const auto net = static_cast<fast::PearlNet>(n);
-    const std::vector<torch::Tensor> params = modules[n]->parameters();
-    ToFlat(params, fast_->parameters(net));
+    const std::vector<torch::Tensor> params = slots[n].module->parameters();
+    FlattenTensors(params, fast_->parameters(net));
     NEUROMOD_CHECK(
         static_cast<int64_t>(fast_->parameters(net).size()) == fast_->net(net).num_parameters(),
         "PEARL fast engine: network sizes differ from the modules'");
-    if (optimizers[n] == nullptr) continue;
+    if (slots[n].optimizer == nullptr) continue;
     fast::AdamState& adam = fast_->adam(net);
     std::vector<torch::Tensor> m, v;
     int64_t step = 0;
     for (const torch::Tensor& p : params) {
-      torch::optim::AdamParamState& s = AdamStateOf(*optimizers[n], p);
+      torch::optim::AdamParamState& s = AdamStateOf(*slots[n].optimizer, p);
       step = s.step();
       m.push_back(s.exp_avg());
       v.push_back(s.exp_avg_sq());
     }
     adam.step = step;
-    ToFlat(m, adam.exp_avg);
-    ToFlat(v, adam.exp_avg_sq);
+    FlattenTensors(m, adam.exp_avg);
+    FlattenTensors(v, adam.exp_avg_sq);
   }
   fast_stale_ = false;
 }
@@ -163,19 +171,16 @@ void PearlLearner::SyncToTorch() {
   using namespace pearl_learner_internal;
   if (fast_ == nullptr || !torch_stale_) return;
   torch_stale_ = false;
-  const auto modules = Modules(encoder_, qf1_, qf2_, vf_, target_vf_, policy_);
-  torch::optim::Adam* optimizers[fast::kPearlNets] = {
-      context_opt_.get(), qf1_opt_.get(), qf2_opt_.get(),
-      vf_opt_.get(),      nullptr,        policy_opt_.get()};
+  const auto slots = NetSlots();
   for (int n = 0; n < fast::kPearlNets; ++n) {
     const auto net = static_cast<fast::PearlNet>(n);
-    const std::vector<torch::Tensor> params = modules[n]->parameters();
+    const std::vector<torch::Tensor> params = slots[n].module->parameters();
     FromFlat(fast_->parameters(net), params);
-    if (optimizers[n] == nullptr) continue;
+    if (slots[n].optimizer == nullptr) continue;
     const fast::AdamState& adam = fast_->adam(net);
     std::vector<torch::Tensor> m, v;
     for (const torch::Tensor& p : params) {
-      torch::optim::AdamParamState& s = AdamStateOf(*optimizers[n], p);
+      torch::optim::AdamParamState& s = AdamStateOf(*slots[n].optimizer, p);
       s.step(adam.step);
       m.push_back(s.exp_avg());
       v.push_back(s.exp_avg_sq());

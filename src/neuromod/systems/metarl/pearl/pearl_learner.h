@@ -29,9 +29,11 @@
 #include <torch/nn/module.h>
 #include <torch/optim/adam.h>
 
+#include <array>
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "neuromod/rl/sac/rlkit_mlp.h"
 #include "neuromod/rl/sac/tanh_gaussian_policy.h"
@@ -64,6 +66,13 @@ struct PearlLosses {
   double z_mean_abs = 0.0;  // mean |μ| of task 0's posterior (oyster's "Z mean train")
   double z_variance = 0.0;  // mean σ² of task 0's posterior
 };
+
+// The fast step's shapes and settings for these options (obs and action sizes of the task).
+fast::PearlStepShapes FastStepShapes(const PearlOptions& options, int64_t obs_dim,
+                                     int64_t action_dim);
+fast::PearlStepHyper FastStepHyper(const PearlOptions& options);
+// The values of `tensors` (e.g. a module's parameters, in order) into one flat float vector.
+void FlattenTensors(const std::vector<torch::Tensor>& tensors, std::vector<float>& flat);
 
 class PearlLearner {
  public:
@@ -115,6 +124,12 @@ class PearlLearner {
   bool ParametersFinite();
 
  private:
+  // The six networks and their optimisers (null for the target V̄), in fast::PearlNet order.
+  struct NetSlot {
+    torch::nn::Module* module;
+    torch::optim::Adam* optimizer;
+  };
+  std::array<NetSlot, fast::kPearlNets> NetSlots();
   template <class T>
   T& Touch(T& item) {
     SyncToTorch();

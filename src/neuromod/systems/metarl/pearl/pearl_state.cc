@@ -87,9 +87,8 @@ void PearlLearner::Load(const std::string& path) {
 
 bool PearlLearner::ParametersFinite() {
   SyncToTorch();
-  for (torch::nn::Module* m : std::initializer_list<torch::nn::Module*>{
-           encoder_.get(), qf1_.get(), qf2_.get(), vf_.get(), target_vf_.get(), policy_.get()}) {
-    for (const auto& p : m->parameters()) {
+  for (const NetSlot& slot : NetSlots()) {
+    for (const auto& p : slot.module->parameters()) {
       if (!torch::isfinite(p).all().item<bool>()) return false;
     }
   }

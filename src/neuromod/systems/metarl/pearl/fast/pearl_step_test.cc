@@ -22,11 +22,12 @@ namespace {
 namespace pearl_step_test {
 
 std::vector<float> Flatten(torch::nn::Module& m, bool grads = false) {
-  std::vector<float> out;
-  for (const torch::Tensor& p : m.parameters()) {
-    const torch::Tensor t = (grads ? p.grad() : p).detach().contiguous().view(-1);
-    out.insert(out.end(), t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+  std::vector<torch::Tensor> tensors = m.parameters();
+  if (grads) {
+    for (torch::Tensor& t : tensors) t = t.grad();
   }
+  std::vector<float> out;
+  FlattenTensors(tensors, out);
   return out;
 }
 
@@ -130,21 +131,7 @@ TEST_P(PearlStepTest, ThreeStepsEqualTheLibTorchPath) {
   torch::manual_seed(0);
   PearlLearner learner(options, o, a, 7);
 
-  PearlStepShapes shapes;
-  shapes.obs_dim = o;
-  shapes.action_dim = a;
-  shapes.latent = options.latent_size;
-  shapes.net_size = options.net_size;
-  shapes.encoder_size = options.encoder_size;
-  shapes.nm_size = GetParam().npn ? options.nm_size : 0;
-  PearlStepHyper hyper;
-  hyper.discount = options.discount;
-  hyper.soft_target_tau = options.soft_target_tau;
-  hyper.reward_scale = options.reward_scale;
-  hyper.kl_lambda = options.kl_lambda;
-  hyper.policy_mean_reg_weight = options.policy_mean_reg_weight;
-  hyper.policy_std_reg_weight = options.policy_std_reg_weight;
-  PearlStep fast(shapes, hyper);
+  PearlStep fast(FastStepShapes(options, o, a), FastStepHyper(options));
   torch::nn::Module* modules[kPearlNets] = {learner.encoder().get(),   learner.qf1().get(),
                                             learner.qf2().get(),       learner.vf().get(),
                                             learner.target_vf().get(), learner.policy().get()};
