@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/timing.h"
 
 namespace neuromod::evolution {
 namespace {
@@ -19,10 +20,6 @@ constexpr uint64_t kExtractorStream = 6;
 
 uint64_t GenerationSeed(uint64_t seed, uint64_t stream, int generation) {
   return DeriveSeed(DeriveSeed(seed, stream), static_cast<uint64_t>(generation));
-}
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
 }  // namespace
@@ -108,7 +105,7 @@ GenerationStats Evolution::RunGeneration() {
 
   auto t = Clock::now();
   EncodeObservations();
-  const double seconds_encode = Seconds(t);
+  const double seconds_encode = SecondsSince(t);
 
   // Evaluate this rank's block.
   t = Clock::now();
@@ -133,7 +130,7 @@ GenerationStats Evolution::RunGeneration() {
   });
   fitness_ = comm_.AllGather(my_fitness);
   const std::vector<int64_t> counts = comm_.AllGather(my_counts);
-  const double seconds_evaluate = Seconds(t);
+  const double seconds_evaluate = SecondsSince(t);
 
   GenerationStats stats = PopulationStats(fitness_);
   stats.generation = g;
@@ -166,7 +163,7 @@ GenerationStats Evolution::RunGeneration() {
     next[k] = MakeChild(plan[k], population_, options_.ga, DeriveSeed(child_seed, k));
   });
   population_ = std::move(next);
-  stats.seconds_reproduce = Seconds(t);
+  stats.seconds_reproduce = SecondsSince(t);
 
   // Observation buffer (every rank holds the same, in individual order) and extractor training.
   t = Clock::now();
@@ -183,7 +180,7 @@ GenerationStats Evolution::RunGeneration() {
       throw RuntimeFailure("evolution: the feature extractor's loss is not finite");
     }
   }
-  stats.seconds_train = Seconds(t);
+  stats.seconds_train = SecondsSince(t);
   return stats;
 }
 

@@ -5,15 +5,10 @@
 #include <vector>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/rl/conjugate_gradient.h"
 
 namespace neuromod::rl {
-namespace {
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-}  // namespace
-
 ShsProduct ParseShsProduct(const std::string& name) {
   if (name == "cg") return ShsProduct::kFromConjugateGradient;
   if (name == "product") return ShsProduct::kExtraProduct;
@@ -32,7 +27,7 @@ TrpoStepResult TrpoStep(TrpoObjective& objective, std::span<float> theta,
   std::vector<float> gradient(n), direction(n), hs(n);
   auto start = std::chrono::steady_clock::now();
   result.old_loss = objective.LossAndGradient(gradient);
-  result.gradient_seconds = Seconds(start);
+  result.gradient_seconds = SecondsSince(start);
 
   start = std::chrono::steady_clock::now();
   const auto damping = static_cast<float>(options.cg_damping);
@@ -52,7 +47,7 @@ TrpoStepResult TrpoStep(TrpoObjective& objective, std::span<float> theta,
     ++result.hessian_products;
   }
   result.shs = 0.5 * Dot(direction, hs);
-  result.cg_seconds = Seconds(start);
+  result.cg_seconds = SecondsSince(start);
 
   result.new_loss = result.old_loss;
   if (!(result.shs > 0.0) || !std::isfinite(result.shs)) return result;
@@ -75,7 +70,7 @@ TrpoStepResult TrpoStep(TrpoObjective& objective, std::span<float> theta,
     step_size *= options.backtrack_ratio;
   }
   if (!result.accepted) std::copy(old_theta.begin(), old_theta.end(), theta.begin());
-  result.line_search_seconds = Seconds(start);
+  result.line_search_seconds = SecondsSince(start);
   return result;
 }
 

@@ -6,6 +6,7 @@
 #include "neuromod/core/error.h"
 #include "neuromod/core/files.h"
 #include "neuromod/core/rng.h"
+#include "neuromod/core/timing.h"
 #include "neuromod/evolution/communicator.h"
 #include "neuromod/evolution/schedule.h"
 #include "neuromod/experiment/interrupt.h"
@@ -30,10 +31,6 @@ enum : uint64_t {
   kEvalTrialsStream = 31,
   kEvalActionStream = 32
 };
-
-double Since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 evolution::ScheduleOptions TrialProtocol(const PennaCompare& c, int trials, int num_goals) {
   evolution::ScheduleOptions s;
@@ -119,7 +116,8 @@ MethodResult RunMeta(const PennaCompare& c, const std::string& method, uint64_t 
     const TrialEvaluation eval = evaluator.Run(
         run.state().theta, trials,
         DeriveSeed(DeriveSeed(run_seed, kEvalActionStream), static_cast<uint64_t>(it)));
-    out.curve.push_back({(it + 1) * episodes_per_iteration, eval.mean_trial_reward, Since(start)});
+    out.curve.push_back(
+        {(it + 1) * episodes_per_iteration, eval.mean_trial_reward, SecondsSince(start)});
     last_episode_curve = eval.episode_reward;
   }
   out.details = {{"algorithm", config.algorithm},
@@ -165,7 +163,7 @@ MethodResult RunRl2(const PennaCompare& c, const std::string& method, uint64_t s
     window.insert(window.end(), it.trial_rewards.begin(), it.trial_rewards.end());
     const bool last = trainer.episodes() >= c.rl2.episodes;
     if ((trainer.episodes() >= next_log || last) && !window.empty()) {
-      out.curve.push_back({trainer.episodes(), metrics::Mean(window), Since(start)});
+      out.curve.push_back({trainer.episodes(), metrics::Mean(window), SecondsSince(start)});
       window.clear();
       while (next_log <= trainer.episodes()) next_log += c.rl2.log_every;
     }
@@ -213,7 +211,7 @@ experiment::RunOutcomeLine RunCompareMethod(const PennaCompare& c, const std::st
   Json summary = {{"experiment", c.experiment},
                   {"method", method},
                   {"seed", seed},
-                  {"wall_seconds", Since(start)},
+                  {"wall_seconds", SecondsSince(start)},
                   {"env_steps", r.env_steps},
                   {"episodes_per_trial", c.episodes},
                   {"optimal_trial_reward", optimal},

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "neuromod/core/error.h"
+#include "neuromod/core/timing.h"
 
 namespace neuromod::systems::penna {
 namespace {
@@ -162,8 +163,7 @@ Rl2Iteration Rl2Trainer::Iterate() {
     torch::AutoGradMode enable(true);
     out.update = ppo_->Update(rollout_);
   }
-  out.seconds_update =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - collected).count();
+  out.seconds_update = SecondsSince(collected);
   return out;
 }
 
